@@ -1,0 +1,82 @@
+"""Argument checks used at the public boundary of every package.
+
+Each helper returns the validated value (converted to ``float`` or a float
+array) or raises :class:`~hinfdesign.errors.InvalidArgumentError` naming the
+argument, its value and the allowed range.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+import numpy as np
+
+from .errors import InvalidArgumentError
+
+__all__ = [
+    "require_finite",
+    "require_positive",
+    "require_in_range",
+    "require_finite_array",
+    "require_choice",
+]
+
+
+def require_finite(name: str, value: object) -> float:
+    """Return ``value`` as a float, or raise if it is not a finite real number."""
+    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+        raise InvalidArgumentError(name, value, "a finite real number")
+    out = float(value)
+    if not math.isfinite(out):
+        raise InvalidArgumentError(name, value, "a finite real number")
+    return out
+
+
+def require_positive(name: str, value: object) -> float:
+    """Return ``value`` as a float, or raise unless it is finite and > 0."""
+    out = require_finite(name, value) if _is_real(value) else None
+    if out is None or not out > 0:
+        raise InvalidArgumentError(name, value, "a finite number > 0")
+    return out
+
+
+def require_in_range(name: str, value: object, low: float, high: float, *,
+                     low_open: bool = False, high_open: bool = False) -> float:
+    """Return ``value`` as a float, or raise unless it lies in the interval given."""
+    left = "(" if low_open else "["
+    right = ")" if high_open else "]"
+    allowed = f"a finite number in {left}{low:g}, {high:g}{right}"
+    if not _is_real(value) or not math.isfinite(float(value)):
+        raise InvalidArgumentError(name, value, allowed)
+    out = float(value)
+    below = out <= low if low_open else out < low
+    above = out >= high if high_open else out > high
+    if below or above:
+        raise InvalidArgumentError(name, value, allowed)
+    return out
+
+
+def require_finite_array(name: str, value: object, *, ndim: tuple[int, ...] | None = None) -> np.ndarray:
+    """Return ``value`` as a float array, or raise if it holds NaN/inf or has the wrong rank."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(name, value, "an array of finite real numbers") from None
+    if ndim is not None and arr.ndim not in ndim:
+        dims = " or ".join(str(d) for d in ndim)
+        raise InvalidArgumentError(name, value, f"an array with {dims} dimension(s), got {arr.ndim}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgumentError(name, value, "an array of finite real numbers (no NaN or inf)")
+    return arr
+
+
+def require_choice(name: str, value: object, choices: tuple[str, ...] | list[str]) -> str:
+    """Return ``value`` if it is one of ``choices``, else raise listing them."""
+    if value not in choices:
+        raise InvalidArgumentError(name, value, "one of " + ", ".join(repr(c) for c in choices))
+    return value  # type: ignore[return-value]
+
+
+def _is_real(value: object) -> bool:
+    return not isinstance(value, bool) and isinstance(value, (Real, np.floating, np.integer))

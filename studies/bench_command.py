@@ -1,0 +1,29 @@
+"""``jointdesign bench TARGET``: side-by-side benchmarks, reported as ratios.
+
+Each target is a module exposing ``add_arguments(parser)`` and
+``run(args) -> dict``; the payload holds the timings of every implementation
+measured in the same run and their ratios to the reference.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__all__ = ["register", "BENCHMARKS"]
+
+# target name -> module implementing it
+BENCHMARKS: dict[str, str] = {
+    "allocation": "studies.bench_allocation",
+}
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("bench", help="benchmarks, side by side with a reference")
+    targets = parser.add_subparsers(dest="target", metavar="TARGET", parser_class=type(parser))
+    targets.required = True
+    for target, module_name in BENCHMARKS.items():
+        module = importlib.import_module(module_name)
+        sub = targets.add_parser(target, help=(module.__doc__ or "").strip().splitlines()[0])
+        sub.add_argument("--json", action="store_true", help="print one strict JSON object on stdout")
+        module.add_arguments(sub)
+        sub.set_defaults(handler=module.run)
