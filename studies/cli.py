@@ -20,7 +20,8 @@ from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, Joint
 
 from .jsonio import dumps, to_jsonable
 
-__all__ = ["main", "build_parser", "CommandLineError"]
+__all__ = ["main", "build_parser", "CommandLineError", "add_json_flag", "finite_float", "positive_float",
+           "positive_int"]
 
 # Modules that add one subcommand each; see their ``register`` functions.
 COMMAND_MODULES = (
@@ -63,6 +64,36 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(sub)
     return parser
+
+
+def finite_float(text: str) -> float:
+    """argparse type: a finite real number (rejects nan and inf)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if value != value or value in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a finite number")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    value = finite_float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a finite number > 0")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be an integer >= 1")
+    return value
 
 
 def add_json_flag(parser: argparse.ArgumentParser) -> None:
