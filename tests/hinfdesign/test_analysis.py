@@ -1,0 +1,78 @@
+"""Tests of the exact loop analysis against Routh-Hurwitz by hand and an independent margin routine."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from hinfdesign.analysis import analyze_loop, loop_response, phase_margin, stable_gain_intervals
+from hinfdesign.controllers import paper_controller
+from hinfdesign.errors import InvalidArgumentError
+
+
+def test_third_order_interval_by_routh():
+    # s^3 + 3 s^2 + 2 s + g: Routh gives 3 * 2 > g > 0, so g in (0, 6).
+    ((lo, hi),) = stable_gain_intervals([1, 3, 2, 0], [1])
+    assert lo == 0.0 and hi == pytest.approx(6.0, rel=1e-9)
+
+
+def test_lower_bounded_interval_by_routh():
+    # s^3 + g (s^2 + 2 s + 1): stable iff g * 2 g > g, i.e. g > 1/2.
+    (interval,) = stable_gain_intervals([1, 0, 0, 0], [1, 2, 1])
+    assert interval[0] == pytest.approx(0.5) and interval[1] == math.inf
+
+
+def test_never_stable():
+    # s^2 + g: roots +-j sqrt(g) for every g > 0.
+    assert stable_gain_intervals([1, 0, 0], [1]) == ()
+
+
+def test_pid_stable_ratios_by_routh():
+    # rho s^3 + Kt_d s^2 + Kt_p s + Kt_i (rho = I/I_hat): stable iff rho < Kt_d Kt_p / Kt_i.
+    pid = paper_controller("pid")
+    design = pid.design
+    ((lo, hi),) = analyze_loop(pid).stable_inertia_ratios
+    assert lo == 0.0 and hi == pytest.approx(design.kd * design.kp / design.ki, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["hinf", "pd", "pid"])
+@pytest.mark.parametrize("inertia", [0.2, 0.36, 0.71, 1.5])
+def test_phase_margin_matches_python_control(name, inertia):
+    # Independent routine: python-control's stability_margins on a dense evaluation.
+    controller = paper_controller(name)
+    analysis = analyze_loop(controller, inertia=inertia)
+    loop = controller.feedback * control.tf([1.0], [inertia, 0.0, 0.0])
+    _, pm, _, _, wpc, _ = control.stability_margins(loop, returnall=False)
+    assert analysis.phase_margin_deg == pytest.approx(pm, abs=1e-3)
+
+
+def test_pid_gain_margins():
+    analysis = analyze_loop(paper_controller("pid"))
+    design = paper_controller("pid").design
+    assert analysis.gain_margin == math.inf
+    assert analysis.gain_margin_lower == pytest.approx(design.ki / (design.kd * design.kp), rel=1e-9)
+    assert analysis.gain_margin_lower_db == pytest.approx(-17.886, abs=1e-3)
+
+
+def test_unstable_inertia_is_reported():
+    pid = paper_controller("pid")
+    analysis = analyze_loop(pid, inertia=0.71 * 10)  # rho = 10 > 7.84
+    assert not analysis.stable and analysis.peak_sensitivity == math.inf
+    assert max(p.real for p in analysis.closed_loop_poles) > 0
+
+
+def test_figure4_ordering_below_crossover():
+    # Figure 4 / Section 4.2: the H-infinity design has the largest |S| of the three.
+    omega = np.geomspace(0.01, 15.0, 200)
+    mags = {n: np.abs(loop_response(paper_controller(n), 0.71, omega).sensitivity) for n in ("hinf", "pd", "pid")}
+    assert np.all(mags["hinf"] > mags["pd"]) and np.all(mags["pd"] > mags["pid"])
+
+
+def test_bad_inertia():
+    with pytest.raises(InvalidArgumentError, match="^inertia="):
+        analyze_loop(paper_controller("hinf"), inertia=-1.0)
+
+
+def test_phase_margin_without_crossover():
+    assert phase_margin([0.5], [1.0, 1.0])[0] == math.inf
