@@ -7,7 +7,7 @@ measured in the same run and their ratios to the reference.
 
 from __future__ import annotations
 
-import importlib
+from .cli import import_listed_module
 
 __all__ = ["register", "BENCHMARKS"]
 
@@ -22,7 +22,9 @@ def register(subparsers) -> None:
     targets = parser.add_subparsers(dest="target", metavar="TARGET", parser_class=type(parser))
     targets.required = True
     for target, module_name in BENCHMARKS.items():
-        module = importlib.import_module(module_name)
+        module = import_listed_module(module_name)
+        if module is None:
+            continue
         sub = targets.add_parser(target, help=(module.__doc__ or "").strip().splitlines()[0])
         sub.add_argument("--json", action="store_true", help="print one strict JSON object on stdout")
         module.add_arguments(sub)

@@ -28,6 +28,7 @@ COMMAND_MODULES = (
     "studies.design_command",
     "studies.allocate_command",
     "studies.bench_command",
+    "studies.study_command",
 )
 
 
@@ -62,8 +63,25 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--traceback", action="store_true", help="show Python tracebacks on errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMAND_MODULES:
-        importlib.import_module(name).register(sub)
+        module = import_listed_module(name)
+        if module is not None:
+            module.register(sub)
     return parser
+
+
+def import_listed_module(name: str):
+    """Import a command or benchmark module, or return None if its file does not exist.
+
+    Only the listed module's own absence is tolerated (a command being written); any
+    other import error propagates. tests/studies/test_cli.py checks that every listed
+    module imports, so a missing file cannot ship.
+    """
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:
+        if exc.name == name:
+            return None
+        raise
 
 
 def finite_float(text: str) -> float:
