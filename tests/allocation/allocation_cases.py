@@ -1,0 +1,33 @@
+"""Random allocation instances shared by the solver tests."""
+
+import numpy as np
+
+# The Clarabel reference is an interior-point method: after polishing stage 1
+# its stage-2 band (cvxpy_reference.BAND = 1e-8 relative) lets forces move by
+# about BAND / sigma_min(J), ~1e-6 on these random Jacobians. Fast solvers are
+# exact up to ~1e-9, so agreement is checked at this level, relative to 1 + |f|.
+REFERENCE_TOL = 2e-5
+# Limits are never violated by more than 1e-9 relative (issue 3).
+LIMIT_TOL = 1e-9
+
+
+def random_instance(seed, m, n, *, size=6, limits=True, demand=1.0):
+    """J (size, m, n) ~ N(0, 1); tau scaled by ``demand`` so that some samples saturate a [-1, 1] box."""
+    rng = np.random.default_rng(seed)
+    J = rng.normal(size=(size, m, n))
+    tau = rng.normal(size=(size, n)) * demand
+    kw = {"fmin": -rng.uniform(0.5, 1.5, size=m), "fmax": rng.uniform(0.5, 1.5, size=m)} if limits else {}
+    return J, tau, kw
+
+
+def assert_agree(result, reference):
+    f, g = np.asarray(result.forces), np.asarray(reference.forces)
+    scale = 1.0 + np.max(np.abs(g))
+    assert np.max(np.abs(f - g)) <= REFERENCE_TOL * scale, (f, g)
+    np.testing.assert_array_equal(result.saturated, reference.saturated)
+
+
+def assert_within_limits(result, fmin, fmax):
+    f = np.asarray(result.forces)
+    assert np.all(f >= fmin - LIMIT_TOL * (1 + np.abs(fmin)))
+    assert np.all(f <= fmax + LIMIT_TOL * (1 + np.abs(fmax)))
