@@ -29,6 +29,7 @@ COMMAND_MODULES = (
     "studies.allocate_command",
     "studies.bench_command",
     "studies.study_command",
+    "studies.simulate_command",
 )
 
 

@@ -27,9 +27,9 @@ Divergence verdict. A run *diverges* when the angle leaves the valid range
 exceeds ``divergence_error_rad`` (default max(1 rad, twice the reference's
 excursion)); it is then frozen and its RMS and maximum errors are reported as
 ``inf`` with the divergence time. A run whose error envelope over the last
-fifth of the run exceeds twice that of the fifth before (and 1 mrad) is
+third of the run exceeds twice that of the third before (and 1 mrad) is
 reported as *growing*; one whose actuators are saturated during more than half
-of the last fifth is reported as a *limit-cycle* (a loop that chatters between
+of the last third is reported as a *limit-cycle* (a loop that chatters between
 the force limits is not tracking, even if it stays in range). All three give
 ``stable = False``.
 """
@@ -239,7 +239,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     start = int(math.ceil(metrics_start_s * rate_hz - 1e-9))
     sum_e2, max_e = np.zeros(nb), np.zeros(nb)
     peak_f, sat_count = np.zeros((2, nb)), np.zeros(nb)
-    win = max(1, steps // 5)
+    win = max(1, steps // 3)
     env_prev, env_last, sat_last = np.zeros(nb), np.zeros(nb), np.zeros(nb)
     if record:
         rec_angle, rec_torque = np.empty((steps, nb)), np.empty((steps, nb))

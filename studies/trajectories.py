@@ -18,7 +18,8 @@ where the actuators' moment arms are balanced.
   and 6 are not legible in our copy; we take the motion they describe in words
   (point-to-point joint motions tracked by both controllers) as quintic moves
   center -> center + A -> center - A -> center, A = 0.5 rad, 1 s per move with
-  0.5 s rests (a peak acceleration of 5.77 A/T^2 = 2.9 rad/s^2).
+  0.5 s rests (a peak acceleration of 5.77 A/T^2 = 2.9 rad/s^2), then 5.5 s at
+  rest (10.5 s in all) so that a slowly diverging loop shows itself.
 - :class:`TabulatedTrajectory`: columns ``time`` and ``angle`` (rad) from a CSV file.
 """
 
@@ -185,7 +186,7 @@ class PiecewiseQuinticTrajectory(_Trajectory):
 
     @property
     def default_duration(self) -> float:
-        return self.rest + (len(self.waypoints) - 1) * (self.move_time + self.rest) + 1.0
+        return self.rest + (len(self.waypoints) - 1) * (self.move_time + self.rest) + 5.5
 
     def __str__(self) -> str:
         points = " -> ".join(f"{w:.4g}" for w in self.waypoints)
