@@ -95,6 +95,9 @@ class _Sample:
             self.lower[self.nx + rows:] = -_INF
             self.upper[aux], self.lower[aux] = _INF, 0.0
             self.cost[aux] = 1.0
+            # a tiny ridge: DAQP cycles on some of these LPs with H = 0; as a
+            # Tikhonov term it also leans towards the least-norm optimum
+            self.H[:] = STAGE1_REGULARISATION * np.eye(self.nx)
         self.rows = rows
         self.tiebreak_H = np.eye(m)
         self.tie_A = np.zeros((rows, m))
@@ -157,6 +160,7 @@ class _Sample:
         A = np.vstack([self.A, np.r_[np.zeros(m), np.ones(m)]])
         H = np.zeros((self.nx, self.nx))
         H[:m, :m] = np.eye(m)
+        H[m:, m:] = STAGE1_REGULARISATION * np.eye(m)  # a singular Hessian makes DAQP cycle here
         upper = np.r_[self.upper, level]
         lower = np.r_[self.lower, -_INF]
         upper[:m], lower[:m] = hi, lo

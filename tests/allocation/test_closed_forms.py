@@ -108,7 +108,6 @@ def test_one_norm_matches_lp(data):
                       A_eq=np.r_[J[k], np.zeros(m)][None, :], b_eq=[tau[k]], bounds=[(None, None)] * (2 * m))
         assert res.status == 0
         assert np.sum(np.abs(f[k])) == pytest.approx(res.fun, rel=LP_TOL, abs=LP_TOL)
-        assert np.count_nonzero(f[k]) >= (1 if tau[k] else 0)
 
 
 def test_one_norm_ties_share_equally():

@@ -1,0 +1,67 @@
+"""Force allocation: every solver of the ladder on the same random batch, with the Clarabel reference."""
+
+from __future__ import annotations
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--batch", type=int, default=1_000_000, help="samples for the vectorised solvers")
+    parser.add_argument("--small", type=int, default=200, help="samples for the per-sample solvers")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=0)
+
+
+def run(args) -> dict:
+    import numpy as np
+
+    from allocation import ACTUATOR_FORCE_LIMIT_N as FMAX, DEFAULT_GEOMETRY, allocate, build_problem
+    from allocation.cvxpy_reference import solve_reference
+    from allocation.dense_solver import solve_dense
+    from allocation.nullspace_solver import solve_nullspace
+    from hinfdesign.validation import require_positive
+    from studies.timing import time_side_by_side
+
+    for name in ("batch", "small", "repeats"):
+        require_positive(f"--{name}", getattr(args, name))
+    rng = np.random.default_rng(args.seed)
+    low, high = DEFAULT_GEOMETRY.angle_range
+    gamma = rng.uniform(low, high, size=args.batch)
+    J = DEFAULT_GEOMETRY.jacobian(gamma)
+    tau = rng.uniform(-45.0, 45.0, size=args.batch)   # some beyond the 25..41 N m capacity: saturated
+    box = {"fmin": -FMAX, "fmax": FMAX}
+    big = build_problem(J, tau, **box)
+    small_n = min(args.small, args.batch)
+    small = build_problem(J[:small_n], tau[:small_n], **box)
+    rng8 = np.random.default_rng(args.seed + 1)
+    J8 = rng8.normal(size=(small_n, 8, 3))
+    tau8 = rng8.normal(size=(small_n, 3))
+    p8 = build_problem(J8, tau8, fmin=-1.0, fmax=1.0)
+    ref_n = min(small_n, 50)
+    timings = time_side_by_side({
+        "nullspace m=2 (solver)": lambda: solve_nullspace(big),
+        "allocate m=2 (validation+solver)": lambda: allocate(J, tau, **box),
+        "daqp m=2": lambda: solve_dense(small),
+        "daqp m=8 n=3": lambda: solve_dense(p8),
+        "cvxpy m=2": lambda: solve_reference(small.subset(np.arange(small_n) < ref_n)),
+    }, repeats=int(args.repeats), items_per_call={"nullspace m=2 (solver)": args.batch,
+                                                  "allocate m=2 (validation+solver)": args.batch,
+                                                  "daqp m=2": small_n, "daqp m=8 n=3": small_n, "cvxpy m=2": ref_n})
+    ref_sub = small.subset(np.arange(small_n) < ref_n)
+    ref, _ = solve_reference(ref_sub)
+    ref8, _ = solve_reference(p8.subset(np.arange(small_n) < ref_n))
+    scale = 1.0 + np.max(np.abs(ref))
+    disagreement = {
+        "nullspace m=2": float(np.max(np.abs(solve_nullspace(ref_sub).forces - ref)) / scale),
+        "daqp m=2": float(np.max(np.abs(solve_dense(ref_sub) - ref)) / scale),
+        "daqp m=8 n=3": float(np.max(np.abs(solve_dense(p8.subset(np.arange(small_n) < ref_n)) - ref8))
+                              / (1.0 + np.max(np.abs(ref8)))),
+    }
+    per_s = {name: t.items_per_s for name, t in timings.items()}
+    ref_rate = per_s["cvxpy m=2"]
+    return {"timings": timings,
+            "allocations_per_s": per_s,
+            "speedup_vs_cvxpy": {name: rate / ref_rate for name, rate in per_s.items()},
+            "us_per_allocation": {name: 1e6 / rate for name, rate in per_s.items()},
+            "worst_relative_disagreement_with_clarabel": disagreement,
+            "saturated_fraction": float(np.mean(allocate(J[:10000], tau[:10000], **box).saturated))}
