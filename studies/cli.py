@@ -30,6 +30,8 @@ COMMAND_MODULES = (
     "studies.bench_command",
     "studies.study_command",
     "studies.simulate_command",
+    "studies.sweep_command",
+    "studies.synth_command",
 )
 
 
