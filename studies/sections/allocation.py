@@ -124,10 +124,15 @@ def _limited_allocation(jac, capacity, fmax, context):
         return None
     demand = 1.2 * capacity
     result = allocate(jac, demand, norm="inf", fmin=-fmax, fmax=fmax)
-    achieved = np.asarray(result.torque, dtype=float)
+    achieved = np.asarray(result.torque, dtype=float).reshape(capacity.shape)
+    # The Clarabel reference on every 10th angle certifies the fast answer independently.
+    sub = slice(None, None, 10)
+    reference = allocate(jac[sub], demand[sub], norm="inf", fmin=-fmax, fmax=fmax, method="cvxpy")
+    reference_torque = np.asarray(reference.torque, dtype=float).reshape(capacity[sub].shape)
     return {"achieved": achieved, "method": str(np.atleast_1d(result.method)[0]),
             "all_saturated": bool(np.all(result.saturated)),
             "max_capacity_rel_error": float(np.max(np.abs(achieved - capacity) / capacity)),
+            "max_reference_rel_error": float(np.max(np.abs(reference_torque - capacity[sub]) / capacity[sub])),
             "max_force_over_limit": float(np.max(np.abs(result.forces)) / fmax)}
 
 
@@ -141,11 +146,13 @@ def _inf_norm_claim(equal, inf_not_larger, capacity_formula, capacity_two, limit
     if limited is not None:
         measured["limited_solver"] = limited["method"]
         measured["limited_capacity_rel_error"] = limited["max_capacity_rel_error"]
+        measured["clarabel_reference_capacity_rel_error"] = limited["max_reference_rel_error"]
         ok = limited["all_saturated"] and limited["max_capacity_rel_error"] <= _REFERENCE_RTOL \
-            and limited["max_force_over_limit"] <= 1 + 1e-9
+            and limited["max_reference_rel_error"] <= _REFERENCE_RTOL and limited["max_force_over_limit"] <= 1 + 1e-9
         holds = holds and ok
-        reason += (f"; the limited allocator ({limited['method']}) saturates at that capacity to "
-                   f"{limited['max_capacity_rel_error']:.2g} relative")
+        reason += (f"; with a demand of 1.2x that capacity the limited allocator ({limited['method']}) saturates "
+                   f"at it to {limited['max_capacity_rel_error']:.2g} relative, the Clarabel LP reference to "
+                   f"{limited['max_reference_rel_error']:.2g}")
     return Claim(id="inf_norm_equal_forces", source="Section 3.2, Eq. 9",
                  statement="The minimum inf-norm forces are equal in magnitude and minimise the largest force; "
                            "equivalently they maximise the output torque given actuator limits.",
