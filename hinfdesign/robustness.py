@@ -72,6 +72,7 @@ __all__ = [
     "InertiaRange",
     "WorstCaseSensitivity",
     "RobustnessAnalysis",
+    "SensitivityEnvelope",
     "stable_inertia_intervals",
     "weighted_sensitivity",
     "weighted_sensitivity_envelope",
@@ -267,12 +268,23 @@ def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.
     return control.tf(num, den)
 
 
-class _Envelope:
-    """Phi(w) = max over I in [lo, hi] of |W S_I(j w)|^2 and the maximising I (module docstring)."""
+class SensitivityEnvelope:
+    """Phi(w) = max over I in [lo, hi] of |W S_I(j w)|^2 and the maximising I (module docstring).
+
+    Built from polynomials (highest power first) for speed inside optimisers:
+    controller n/d, and Ws2 = W s^2 = wn/wd (see :meth:`build`).
+    """
 
     def __init__(self, n, d, wn, wd, lo, hi):
         self.n, self.d, self.wn, self.wd, self.lo, self.hi = n, d, wn, wd, lo, hi
         self.integrating = d[-1] == 0.0
+
+    @classmethod
+    def build(cls, num, den, inertia_range, weight=None) -> "SensitivityEnvelope":
+        """Envelope of the controller num/den over ``inertia_range`` with ``weight`` (default Eq. 20)."""
+        rng = InertiaRange.parse(inertia_range)
+        wn, wd = _weight_times_s2(sensitivity_weight() if weight is None else weight)
+        return cls(trim(num), trim(den), wn, wd, rng.minimum, rng.maximum)
 
     def evaluate(self, omega):
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -321,7 +333,7 @@ def weighted_sensitivity_envelope(controller, inertia_range, omega, *, weight=No
     _, feedback, _ = _split(controller, None)
     n, d = tf_coefficients(feedback)
     wn, wd = _weight_times_s2(sensitivity_weight() if weight is None else weight)
-    value, inertia = _Envelope(n, d, wn, wd, lo_hi.minimum, lo_hi.maximum).evaluate(omega)
+    value, inertia = SensitivityEnvelope(n, d, wn, wd, lo_hi.minimum, lo_hi.maximum).evaluate(omega)
     return np.sqrt(value), inertia
 
 
@@ -357,7 +369,7 @@ def worst_case_weighted_sensitivity(controller, inertia_range, *, weight=None,
                                     exact_candidates=False, consistent=True)
     n, d = tf_coefficients(feedback)
     wn, wd = _weight_times_s2(weight)
-    env = _Envelope(n, d, wn, wd, rng.minimum, rng.maximum)
+    env = SensitivityEnvelope(n, d, wn, wd, rng.minimum, rng.maximum)
     w_inf = _weight_at_infinity(weight)
 
     omega = _grid(n, d, wn, wd, rng, grid_points)
@@ -472,7 +484,7 @@ def _weight_at_infinity(weight) -> float:
     return abs(num[0] / den[0]) if num.size == den.size else 0.0
 
 
-def _refine(env: _Envelope, lo_w: float, hi_w: float) -> float:
+def _refine(env: SensitivityEnvelope, lo_w: float, hi_w: float) -> float:
     lo_w, hi_w = max(lo_w, 1e-300), max(hi_w, 2e-300)
     result = scipy.optimize.minimize_scalar(lambda x: -env.evaluate(math.exp(x))[0][0],
                                             bounds=(math.log(lo_w), math.log(hi_w)), method="bounded",
