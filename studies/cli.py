@@ -31,7 +31,9 @@ COMMAND_MODULES = (
     "studies.study_command",
     "studies.simulate_command",
     "studies.sweep_command",
+    "studies.montecarlo_command",
     "studies.synth_command",
+    "studies.robust_command",
 )
 
 

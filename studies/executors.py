@@ -1,0 +1,154 @@
+"""Executors for batches of independent tasks: serial, local processes, Dask distributed.
+
+Every executor maps a picklable function over a list of tasks and returns the
+results in task order, updating an optional progress callback as tasks finish.
+Results never depend on the executor: tasks carry their own seeds
+(:mod:`studies.montecarlo`).
+
+- :class:`SerialExecutor`: in this process.
+- :class:`ProcessExecutor`: :class:`concurrent.futures.ProcessPoolExecutor` on this machine
+  (the default for many runs).
+- :class:`DaskExecutor`: a ``distributed.Client`` on ``scheduler`` (an address such as
+  ``tcp://10.0.0.5:8786``), or on a new ``LocalCluster`` bound to 127.0.0.1 when no address
+  is given. Needs the optional extra ``jointdesign[dask]``.
+
+:func:`progress_bar` returns a tqdm bar on stderr (disabled when stderr is not a terminal,
+unless forced).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.validation import require_choice
+
+__all__ = ["EXECUTOR_NAMES", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor",
+           "progress_bar", "dask_available"]
+
+EXECUTOR_NAMES = ("serial", "process", "dask")
+
+
+def dask_available() -> bool:
+    """Whether ``dask.distributed`` can be imported (the optional extra ``dask``)."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def progress_bar(total: int, *, description: str = "", enabled: bool | None = None):
+    """A tqdm progress bar on stderr; ``enabled=None`` shows it only on a terminal."""
+    from tqdm import tqdm
+
+    disable = (not sys.stderr.isatty()) if enabled is None else not enabled
+    return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False)
+
+
+@dataclass(frozen=True)
+class SerialExecutor:
+    """Run the tasks one after the other in this process."""
+
+    name = "serial"
+
+    def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        out = []
+        for task in tasks:
+            out.append(fn(task))
+            if progress:
+                progress(1)
+        return out
+
+    def __str__(self) -> str:
+        return "serial executor"
+
+
+@dataclass(frozen=True)
+class ProcessExecutor:
+    """A pool of ``workers`` local processes (default: the CPUs this process may use)."""
+
+    workers: int | None = None
+    name = "process"
+
+    def __post_init__(self):
+        if self.workers is not None and (not isinstance(self.workers, int) or self.workers < 1):
+            raise InvalidArgumentError("workers", self.workers, "an integer >= 1")
+
+    @property
+    def worker_count(self) -> int:
+        if self.workers is not None:
+            return self.workers
+        try:
+            return max(1, len(os.sched_getaffinity(0)))
+        except AttributeError:  # not on Linux
+            return max(1, os.cpu_count() or 1)
+
+    def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        context = multiprocessing.get_context("spawn")  # no fork of a threaded parent
+        results: list = [None] * len(tasks)
+        with ProcessPoolExecutor(max_workers=self.worker_count, mp_context=context) as pool:
+            futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
+            for future in as_completed(futures):
+                results[futures[future]] = future.result()
+                if progress:
+                    progress(1)
+        return results
+
+    def __str__(self) -> str:
+        return f"process pool of {self.worker_count} workers"
+
+
+@dataclass(frozen=True)
+class DaskExecutor:
+    """Dask distributed: a scheduler at ``scheduler``, or a local cluster on 127.0.0.1 of ``workers`` processes."""
+
+    scheduler: str | None = None
+    workers: int | None = None
+    name = "dask"
+
+    def __post_init__(self):
+        if not dask_available():
+            raise InvalidArgumentError("executor", "dask", "an installed executor: pip install 'jointdesign[dask]'")
+
+    def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        from distributed import Client, LocalCluster, as_completed
+
+        cluster = None
+        if self.scheduler is None:
+            cluster = LocalCluster(n_workers=self.workers or 1, threads_per_worker=1, host="127.0.0.1",
+                                   dashboard_address=None, processes=True)
+        try:
+            with Client(cluster if cluster is not None else self.scheduler) as client:
+                futures = client.map(fn, list(tasks), pure=False)
+                index = {f.key: i for i, f in enumerate(futures)}
+                results: list = [None] * len(futures)
+                for future in as_completed(futures):
+                    results[index[future.key]] = future.result()
+                    if progress:
+                        progress(1)
+                return results
+        finally:
+            if cluster is not None:
+                cluster.close()
+
+    def __str__(self) -> str:
+        return f"dask distributed at {self.scheduler}" if self.scheduler else "dask local cluster on 127.0.0.1"
+
+
+def make_executor(name: str, *, workers: int | None = None, scheduler: str | None = None):
+    """Return the executor ``name`` (one of :data:`EXECUTOR_NAMES`)."""
+    require_choice("executor", name, EXECUTOR_NAMES)
+    if scheduler is not None and name != "dask":
+        raise InvalidArgumentError("scheduler", scheduler, "used only with --executor dask")
+    if name == "serial":
+        return SerialExecutor()
+    if name == "process":
+        return ProcessExecutor(workers=workers)
+    return DaskExecutor(scheduler=scheduler, workers=workers)
