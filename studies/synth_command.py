@@ -39,10 +39,11 @@ def register(subparsers) -> None:
                         help="youla: Laguerre pole (default: the problem's frequency scale)")
     parser.add_argument("--formulation", choices=("socp", "kyp"), default="socp",
                         help="youla: frequency-grid SOCP with cutting planes, or the bounded-real LMI")
-    parser.add_argument("--epsilon", type=positive_float, default=1e-3, metavar="E",
-                        help="lmi/riccati: imaginary-axis poles shifted to -E omega0 (default 1e-3)")
+    parser.add_argument("--epsilon", type=positive_float, default=None, metavar="E",
+                        help="lmi/riccati: imaginary-axis poles shifted to -E omega0 (default 0.1 for lmi, "
+                             "1e-3 for riccati)")
     parser.add_argument("--backoff", type=float, default=None, metavar="REL",
-                        help="lmi: relative gamma back-off for conditioning (default 1e-3)")
+                        help="lmi: relative gamma back-off for conditioning (default 1e-2)")
     parser.add_argument("--rho", type=positive_float, default=1e-3, metavar="RHO",
                         help="riccati: control penalty regularising D12 (default 1e-3)")
     parser.add_argument("--timeout", type=positive_float, default=30.0, metavar="S",
@@ -88,11 +89,13 @@ def synthesize(args):
                                  basis_pole=args.basis_pole)
     elif args.method == "lmi":
         from hinfdesign.lmi_synthesis import DEFAULT_BACKOFF, lmi_synthesis
-        result = lmi_synthesis(problem, epsilon=args.epsilon,
+        from hinfdesign.lmi_synthesis import DEFAULT_EPSILON
+        result = lmi_synthesis(problem, epsilon=DEFAULT_EPSILON if args.epsilon is None else args.epsilon,
                                backoff=DEFAULT_BACKOFF if args.backoff is None else args.backoff)
     else:
-        from hinfdesign.riccati import riccati_synthesis
-        result = riccati_synthesis(problem, epsilon=args.epsilon, rho=args.rho, timeout=args.timeout)
+        from hinfdesign.riccati import DEFAULT_EPSILON as RICCATI_EPSILON, riccati_synthesis
+        result = riccati_synthesis(problem, epsilon=RICCATI_EPSILON if args.epsilon is None else args.epsilon,
+                                   rho=args.rho, timeout=args.timeout)
     return result, gamma_analytic
 
 

@@ -53,3 +53,11 @@ def test_bad_input_exits_2_with_one_line(argv, fragment, capsys):
     status, _, err = _run(argv, capsys)
     assert status == 2
     assert fragment in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("method", ["lmi", "riccati"])
+def test_peer_methods_report_gamma_relative_to_closed_form(method, capsys):
+    status, out, _ = _run(["synth", "--method", method, "--json"], capsys)
+    payload = json.loads(out)
+    assert status == 0 and payload["method"] == method
+    assert payload["gamma_excess"] >= -1e-12  # never below gamma* (|W(inf)| bound)

@@ -1,0 +1,107 @@
+"""H-infinity synthesis methods on the paper's problem: time and gamma/gamma* - 1, side by side.
+
+``jointdesign bench synth`` times the closed form (Eq. 22), the Youla SOCP and
+KYP formulations, the full-order LMI and the control.hinfsyn peer in one run
+(interleaved repetitions, medians), each certified on the exact problem, and
+with ``--table`` adds the convergence table of issue 4 (basis size and
+Laguerre pole for Youla; epsilon and back-off for the LMI; epsilon and rho
+for Riccati).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+from .cli import positive_float, positive_int
+
+__all__ = ["add_arguments", "run", "convergence_table"]
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S")
+    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
+    parser.add_argument("--repeats", type=positive_int, default=3)
+    parser.add_argument("--table", action="store_true", help="also compute the convergence table")
+
+
+def _methods(problem, omega_a: float, inertia: float):
+    from hinfdesign.analytic import lead_controller
+    from hinfdesign.lmi_synthesis import lmi_synthesis
+    from hinfdesign.riccati import riccati_synthesis
+    from hinfdesign.synthesis_result import certify
+    from hinfdesign.youla import youla_synthesis
+
+    return {
+        "analytic (Eq. 22, certified)": lambda: certify(problem, lead_controller(omega_a, inertia)).gamma,
+        "youla-socp N=16": lambda: youla_synthesis(problem, basis_size=16).gamma,
+        "youla-kyp N=8": lambda: youla_synthesis(problem, basis_size=8, formulation="kyp").gamma,
+        "lmi eps=0.1": lambda: lmi_synthesis(problem, epsilon=0.1).gamma,
+        "riccati eps=1e-3 rho=1e-3": lambda: riccati_synthesis(problem, epsilon=1e-3, rho=1e-3).gamma,
+    }
+
+
+def convergence_table(problem, gamma_star: float, omega_a: float) -> list[dict]:
+    """Rows of (method, setting, gamma/gamma* - 1, order, reduced order, seconds); failures are rows too."""
+    from hinfdesign.errors import JointDesignError
+    from hinfdesign.lmi_synthesis import lmi_synthesis
+    from hinfdesign.riccati import riccati_synthesis
+    from hinfdesign.youla import youla_synthesis
+
+    runs = []
+    for size in (2, 4, 8, 16, 32):
+        for pole in (omega_a, 40.0 * omega_a / 15.0, 10 * omega_a):
+            runs.append(("youla-socp", f"N={size} pole={pole:.4g}",
+                         lambda s=size, q=pole: youla_synthesis(problem, basis_size=s, basis_pole=q)))
+    for size in (4, 8, 16):
+        runs.append(("youla-kyp", f"N={size} pole=omega0", lambda s=size: youla_synthesis(
+            problem, basis_size=s, formulation="kyp")))
+    for eps in (1e-1, 1e-2, 1e-3):
+        for backoff in (1e-2, 1e-3):
+            runs.append(("lmi", f"eps={eps:g} backoff={backoff:g}",
+                         lambda e=eps, b=backoff: lmi_synthesis(problem, epsilon=e, backoff=b)))
+    for eps in (1e-1, 1e-2, 1e-3):
+        for rho in (1e-1, 1e-2, 1e-3):
+            runs.append(("riccati", f"eps={eps:g} rho={rho:g}",
+                         lambda e=eps, r=rho: riccati_synthesis(problem, epsilon=e, rho=r, timeout=20.0)))
+    rows = []
+    for method, setting, fn in runs:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                result = fn()
+                rows.append({"method": method, "setting": setting, "excess": result.gamma / gamma_star - 1,
+                             "reduced_excess": result.certificate_reduced.gamma / gamma_star - 1,
+                             "solver_excess": result.solver_gamma / gamma_star - 1, "order": result.order,
+                             "order_reduced": result.reduced.order, "stable": result.closed_loop_stable,
+                             "seconds": result.total_seconds})
+            except JointDesignError as exc:
+                rows.append({"method": method, "setting": setting, "excess": math.nan, "error": str(exc)})
+    return rows
+
+
+def run(args) -> dict:
+    from hinfdesign.mixed_sensitivity import paper_problem
+
+    from .timing import time_side_by_side
+
+    problem = paper_problem(omega_a=args.omega_a, inertia_est=args.inertia_est)
+    gamma_star = 3.0 / args.omega_a**2
+    methods = _methods(problem, args.omega_a, args.inertia_est)
+    gammas = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, fn in methods.items():
+            gammas[name] = fn()
+        timings = time_side_by_side(methods, repeats=args.repeats)
+    reference = timings["youla-socp N=16"].median_s
+    rows = [{"method": name, "median_s": timings[name].median_s, "min_s": timings[name].min_s,
+             "time_ratio_to_youla": timings[name].median_s / reference,
+             "gamma": gammas[name], "gamma_over_gamma_star_minus_1": gammas[name] / gamma_star - 1}
+            for name in methods]
+    payload = {"benchmark": "synth", "omega_a": args.omega_a, "inertia_est": args.inertia_est,
+               "gamma_star": gamma_star, "repeats": args.repeats, "results": rows,
+               "note": "wall-clock medians on a shared machine; each call includes certification"}
+    if args.table:
+        payload["convergence_table"] = convergence_table(problem, gamma_star, args.omega_a)
+    return payload
