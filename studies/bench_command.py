@@ -15,6 +15,7 @@ __all__ = ["register", "BENCHMARKS"]
 BENCHMARKS: dict[str, str] = {
     "allocation": "studies.bench_allocation",
     "synth": "studies.bench_synth",
+    "robust": "studies.bench_robust",
 }
 
 
