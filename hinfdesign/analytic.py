@@ -21,8 +21,14 @@ stabilises the loop:
    so the O(s^-1) term of condition 2 vanishes iff b = 3 omega_a. That is why
    the paper selects b = 3 omega_a: only then is C = (1 - S)/(G S) proper, and
    gamma* = ||S W||_inf = 3 / omega_a^2 (0.013333 for omega_a = 15 rad/s).
-   For b != 3 omega_a the bound b/omega_a^3 is not attained by any proper
-   controller; :mod:`hinfdesign.youla` computes those designs numerically.
+   For b != 3 omega_a Eq. (21) itself is inadmissible, but the bound can
+   still be attained when b > 3 omega_a: with delta = b - 3 omega_a > 0 and any
+   beta > 0, S' = S (s + beta)/(s + beta + delta) is stable, keeps the double
+   zero, and S' = 1 + O(s^-2) (the O(s^-1) terms +delta and -delta cancel),
+   while |W S'| = k |j w + beta|/|j w + beta + delta| <= k with the supremum k
+   reached only as w -> inf. For b < 3 omega_a the same factor would need
+   delta < 0, i.e. |W S'| > k somewhere: the bound is approached, not attained,
+   by finite-order designs (:mod:`hinfdesign.youla` shows the slow convergence).
 5. With b = 3 omega_a, S = s^2 (s + 3 omega_a)/(s + omega_a)^3, so
    T = 1 - S = omega_a^2 (3 s + omega_a)/(s + omega_a)^3 and
    C = T/(G S) = I_hat omega_a^2 (3 s + omega_a)/(s + 3 omega_a)
