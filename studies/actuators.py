@@ -86,16 +86,29 @@ class HydraulicActuator:
         return (SMALL_AMPLITUDE_BANDWIDTH_HZ + _BANDWIDTH_SLOPE * (a - SMALL_AMPLITUDE_N)) * bandwidth_scale
 
     def step(self, force, command, h: float, *, bandwidth_scale=1.0) -> ActuatorStep:
-        """Advance the forces ``force`` (..., 2) by ``h`` seconds under the held ``command``."""
+        """Advance the forces ``force`` by ``h`` seconds under the held ``command`` (same shapes)."""
+        return self.advance(force, command, h, self.omega_h_coefficients(h, bandwidth_scale))
+
+    @staticmethod
+    def omega_h_coefficients(h: float, bandwidth_scale=1.0) -> tuple:
+        """(c0, c1) with omega h = c0 + c1 A for A clipped to [20, 510] N (the linear law, times 2 pi h)."""
+        scale = 2.0 * math.pi * h * np.asarray(bandwidth_scale, dtype=float)
+        return (scale * (SMALL_AMPLITUDE_BANDWIDTH_HZ - _BANDWIDTH_SLOPE * SMALL_AMPLITUDE_N),
+                scale * _BANDWIDTH_SLOPE)
+
+    def advance(self, force, command, h: float, coefficients: tuple) -> ActuatorStep:
+        """:meth:`step` with the coefficients of :meth:`omega_h_coefficients` computed once per run."""
         target = np.minimum(np.maximum(command, -self.force_limit), self.force_limit)
-        saturated = np.abs(command) > self.force_limit
-        omega_h = (2.0 * math.pi * h) * self.bandwidth_hz(target, bandwidth_scale=bandwidth_scale)
+        saturated = target != command
+        amplitude = np.minimum(np.maximum(np.abs(target), SMALL_AMPLITUDE_N), LARGE_AMPLITUDE_N)
+        omega_h = coefficients[0] + coefficients[1] * amplitude
         decay = np.exp(-omega_h)
         gap = force - target
         final = target + gap * decay
         if self.rate_limit is None:
-            mean = target + gap * ((1.0 - decay) / omega_h)
-            double = target + gap * (2.0 * (omega_h - 1.0 + decay) / omega_h**2)
+            phi1 = (1.0 - decay) / omega_h
+            mean = target + gap * phi1
+            double = target + gap * (2.0 * (1.0 - phi1) / omega_h)  # 2 (omega h - 1 + E)/(omega h)^2
         else:
             bound = self.rate_limit * h
             final = force + np.minimum(np.maximum(final - force, -bound), bound)
@@ -117,6 +130,13 @@ class IdealActuator:
     name = "ideal"
 
     def step(self, force, command, h: float, *, bandwidth_scale=1.0) -> ActuatorStep:
+        return self.advance(force, command, h, ())
+
+    @staticmethod
+    def omega_h_coefficients(h: float, bandwidth_scale=1.0) -> tuple:
+        return ()
+
+    def advance(self, force, command, h: float, coefficients: tuple) -> ActuatorStep:
         command = np.asarray(command, dtype=float)
         return ActuatorStep(final=command, mean=command, double=command,
                             saturated=np.zeros(command.shape, dtype=bool))

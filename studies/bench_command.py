@@ -14,6 +14,7 @@ __all__ = ["register", "BENCHMARKS"]
 # target name -> module implementing it
 BENCHMARKS: dict[str, str] = {
     "allocation": "studies.bench_allocation",
+    "sim": "studies.bench_sim",
     "synth": "studies.bench_synth",
     "robust": "studies.bench_robust",
 }

@@ -248,18 +248,27 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     pos, vel, acc = ref.position, ref.velocity, ref.acceleration
     noise_std = p.length_noise
 
+    scalar_state = dc.states == 1
+    if scalar_state:
+        a_1, b_1, c_1 = float(ad[0, 0]), float(bd[0, 0]), float(cd[0, 0])
+        xc = np.zeros(nb)
+    act_coeffs = actuator.omega_h_coefficients(h, bw_scale)
     j_true, rho = arms(gamma)
     for k in range(steps):
         gamma_k, force_k = gamma, force
         e_true = pos[k] - gamma
         rho_m = np.minimum(np.maximum(rho + rng.standard_normal((2, nb)) * noise_std, kmin), kmax) if noisy else rho
         cosines = np.minimum(np.maximum((a_sq - rho_m * rho_m) / b_cos, -1.0), 1.0)
-        gm = np.where(rho_m[0] > rho_m[1], np.arccos(cosines[0]), psi - np.arccos(cosines[1]))  # Eqs. 3-4
+        arcs = np.arccos(cosines)
+        gm = np.where(rho_m[0] > rho_m[1], arcs[0], psi - arcs[1])  # Eqs. 3-4
         v_est = va * v_est + vb * (gm - (gm if gm_prev is None else gm_prev))
         gm_prev = gm
         e = pos[k] - gm
         u = dd * e + d1 * (vel[k] - v_est)
-        if dc.states:
+        if scalar_state:
+            u = u + c_1 * xc
+            xc = a_1 * xc + b_1 * e
+        elif dc.states:
             u = u + (cd @ xc)[0]
             xc = ad @ xc + bd * e
         tau = iff * acc[k] + u
@@ -268,7 +277,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         for sub in range(substeps):
             if sub:
                 j_true, rho = arms(gamma)
-            act = actuator.step(force, f_cmd, h, bandwidth_scale=bw_scale)
+            act = actuator.advance(force, f_cmd, h, act_coeffs)
             t_mean = j_true[0] * act.mean[0] + j_true[1] * act.mean[1] + disturbance
             t_double = j_true[0] * act.double[0] + j_true[1] * act.double[1] + disturbance
             if frictional:
@@ -284,7 +293,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         if k >= start:
             sum_e2 += e_true * e_true
             np.maximum(max_e, ae, out=max_e)
-        np.maximum(peak_f, np.abs(act.mean) * alive, out=peak_f)
+        np.maximum(peak_f, np.abs(act.mean), out=peak_f, where=alive)
         sat_count += sat & alive
         if k >= steps - win:
             np.maximum(env_last, ae, out=env_last)

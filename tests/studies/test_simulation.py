@@ -130,3 +130,18 @@ def test_bad_duration_and_rate():
         simulate(paper_controller("hinf"), params, experiment_trajectory(), duration=-1.0)
     with pytest.raises(InvalidArgumentError, match="rate"):
         simulate(paper_controller("pid"), params, experiment_trajectory(), duration=1.0, rate_hz=50.0)
+
+
+def test_hydraulic_loop_agrees_with_continuous_solve_ivp():
+    """The sampled loop against studies.reference_loop (solve_ivp of the same loop in continuous time)."""
+    from studies.reference_loop import reference_simulation
+
+    controller = paper_controller("pid")
+    traj = experiment_trajectory()
+    res = simulate(controller, JointParameters.batch(inertia=1.42), traj, duration=3.0)
+    _, gamma = reference_simulation(controller, 1.42, traj, duration=3.0)
+    e_ref = res.reference.position - gamma
+    # The two differ by the discretisation only (Tustin + ZOH at 1 kHz): a fraction of a
+    # percent of the RMS error (0.05 % over 10 s when measured), 0.2 mrad in angle.
+    assert res.metrics.rms_error_rad[0] == pytest.approx(np.sqrt(np.mean(e_ref**2)), rel=DISCRETISATION_TOL)
+    assert np.max(np.abs(res.angle[0] - gamma)) < 5e-4
