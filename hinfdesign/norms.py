@@ -168,8 +168,14 @@ def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, grid_points: int = 2000) ->
     if a.size and np.max(np.linalg.eigvals(a).real) >= 0:
         return NormCertificate(value=math.inf, upper=math.inf, peak_frequency=math.nan, grid_value=math.inf,
                                stable=False, consistent=True)
-    ham_value, ham_upper, ham_w = _hamiltonian_peak(ss, rtol)
     grid_value, grid_w = grid_peak(ss, points=grid_points)
+    ham_value, ham_upper, ham_w = _hamiltonian_peak(ss, rtol)
+    if grid_value > ham_upper:
+        # The grid attained more than the Hamiltonian claimed as an upper bound: restart
+        # the iteration from the grid's (attained) value instead of trusting the bracket.
+        ham_value, ham_upper, ham_w = _hamiltonian_peak(ss, rtol, start=grid_value)
+        if ham_value <= grid_value:
+            ham_w = grid_w
     value, peak_w = (ham_value, ham_w) if ham_value >= grid_value else (grid_value, grid_w)
     consistent = abs(ham_value - grid_value) <= _CONSISTENCY_RTOL * max(ham_value, grid_value, 1e-300) \
         and value <= ham_upper * (1 + _CONSISTENCY_RTOL)
@@ -180,7 +186,13 @@ def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, grid_points: int = 2000) ->
                            grid_value=grid_value, stable=True, consistent=consistent)
 
 
-def _hamiltonian_peak(ss: control.StateSpace, rtol: float) -> tuple[float, float, float]:
+def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0) -> tuple[float, float, float]:
+    """Two-step Bruinsma-Steinbuch iteration on the extended (inverse-free) Hamiltonian pencil.
+
+    Returns (largest gain found, certified upper bound, its frequency). ``start``
+    is a gain already known to be attained (e.g. from the grid), used as the
+    initial lower bound.
+    """
     a, b, c, d = (np.asarray(x, dtype=float) for x in (ss.A, ss.B, ss.C, ss.D))
     n = a.shape[0]
     d_gain = float(np.linalg.norm(d, 2)) if d.size else 0.0
@@ -188,11 +200,10 @@ def _hamiltonian_peak(ss: control.StateSpace, rtol: float) -> tuple[float, float
         return d_gain, d_gain, math.inf
     poles = np.linalg.eigvals(a)
     omega0 = float(np.exp(np.mean(np.log(np.abs(poles))))) if np.all(np.abs(poles) > 0) else 1.0
-    a_s, b_s = a / omega0, b / omega0
-    a_s, t = scipy.linalg.matrix_balance(a_s, permute=False, separate=False)
-    t_inv = 1.0 / np.diag(t)
-    b_s = t_inv[:, None] * b_s
-    c_s = c * np.diag(t)[None, :]
+    a_s, t = scipy.linalg.matrix_balance(a / omega0, permute=False, separate=False)
+    scale = np.diag(t)
+    b_s = (b / omega0) / scale[:, None]
+    c_s = c * scale[None, :]
     scaled = control.ss(a_s, b_s, c_s, d)
     candidates = np.concatenate([[0.0], np.abs(poles) / omega0, np.abs(poles.imag) / omega0])
     gains = _sigma_max(scaled, candidates)
@@ -200,23 +211,47 @@ def _hamiltonian_peak(ss: control.StateSpace, rtol: float) -> tuple[float, float
     lower, best_w = float(gains[best]), float(candidates[best])
     if d_gain >= lower:
         lower, best_w = d_gain, math.inf
+    if start > lower:
+        lower = start
     m, p = b.shape[1], c.shape[0]
     for _ in range(_MAX_ITERATIONS):
         gamma = (1.0 + 2.0 * rtol) * lower
-        r = d.T @ d - gamma**2 * np.eye(m)
-        s = d @ d.T - gamma**2 * np.eye(p)
-        r_inv = np.linalg.inv(r)
-        h = np.block([[a_s - b_s @ r_inv @ d.T @ c_s, -gamma * b_s @ r_inv @ b_s.T],
-                      [gamma * c_s.T @ np.linalg.solve(s, c_s), -a_s.T + c_s.T @ d @ r_inv @ b_s.T]])
-        eig = np.linalg.eigvals(h)
-        on_axis = np.abs(eig.real) <= _IMAG_AXIS_TOL * (1.0 + np.abs(eig))
-        omegas = np.unique(np.round(np.sort(eig.imag[on_axis & (eig.imag >= 0)]), 14))
+        omegas = _imaginary_eigenvalues(a_s, b_s, c_s, d, gamma, m, p)
         if omegas.size == 0:
             return lower, gamma, best_w * omega0
-        mids = 0.5 * (omegas[:-1] + omegas[1:]) if omegas.size > 1 else omegas
-        mid_gains = _sigma_max(scaled, mids)
-        k = int(np.argmax(mid_gains))
-        if mid_gains[k] <= lower * (1.0 + rtol):
+        probes = np.concatenate([omegas, 0.5 * (omegas[:-1] + omegas[1:])])
+        probe_gains = _sigma_max(scaled, probes)
+        k = int(np.argmax(probe_gains))
+        if probe_gains[k] <= lower * (1.0 + rtol):
+            # Near-axis eigenvalues whose gains do not exceed the bound: gamma is within
+            # the bracket tolerance of the peak.
             return lower, gamma, best_w * omega0
-        lower, best_w = float(mid_gains[k]), float(mids[k])
+        lower, best_w = float(probe_gains[k]), float(probes[k])
     return lower, (1.0 + 2.0 * rtol) * lower, best_w * omega0
+
+
+def _imaginary_eigenvalues(a, b, c, d, gamma: float, m: int, p: int) -> np.ndarray:
+    r"""Frequencies w >= 0 where gamma is a singular value of G(j w).
+
+    Uses the extended pencil (no inverse of D^T D - gamma^2 I, which is singular
+    when gamma approaches sigma_max(D)): lambda E - M with variables [x, z, u, y],
+
+        M = [[A, 0, B, 0], [0, -A^T, 0, -C^T], [0, B^T, -gamma I, D^T], [C, 0, D, -gamma I]],
+        E = diag(I, I, 0, 0),
+
+    whose finite eigenvalues are those of the Hamiltonian H(gamma).
+    """
+    n = a.shape[0]
+    z_nm, z_np, z_mp = np.zeros((n, m)), np.zeros((n, p)), np.zeros((m, p))
+    big = np.block([
+        [a, np.zeros((n, n)), b, z_np],
+        [np.zeros((n, n)), -a.T, z_nm, -c.T],
+        [z_nm.T, b.T, -gamma * np.eye(m), d.T],
+        [c, z_np.T, d, -gamma * np.eye(p)],
+    ])
+    e = np.zeros_like(big)
+    e[: 2 * n, : 2 * n] = np.eye(2 * n)
+    eig = scipy.linalg.eigvals(big, e)
+    eig = eig[np.isfinite(eig)]
+    on_axis = np.abs(eig.real) <= _IMAG_AXIS_TOL * (1.0 + np.abs(eig))
+    return np.unique(np.round(np.sort(np.abs(eig.imag[on_axis])), 14))

@@ -43,3 +43,21 @@ def test_mimo_matches_grid_and_frequency_response():
     assert cert.value == pytest.approx(value, rel=1e-7)
     response = frequency_response(system, np.array([w]))[0]
     assert np.linalg.svd(response, compute_uv=False)[0] == pytest.approx(value, rel=1e-12)
+
+
+def test_peak_just_above_the_value_at_infinity():
+    # C S of the Eq. 22 lead designed for I_hat = sqrt(0.3) on I = 0.3529: |C S| peaks at 370.378,
+    # barely above |D| = 3 I_hat omega_a^2 = 369.71, where D^T D - gamma^2 I is nearly singular.
+    # A colleague saw the inverse-based Hamiltonian claim an upper bound below the grid's value;
+    # the independent reference here is a 20000-point refined grid.
+    from hinfdesign.analytic import lead_controller
+    lead = lead_controller(15.0, math.sqrt(0.3))
+    inertia = 2 * 0.2 * 1.5 / 1.7
+    num_c, den_c = np.squeeze(lead.num[0][0]), np.squeeze(lead.den[0][0])
+    plant_den = [inertia, 0.0, 0.0]
+    cs = control.tf(np.polymul(num_c, plant_den), np.polyadd(np.polymul(den_c, plant_den), num_c))
+    reference, _ = grid_peak(cs, points=20000)
+    cert = hinf_norm(cs)
+    assert reference > 3 * math.sqrt(0.3) * 225 * 1.0017
+    assert cert.consistent and cert.upper >= reference * (1 - 1e-12)
+    assert cert.value == pytest.approx(reference, rel=1e-9)
