@@ -36,6 +36,8 @@ class RobustStudy:
     design: dict
     baselines: dict
     details: dict = field(default_factory=dict)
+    #: The controller objects by label ("design", "lead", "pid"), for plots; not part of the JSON.
+    controllers: dict = field(default_factory=dict, compare=False, repr=False)
 
     def to_dict(self) -> dict:
         out = {"method": self.method, "structure": self.structure, "inertia_range": list(self.inertia_range)}
@@ -130,13 +132,15 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
                                                          "stable_inertia_ratios", "robustly_stable")})
     i_hat = rng.geometric_mean
     baselines = {}
+    controllers = {"design": result.controller}
     for name, label in (("hinf", "lead"), ("pid", "pid")):
         baseline = paper_controller(name, inertia_est=i_hat, omega_a=omega_a)
+        controllers[label] = baseline
         record = controller_record(baseline, rng, weight=weight, simulate_points=simulate_points)
         record["designed_for"] = f"I_hat = sqrt({rng.minimum:g} * {rng.maximum:g}) = {i_hat:.6g}"
         baselines[label] = record
     return RobustStudy(method=method, structure=structure, inertia_range=(rng.minimum, rng.maximum),
-                       design=design, baselines=baselines, details=details)
+                       design=design, baselines=baselines, details=details, controllers=controllers)
 
 
 def register(subparsers) -> None:

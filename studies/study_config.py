@@ -121,6 +121,8 @@ class RobustConfig:
     inertia_min: float = 0.2
     inertia_max: float = 1.5
     methods: tuple[str, ...] = ("youla", "structured")
+    structure: str = "lead"
+    simulate_points: int = 5
 
 
 @dataclass(frozen=True)
@@ -148,6 +150,8 @@ _CHOICES = {
     ("simulation", "allocation"): ("two-norm", "inf-norm", "qp", "preload"),
     ("montecarlo", "executor"): ("serial", "process", "dask"),
     ("study", "sections"): SECTION_NAMES,
+    ("robust", "methods"): ("youla", "structured"),
+    ("robust", "structure"): ("lead", "pid"),
 }
 _POSITIVE = {"psi_deg", "crank_m", "min_length_m", "estimate", "nominal", "omega_a", "pole_scale_rad_s", "zeta",
              "basis", "force_limit_N", "angles", "b_ratio", "basis_sizes", "epsilons", "ratio_min", "ratio_max",
