@@ -20,7 +20,8 @@ effect at a time:
 - ``all``: hydraulic, noise, friction and fast moves together.
 
 Finding (measured with these defaults, seed 0, experiment-like motion of 10.5 s,
-RMS error in mrad, hinf / pid; ``str(tracking_comparison())`` reprints it):
+8.7 s with fast moves; RMS error in mrad, hinf / pid;
+``print(tracking_comparison(scenarios=(*PAPER_SCENARIOS, "nominal")))`` reprints it):
 
 =====================  =============  =============  =============  =============
 effect                 overestimated  ..-swapped     underestimated nominal
