@@ -142,8 +142,9 @@ def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: 
     scale = 1.0 + np.max(np.abs(problem.tau), axis=1)
     saturated = np.max(np.abs(error), axis=1) > SATURATION_TOL * scale
     active = np.zeros(forces.shape, dtype=np.int8)
-    active[forces <= problem.fmin + ACTIVE_TOL * (1.0 + np.abs(problem.fmin))] = -1
-    active[forces >= problem.fmax - ACTIVE_TOL * (1.0 + np.abs(problem.fmax))] = 1
+    with np.errstate(invalid="ignore"):  # -inf + inf where a bound is absent: NaN, never active
+        active[forces <= problem.fmin + ACTIVE_TOL * (1.0 + np.abs(problem.fmin))] = -1
+        active[forces >= problem.fmax - ACTIVE_TOL * (1.0 + np.abs(problem.fmax))] = 1
     achieved = met = None
     if problem.has_preload:
         achieved = np.einsum("ki,ki->k", problem.preload_direction, forces)

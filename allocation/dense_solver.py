@@ -9,19 +9,24 @@ QPs in about 4 us, against 30-50 us for Clarabel set up directly and about
    2-norm as a QP, infinity-norm (variables ``f, t``) and 1-norm
    (``f, s``) as LPs;
 2. only if DAQP reports it infeasible: the least weighted torque error
-   ``|| P (J^T f - tau) ||^2`` over the box and preload (a QP whose singular
-   Hessian gets a tiny ridge, ``STAGE1_REGULARISATION``), giving the unique
-   attainable torque ``tau*``; then step 1 with ``J^T f = tau*`` (a band
-   around ``tau*`` would let ill-conditioned ``J`` move the forces by
-   band / sigma_min; should round-off make the equality infeasible, the
-   least-error forces stand: generically the only forces attaining ``tau*``,
-   see :mod:`allocation.cvxpy_reference`);
+   ``|| P (J^T f - tau) ||^2`` over the box and preload, giving the unique
+   attainable torque ``tau*``; then step 1 with ``J^T f = tau*`` and, only
+   if DAQP finds that equality at a boundary point empty (round-off, ~2 % of
+   random saturated samples), with ``J^T f`` within ``TORQUE_BAND`` of
+   ``tau*`` (a band lets the forces move by band / sigma, hence not first);
 3. for the LP norms, the least 2-norm among the optimal forces (a QP with the
-   norm bounded by its optimum plus ``NORM_SLACK``), as in the other solvers;
-   should DAQP find that thin set empty (round-off), the LP's optimum stands.
+   norm bounded by its optimum plus ``NORM_SLACK``), as in the other solvers.
 
-Any DAQP exit flag other than optimal (or infeasible where that is the
-question) raises :class:`~hinfdesign.errors.SolverError` with the flag.
+Singular Hessians (the LPs, stage 1's ``J P^2 J^T`` of rank n < m, the
+1-norm tie-break) are given to DAQP as they are: its proximal-point
+iterations solve them exactly (no ridge, so no bias), provided their stopping
+step ``eta_prox`` is tight (DAQP's default 1e-6 stopped stage 1 early, torque
+errors of 1e-5 were seen).
+
+Any DAQP exit flag other than optimal (or infeasible in step 1, which is the
+question asked) raises :class:`~hinfdesign.errors.SolverError` with the flag:
+a stage that should be feasible by construction but is reported infeasible
+is a failure, not a reason to return another stage's forces.
 """
 
 from __future__ import annotations
@@ -32,26 +37,27 @@ from hinfdesign.errors import SolverError
 
 from .problem import AllocationProblem, reachable_preload
 
-__all__ = ["solve_dense", "TORQUE_BAND", "NORM_SLACK", "DAQP_SETTINGS"]
+__all__ = ["solve_dense", "NORM_SLACK", "TORQUE_BAND", "DAQP_SETTINGS", "DAQP_STATUS"]
 
 _INF = 1e30  # DAQP's "no bound"
 # Accuracy asked of DAQP: forces are exact solutions of the final active set
-# up to this feasibility slack (N for forces of order 1e2 .. 1e3).
-DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000}
-# Band around the attainable torque tau* in stage 2 (relative to 1 + |tau*|):
-# DAQP's proximal iterations give tau* to about 1e-10; a band much tighter
-# than that makes stage 2 falsely infeasible.
-TORQUE_BAND = 1e-9
-# Stage 1's Hessian J P^2 J^T has rank n < m; DAQP's automatic proximal
-# iterations stop early on it (errors of 1e-5 were seen), so a ridge of this
-# size relative to its trace is added (smaller ones trip DAQP's singularity
-# test): it moves tau* by ~1e-9 relative.
-STAGE1_REGULARISATION = 1e-9
-# Slack on the optimal LP norm in the tie-break stage (relative).
-NORM_SLACK = 1e-9
+# up to primal_tol (N for forces of order 1e2 .. 1e3); eta_prox is the step
+# at which its proximal iterations on singular Hessians stop (see above).
+DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000, "eta_prox": 1e-12}
+# Slacks on the optimal LP norm in the tie-break stage (relative), tried in
+# turn: the first moves forces by ~1e-9, but DAQP (feasibility scale
+# primal_tol) reports about 1 % of these thin sets infeasible; the second is
+# then used (forces move by up to ~1e-7), then the third. Infeasible at all: SolverError.
+NORM_SLACK = (1e-9, 1e-8, 1e-7)
+# Half-width of the band around tau* = J^T f_1 in a saturated step 1 when the
+# equality is reported empty (relative to 1 + |tau*|): it moves f by at most
+# TORQUE_BAND / sigma_min(J), ~1e-9 relative for well-conditioned J.
+TORQUE_BAND = 1e-10
 
-_FLAGS = {1: "optimal", 2: "soft optimal", -1: "infeasible", -2: "cycling", -3: "unbounded",
-          -4: "iteration limit", -5: "nonconvex", -6: "initial active set infeasible"}
+# DAQP's exit flags (daqp/include/constants.h): only 1 is accepted.
+DAQP_STATUS = {1: "optimal", 2: "soft optimal", 3: "no freedom", 4: "optimal inexact", -1: "infeasible",
+               -2: "cycling", -3: "unbounded", -4: "iteration limit", -5: "nonconvex",
+               -6: "overdetermined initial active set", -7: "time limit", -8: "unsupported"}
 
 
 def solve_dense(problem: AllocationProblem) -> np.ndarray:
@@ -95,9 +101,7 @@ class _Sample:
             self.lower[self.nx + rows:] = -_INF
             self.upper[aux], self.lower[aux] = _INF, 0.0
             self.cost[aux] = 1.0
-            # a tiny ridge: DAQP cycles on some of these LPs with H = 0; as a
-            # Tikhonov term it also leans towards the least-norm optimum
-            self.H[:] = STAGE1_REGULARISATION * np.eye(self.nx)
+            self.H = None  # an LP: DAQP's proximal-point iterations solve it exactly, no ridge
         self.rows = rows
         self.tiebreak_H = np.eye(m)
         self.tie_A = np.zeros((rows, m))
@@ -121,11 +125,16 @@ class _Sample:
         x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense, allow_infeasible=True)
         if flag == -1:
             f1 = self._closest_torque(J, tau, lo, hi, preload)
-            self.upper[t0:t0 + n] = self.lower[t0:t0 + n] = J.T @ f1
+            target = J.T @ f1
+            self.upper[t0:t0 + n] = self.lower[t0:t0 + n] = target
             x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
                                  allow_infeasible=True)
-            if flag == -1:  # tau* lies on the boundary: round-off may empty the equality; f1 is then
-                return f1   # the generic unique answer (see allocation.cvxpy_reference)
+            if flag == -1:  # the equality at a boundary point is empty up to round-off: the band
+                band = TORQUE_BAND * (1.0 + np.max(np.abs(target)))
+                self.upper[t0:t0 + n], self.lower[t0:t0 + n] = target + band, target - band
+                self.sense[t0:t0 + n] = 0
+                x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
+                                     stage="least norm at the attainable torque")
         f = x[:m]
         if p.norm != "2":
             f = self._least_two_norm(x, lo, hi)
@@ -134,43 +143,50 @@ class _Sample:
     def _closest_torque(self, J, tau, lo, hi, preload):
         p, m, n = self.p, self.m, self.n
         H = (J * self.prio2) @ J.T
-        H[np.diag_indices(m)] += STAGE1_REGULARISATION * np.trace(H)
         c = -(J * self.prio2) @ tau
         A = self.A[n:self.rows, :m]
         upper = np.concatenate([hi, self.upper[self.nx + n:self.nx + self.rows]])
         lower = np.concatenate([lo, self.lower[self.nx + n:self.nx + self.rows]])
         sense = np.concatenate([np.zeros(m, np.int32), self.sense[self.nx + n:self.nx + self.rows]])
-        x, _ = self._call(H, c, np.ascontiguousarray(A), upper, lower, sense)
+        x, _ = self._call(H, c, np.ascontiguousarray(A), upper, lower, sense, stage="least torque error")
         return np.clip(x, lo, hi)
 
     def _least_two_norm(self, x, lo, hi):
         """Among forces with the optimal LP norm, the least 2-norm one (stage 3)."""
+        for slack in NORM_SLACK[:-1]:
+            try:
+                return self._least_two_norm_at(x, lo, hi, slack)
+            except SolverError as exc:
+                if exc.status != DAQP_STATUS[-1]:
+                    raise
+        return self._least_two_norm_at(x, lo, hi, NORM_SLACK[-1])
+
+    def _least_two_norm_at(self, x, lo, hi, slack):
         p, m, n = self.p, self.m, self.n
         w = np.ones(m) if p.weights is None else p.weights
         gen = slice(self.nx, self.nx + self.rows)
         if p.norm == "inf":
-            level = np.max(w * np.abs(x[:m])) * (1.0 + NORM_SLACK) + NORM_SLACK * np.max(np.abs(x[:m]))
+            level = np.max(w * np.abs(x[:m])) * (1.0 + slack) + slack * np.max(np.abs(x[:m]))
             upper = np.concatenate([np.minimum(hi, level / w), self.upper[gen]])
             lower = np.concatenate([np.maximum(lo, -level / w), self.lower[gen]])
             sense = np.concatenate([np.zeros(m, np.int32), self.sense[gen]])
-            f, flag = self._call(self.tiebreak_H, np.zeros(m), np.ascontiguousarray(self.A[:self.rows, :m]),
-                                 upper, lower, sense, allow_infeasible=True)
-            return x[:m] if flag == -1 else f
-        level = np.sum(w * np.abs(x[:m])) * (1.0 + NORM_SLACK) + NORM_SLACK * np.max(np.abs(x[:m]))
+            f, _ = self._call(self.tiebreak_H, np.zeros(m), np.ascontiguousarray(self.A[:self.rows, :m]),
+                              upper, lower, sense, stage="least 2-norm tie-break")
+            return f
+        level = np.sum(w * np.abs(x[:m])) * (1.0 + slack) + slack * np.max(np.abs(x[:m]))
         A = np.vstack([self.A, np.r_[np.zeros(m), np.ones(m)]])
         H = np.zeros((self.nx, self.nx))
         H[:m, :m] = np.eye(m)
-        H[m:, m:] = STAGE1_REGULARISATION * np.eye(m)  # a singular Hessian makes DAQP cycle here
         upper = np.r_[self.upper, level]
         lower = np.r_[self.lower, -_INF]
         upper[:m], lower[:m] = hi, lo
         sense = np.r_[self.sense, 0].astype(np.int32)
-        y, flag = self._call(H, np.zeros(self.nx), A, upper, lower, sense, allow_infeasible=True)
-        return x[:m] if flag == -1 else y[:m]
+        y, _ = self._call(H, np.zeros(self.nx), A, upper, lower, sense, stage="least 2-norm tie-break")
+        return y[:m]
 
-    def _call(self, H, c, A, upper, lower, sense, *, allow_infeasible=False):
+    def _call(self, H, c, A, upper, lower, sense, *, allow_infeasible=False, stage="least norm"):
         x, _, flag, _ = self.solve_qp(H, c, A, upper, lower, sense, **DAQP_SETTINGS)
-        if flag == 1 or flag == 2 or (flag == -1 and allow_infeasible):
+        if flag == 1 or (flag == -1 and allow_infeasible):
             return np.asarray(x), flag
-        raise SolverError("DAQP did not solve an allocation", solver="daqp",
-                          status=_FLAGS.get(flag, f"exit flag {flag}"))
+        raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp",
+                          status=DAQP_STATUS.get(flag, f"exit flag {flag}"))

@@ -2,11 +2,11 @@
 
 import numpy as np
 
-# The Clarabel reference is an interior-point method: after polishing stage 1
-# its stage-2 band (cvxpy_reference.BAND = 1e-8 relative) lets forces move by
-# about BAND / sigma_min(J), ~1e-6 on these random Jacobians. Fast solvers are
-# exact up to ~1e-9, so agreement is checked at this level, relative to 1 + |f|.
-REFERENCE_TOL = 2e-5
+# Issue 3: every fast solver agrees with the Clarabel reference to 1e-6
+# relative (to 1 + max|f|). The reference runs at tolerances ~1e-12 on scaled
+# data (allocation.cvxpy_reference); over ~2000 random instances the worst
+# disagreement seen was ~7e-7 (LP tie-breaks, whose slack lets forces move).
+REFERENCE_TOL = 1e-6
 # Limits are never violated by more than 1e-9 relative (issue 3).
 LIMIT_TOL = 1e-9
 
