@@ -128,6 +128,7 @@ def discretize_controller(controller: JointController, *, rate_hz: float = 1000.
         frequency, if the velocity filter is not below the Nyquist frequency, or if C(s) has
         relative degree below -1.
     """
+    import control
     from scipy.signal import cont2discrete, tf2ss
 
     from hinfdesign.analysis import phase_margin
@@ -161,7 +162,13 @@ def discretize_controller(controller: JointController, *, rate_hz: float = 1000.
                                                     f"controller ({MIN_SAMPLES_PER_BANDWIDTH:g} x its fastest "
                                                     f"frequency {fastest:.4g} rad/s)")
 
-    a, b, c, d = tf2ss(proper_num, den)
+    if isinstance(controller.feedback, control.StateSpace) and controller.feedback.nstates:
+        # A given realisation (e.g. a balanced one from synthesis) is discretised as it is:
+        # going through polynomial coefficients and a companion form is ill-conditioned at high order.
+        a, b, c, d = (np.asarray(m, dtype=float) for m in (controller.feedback.A, controller.feedback.B,
+                                                          controller.feedback.C, controller.feedback.D))
+    else:
+        a, b, c, d = tf2ss(proper_num, den)
     if den.size == 1 or a.size == 0:
         static_gain = float(proper_num[-1] / den[0]) if den.size == 1 else float(np.squeeze(d))
         ad, bd, cd, dd = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), static_gain

@@ -42,3 +42,23 @@ def test_relative_degree_below_minus_one_is_rejected():
     bad = JointController(name="dd", feedback=control.tf([1.0, 0.0, 0.0, 1.0], [1.0]), inertia_est=0.71)
     with pytest.raises(InvalidArgumentError, match="controller"):
         discretize_controller(bad)
+
+
+def test_state_space_controller_is_discretised_as_given():
+    # A StateSpace feedback is discretised from its own realisation; the Tustin map of a
+    # realisation does not depend on the realisation, so it must match the polynomial path.
+    import control
+    import numpy as np
+
+    from hinfdesign.controllers import JointController, paper_controller
+    from studies.discretize import discretize_controller
+
+    lead = paper_controller("hinf")
+    as_ss = JointController("hinf-ss", control.ss(lead.feedback), lead.inertia_est)
+    z = np.exp(1j * np.geomspace(1e-3, 3.0, 50))
+    responses = []
+    for controller in (lead, as_ss):
+        dc = discretize_controller(controller, rate_hz=1000.0)
+        resolvent = np.linalg.solve(z[:, None, None] * np.eye(dc.states) - dc.ad, np.broadcast_to(dc.bd, (z.size, *dc.bd.shape)))
+        responses.append((dc.cd @ resolvent)[:, 0, 0] + dc.dd)
+    np.testing.assert_allclose(responses[1], responses[0], rtol=1e-9)
