@@ -113,7 +113,13 @@ def _closed_loop_poles(fact, ctrl) -> np.ndarray:
 
 
 def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
-    """State space (scaled) of [W1 M; W2 M C; W3 N C] (M + N C)^-1 (module docstring, item 2)."""
+    """State space (scaled) of [W1 M; W2 M C; W3 N C] (M + N C)^-1 (module docstring, item 2).
+
+    One realisation with shared states: e = (M + N C)^-1 w, then u = C e, then
+    each weight factor on e (W1 M) or u (W2 M, W3 N), so the order is
+    (2 n_f + n_c) + n_c + sum(factor orders) rather than three copies of the
+    loop (the dense-grid and Hamiltonian costs grow with the cube of the order).
+    """
     weights = problem.scaled_weights(fact)
     am, bm, cm, dm = realize_common_denominator([fact.d, fact.n], fact.f)
     ac, bc, cc, dc = ctrl
@@ -126,7 +132,13 @@ def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
     d_v = dm[:1] + dm[1:2] @ dc
     d_inv = 1.0 / float(d_v[0, 0])
     inverse = (a_v - b_v @ c_v * d_inv, b_v * d_inv, -c_v * d_inv, np.array([[d_inv]]))
-    blocks = []
+    # [e; u] = [1; C] e with e = inverse(w): the controller after the inverse, both outputs kept
+    a_l, b_l, c_l, d_l = _series(inverse, _ss(ac, bc, cc, np.vstack([dc])))
+    n_l = a_l.shape[0]
+    c_e = np.hstack([inverse[2], np.zeros((1, nc))])
+    d_e = inverse[3]
+    c_u, d_u = c_l, d_l
+    factors = []
     for name in OBJECTIVES:
         if name not in weights:
             continue
@@ -135,14 +147,26 @@ def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
             num, den = fact.weight_times_n(wn, wd, name="w3")
         else:
             num, den = fact.weight_times_m(wn, wd, name=name[:2])
-        factor = _ss(*realize_common_denominator([num], den))
-        chain = _series(inverse, _ss(ac, bc, cc, dc)) if name != "w1_s" else inverse
-        blocks.append(_series(chain, factor))
-    n_total = sum(blk[0].shape[0] for blk in blocks)
-    a = scipy.linalg.block_diag(*[blk[0] for blk in blocks]) if n_total else np.zeros((0, 0))
-    b = np.vstack([blk[1] for blk in blocks])
-    c = scipy.linalg.block_diag(*[blk[2] for blk in blocks])
-    d = np.vstack([blk[3] for blk in blocks])
+        source = (c_e, d_e) if name == "w1_s" else (c_u, d_u)
+        factors.append((_ss(*realize_common_denominator([num], den)), source))
+    sizes = [f[0][0].shape[0] for f in factors]
+    n_total = n_l + sum(sizes)
+    a = np.zeros((n_total, n_total))
+    a[:n_l, :n_l] = a_l
+    b = np.zeros((n_total, 1))
+    b[:n_l] = b_l
+    c = np.zeros((len(factors), n_total))
+    d = np.zeros((len(factors), 1))
+    offset = n_l
+    for i, ((af, bf, cf, df), (c_src, d_src)) in enumerate(factors):
+        sl = slice(offset, offset + sizes[i])
+        a[sl, sl] = af
+        a[sl, :n_l] = bf @ c_src
+        b[sl] = bf @ d_src
+        c[i, :n_l] = (df @ c_src)[0]
+        c[i, sl] = cf[0]
+        d[i] = (df @ d_src)[0]
+        offset += sizes[i]
     return a, b, c, d
 
 

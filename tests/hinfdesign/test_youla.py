@@ -93,3 +93,56 @@ def test_result_is_printable_and_serialisable():
     payload = result.to_dict()
     assert payload["method"] == "youla-socp" and payload["controller"]["order"] >= 1
     assert math.isfinite(payload["gamma"])
+
+
+# Mixed-sensitivity acceptance case (issue 4): W1 = Eq. 20, an effort weight on C S normalised by the torque
+# scale 510 N x 0.05 m = 25.5 N m, and an actuator roll-off weight on T with corners at 300 and 3000 rad/s
+# (the force loops roll off between 314 and 628 rad/s).
+MIXED_W2 = "0.01/25.5*(s/300+1)/(s/3000+1)"
+MIXED_W3 = "0.2*(s/300+1)^2/(s/3000+1)^2"
+# SOCP (grid + cuts) and KYP (all frequencies) optimise over the same basis; measured agreement ~1e-7 relative
+# (Clarabel at 1e-9 gaps on problems scaled to O(1)); 1e-6 leaves a margin without hiding a formulation error.
+FORMULATION_RTOL = 1e-6
+
+
+@pytest.fixture(scope="module")
+def mixed_designs():
+    problem = paper_problem(w2=MIXED_W2, w3=MIXED_W3)
+    return (problem, youla_synthesis(problem, basis_size=8, basis_pole=15.0),
+            youla_synthesis(problem, basis_size=8, basis_pole=15.0, formulation="kyp"))
+
+
+def test_mixed_sensitivity_lower_bound_is_the_roll_off_weight_at_dc(mixed_designs):
+    # T(0) = 1 at the plant's double integrator for every stabilising controller, so gamma >= |W3(0)| = 0.2.
+    problem, _, _ = mixed_designs
+    bound, source = problem.lower_bound()
+    assert bound == pytest.approx(0.2, rel=1e-12) and "W3" in source
+
+
+def test_mixed_sensitivity_socp_and_kyp_agree(mixed_designs):
+    problem, socp, kyp = mixed_designs
+    assert socp.closed_loop_stable and kyp.closed_loop_stable
+    assert socp.gamma == pytest.approx(kyp.gamma, rel=FORMULATION_RTOL)
+    for result in (socp, kyp):
+        assert result.gamma >= result.gamma_lower * (1 - 1e-12)
+        assert result.certificate.consistent
+
+
+def test_mixed_sensitivity_cutting_planes_reach_the_basis_optimum(mixed_designs):
+    # The grid optimum t is a lower bound on the basis optimum and the certified gamma an upper bound:
+    # the loop stops when they meet, and never returns a design worse than one it certified.
+    _, socp, _ = mixed_designs
+    assert socp.gamma <= socp.solver_gamma * (1 + FORMULATION_RTOL)
+    assert socp.gamma <= min(h["certified_gamma"] for h in socp.history) * (1 + 1e-9)
+
+
+def test_socp_grid_spans_every_corner_frequency_by_three_decades():
+    from hinfdesign.youla_socp import corner_frequencies, frequency_grid
+    problem = paper_problem(w2=MIXED_W2, w3=MIXED_W3)
+    corners = corner_frequencies(problem, (40.0,))
+    # Eq. 20: 15 (triple zero), 45; W2: 300, 3000; W3: 300, 3000; the extra basis pole 40
+    np.testing.assert_allclose(corners, [15.0, 40.0, 45.0, 300.0, 3000.0], rtol=1e-4)  # triple root: ~eps^(1/3)
+    grid = frequency_grid(corners, 50)
+    assert grid[0] == 0.0 and math.isinf(grid[-1])
+    assert grid[1] == pytest.approx(15.0e-3, rel=1e-4) and grid[-2] == pytest.approx(3000.0e3, rel=1e-4)
+    assert np.all(np.isin(corners, grid))
