@@ -57,6 +57,10 @@ CLARABEL_SETTINGS = {"tol_gap_abs": 1e-12, "tol_gap_rel": 1e-12, "tol_feas": 1e-
 THIN_SETTINGS = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-10, "tol_ktratio": 1e-7,
                  "max_iter": 500}
 
+# The tie-break's feasible set is thin (the norm within NORM_SLACK of its optimum), so Clarabel
+# sometimes stops at optimal_inaccurate; its point is accepted if it meets every constraint of the
+# tie-break to this (scaled units, i.e. relative to the largest bound): 1e3 below the agreement asked.
+VERIFY_TOL = 1e-9
 # A stage-1 multiplier above this (relative to the largest) marks its constraint active on every optimum.
 ACTIVE_DUAL = 1e-6
 # Rank decisions of the polish (relative to the largest entry).
@@ -186,7 +190,8 @@ class _Stages:
             if self.tie is not None:
                 best = float(self.exact.value)
                 self.level.value = best * (1.0 + NORM_SLACK) + NORM_SLACK * np.max(np.abs(self.x.value))
-                self._run(self.tie, "least 2-norm among the optimal forces", THIN_SETTINGS)
+                self._run(self.tie, "least 2-norm among the optimal forces", THIN_SETTINGS,
+                          verify=lambda: self._verify_tie(problem, k, s, lo_fin, hi_fin))
             return s * self.x.value, False
         self._run(self.error, "least torque error")
         polished = self._polish(J, tau, prio, problem.fmin[k] / s, problem.fmax[k] / s)
@@ -240,14 +245,35 @@ class _Stages:
                 return None
         return np.clip(x0, lo, hi)
 
-    def _run(self, prob, stage, settings=CLARABEL_SETTINGS, allow_infeasible=False):
-        """Solve; True if optimal, False if infeasible and ``allow_infeasible``; else SolverError."""
+    def _verify_tie(self, problem: AllocationProblem, k: int, s: float, lo_fin, hi_fin) -> bool:
+        """The tie-break's point meets the torque, box, preload and norm level to ``VERIFY_TOL`` (scaled)."""
+        x = self.x.value
+        if x is None:
+            return False
+        gaps = [np.abs(self.J.value.T @ x - self.target.value),
+                problem.fmin[k][lo_fin] / s - x[lo_fin], x[hi_fin] - problem.fmax[k][hi_fin] / s]
+        if self.pre_con is not None:
+            gap = float(self.d.value @ x - self.F.value)
+            gaps.append([abs(gap) if problem.preload_exact else -gap])
+        w = self.w.value
+        norm = np.max(w * np.abs(x)) if problem.norm == "inf" else np.sum(w * np.abs(x))
+        gaps.append([norm - self.level.value])
+        return max(float(np.max(g, initial=-np.inf)) for g in gaps) <= VERIFY_TOL
+
+    def _run(self, prob, stage, settings=CLARABEL_SETTINGS, allow_infeasible=False, verify=None):
+        """Solve; True if optimal, False if infeasible and ``allow_infeasible``; else SolverError.
+
+        ``verify``, if given, is asked whether an ``optimal_inaccurate`` point
+        is acceptable all the same (its constraints checked directly).
+        """
         try:
             prob.solve(solver=self.cp.CLARABEL, **settings)
         except self.cp.error.SolverError as exc:
             raise SolverError(f"Clarabel failed on an allocation ({stage}): {exc}", solver="clarabel",
                               status="solver_error") from None
         if prob.status == self.cp.OPTIMAL:
+            return True
+        if verify is not None and prob.status == self.cp.OPTIMAL_INACCURATE and verify():
             return True
         if allow_infeasible and prob.status == self.cp.INFEASIBLE:
             return False

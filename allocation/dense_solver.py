@@ -14,8 +14,9 @@ QPs in about 4 us, against 30-50 us for Clarabel set up directly and about
    if DAQP finds that equality at a boundary point empty (round-off, ~2 % of
    random saturated samples), with ``J^T f`` within ``TORQUE_BAND`` of
    ``tau*`` (a band lets the forces move by band / sigma, hence not first);
-3. for the LP norms, the least 2-norm among the optimal forces (a QP with the
-   norm bounded by its optimum plus ``NORM_SLACK``), as in the other solvers.
+3. for the LP norms, the least 2-norm among the optimal forces, as in the
+   other solvers: a QP over the LP's optimal face, read off its multipliers
+   (:meth:`_Sample._least_two_norm`), skipped where the face is a point.
 
 Singular Hessians (the LPs, stage 1's ``J P^2 J^T`` of rank n < m, the
 1-norm tie-break) are given to DAQP as they are: its proximal-point
@@ -37,18 +38,20 @@ from hinfdesign.errors import SolverError
 
 from .problem import AllocationProblem, reachable_preload
 
-__all__ = ["solve_dense", "NORM_SLACK", "TORQUE_BAND", "DAQP_SETTINGS", "DAQP_STATUS"]
+__all__ = ["solve_dense", "FACE_DUAL", "TORQUE_BAND", "DAQP_SETTINGS", "DAQP_STATUS"]
 
 _INF = 1e30  # DAQP's "no bound"
 # Accuracy asked of DAQP: forces are exact solutions of the final active set
 # up to primal_tol (N for forces of order 1e2 .. 1e3); eta_prox is the step
 # at which its proximal iterations on singular Hessians stop (see above).
 DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000, "eta_prox": 1e-12}
-# Slacks on the optimal LP norm in the tie-break stage (relative), tried in
-# turn: the first moves forces by ~1e-9, but DAQP (feasibility scale
-# primal_tol) reports about 1 % of these thin sets infeasible; the second is
-# then used (forces move by up to ~1e-7), then the third. Infeasible at all: SolverError.
-NORM_SLACK = (1e-9, 1e-8, 1e-7)
+# A multiplier of the LP above this marks its constraint as satisfied with
+# equality on the whole optimal face (stage 3). The LP's multipliers are of
+# order 1 (the epigraph rows' sum to 1 per variable, see _least_two_norm);
+# DAQP's active-set multipliers carry round-off of ~1e-15, and dropping a
+# genuine multiplier this small enlarges the face only to points whose norm
+# exceeds the optimum by ~1e-10 x their distance to it.
+FACE_DUAL = 1e-10
 # Half-width of the band around tau* = J^T f_1 in a saturated step 1 when the
 # equality is reported empty (relative to 1 + |tau*|): it moves f by at most
 # TORQUE_BAND / sigma_min(J), ~1e-9 relative for well-conditioned J.
@@ -137,7 +140,7 @@ class _Sample:
                                      stage="least norm at the attainable torque")
         f = x[:m]
         if p.norm != "2":
-            f = self._least_two_norm(x, lo, hi)
+            f = self._least_two_norm(x, self.lam, lo, hi)
         return f
 
     def _closest_torque(self, J, tau, lo, hi, preload):
@@ -151,41 +154,74 @@ class _Sample:
         x, _ = self._call(H, c, np.ascontiguousarray(A), upper, lower, sense, stage="least torque error")
         return np.clip(x, lo, hi)
 
-    def _least_two_norm(self, x, lo, hi):
-        """Among forces with the optimal LP norm, the least 2-norm one (stage 3)."""
-        for slack in NORM_SLACK[:-1]:
-            try:
-                return self._least_two_norm_at(x, lo, hi, slack)
-            except SolverError as exc:
-                if exc.status != DAQP_STATUS[-1]:
-                    raise
-        return self._least_two_norm_at(x, lo, hi, NORM_SLACK[-1])
+    def _least_two_norm(self, x, lam, lo, hi):
+        """Among forces with the optimal LP norm, the least 2-norm one (stage 3).
 
-    def _least_two_norm_at(self, x, lo, hi, slack):
-        p, m, n = self.p, self.m, self.n
+        The optimal face of an LP is the set of feasible points satisfying with
+        equality every constraint whose multiplier (in any one optimal dual) is
+        non-zero (complementary slackness). Written in ``f`` alone:
+
+        - 1-norm: stationarity in ``s_i`` gives ``lam+_i + lam-_i + mu_i = 1``
+          (rows ``w_i f_i - s_i <= 0``, ``-w_i f_i - s_i <= 0``, bound
+          ``s_i >= 0``), so each ``s_i`` is pinned by some multiplier >= 1/3:
+          ``f_i >= 0`` (``lam+``), ``f_i <= 0`` (``lam-``) or ``f_i = 0``;
+        - infinity-norm: ``sum_i (lam+_i + lam-_i) = 1``; with ``a`` the row of
+          largest multiplier, ``t = sigma_a w_a f_a``, the active rows are
+          equalities ``sigma_i w_i f_i = t`` and the others ``|w_i f_i| <= t``;
+        - box bounds, preload and torque rows with a multiplier are equalities.
+
+        The tie-break is then a strictly convex QP in ``f`` (``H = I``) over
+        that face: no slack on the norm, so the forces do not drift along
+        near-ties, and the face contains the LP's own answer, so it is not
+        empty. If the equalities fix ``f`` (a unique LP optimum, the generic
+        case) the LP's forces are returned without a second solve.
+        """
+        p, m, n, rows, nx = self.p, self.m, self.n, self.rows, self.nx
         w = np.ones(m) if p.weights is None else p.weights
-        gen = slice(self.nx, self.nx + self.rows)
-        if p.norm == "inf":
-            level = np.max(w * np.abs(x[:m])) * (1.0 + slack) + slack * np.max(np.abs(x[:m]))
-            upper = np.concatenate([np.minimum(hi, level / w), self.upper[gen]])
-            lower = np.concatenate([np.maximum(lo, -level / w), self.lower[gen]])
-            sense = np.concatenate([np.zeros(m, np.int32), self.sense[gen]])
-            f, _ = self._call(self.tiebreak_H, np.zeros(m), np.ascontiguousarray(self.A[:self.rows, :m]),
-                              upper, lower, sense, stage="least 2-norm tie-break")
-            return f
-        level = np.sum(w * np.abs(x[:m])) * (1.0 + slack) + slack * np.max(np.abs(x[:m]))
-        A = np.vstack([self.A, np.r_[np.zeros(m), np.ones(m)]])
-        H = np.zeros((self.nx, self.nx))
-        H[:m, :m] = np.eye(m)
-        upper = np.r_[self.upper, level]
-        lower = np.r_[self.lower, -_INF]
-        upper[:m], lower[:m] = hi, lo
-        sense = np.r_[self.sense, 0].astype(np.int32)
-        y, _ = self._call(H, np.zeros(self.nx), A, upper, lower, sense, stage="least 2-norm tie-break")
-        return y[:m]
+        gen = slice(nx, nx + rows)
+        up = np.concatenate([hi, self.upper[gen]])
+        low = np.concatenate([lo, self.lower[gen]])
+        sense = np.concatenate([np.zeros(m, np.int32), self.sense[gen]])
+        mult = np.concatenate([lam[:m], lam[gen]])
+        pin_up, pin_low = mult > FACE_DUAL, mult < -FACE_DUAL
+        low[pin_up], up[pin_low] = up[pin_up], low[pin_low]
+        sense[pin_up | pin_low] = 5
+        plus, minus = lam[nx + rows:nx + rows + m] > FACE_DUAL, lam[nx + rows + m:] > FACE_DUAL
+        A = [self.A[:rows, :m]]
+        if p.norm == "1":
+            zero = (lam[m:nx] < -FACE_DUAL) | (plus & minus)  # s_i >= 0 active
+            low[:m][plus & ~zero] = np.maximum(low[:m][plus & ~zero], 0.0)
+            up[:m][minus & ~zero] = np.minimum(up[:m][minus & ~zero], 0.0)
+            low[:m][zero], up[:m][zero], sense[:m][zero] = 0.0, 0.0, 5
+        else:
+            epi = np.maximum(lam[nx + rows:nx + rows + m], lam[nx + rows + m:])
+            if lam[m] < -FACE_DUAL or np.any(plus & minus) or not np.any(plus | minus):  # t = 0: f = 0
+                low[:m], up[:m], sense[:m] = 0.0, 0.0, 5
+            else:
+                a = int(np.argmax(epi))
+                sign = np.where(plus, 1.0, -1.0)
+                ref_row = np.zeros(m)
+                ref_row[a] = sign[a] * w[a]
+                tight = np.flatnonzero((plus | minus) & (np.arange(m) != a))
+                loose = np.flatnonzero(~(plus | minus))
+                eye = np.diag(w)
+                A += [sign[tight, None] * eye[tight] - ref_row, eye[loose] - ref_row, -eye[loose] - ref_row]
+                k = len(tight) + 2 * len(loose)
+                up = np.r_[up, np.zeros(k)]
+                low = np.r_[low, np.zeros(len(tight)), np.full(2 * len(loose), -_INF)]
+                sense = np.r_[sense, np.full(len(tight), 5, np.int32), np.zeros(2 * len(loose), np.int32)]
+        A = np.ascontiguousarray(np.vstack(A))
+        equal = sense == 5
+        fixing = np.vstack([np.eye(m)[equal[:m]], A[equal[m:]]])
+        if len(fixing) >= m and np.linalg.matrix_rank(fixing) == m:
+            return x[:m]  # the LP optimum is unique
+        f, _ = self._call(self.tiebreak_H, np.zeros(m), A, up, low, sense.astype(np.int32),
+                          stage="least 2-norm tie-break")
+        return f
 
     def _call(self, H, c, A, upper, lower, sense, *, allow_infeasible=False, stage="least norm"):
-        x, _, flag, _ = self.solve_qp(H, c, A, upper, lower, sense, **DAQP_SETTINGS)
+        x, _, flag, info = self.solve_qp(H, c, A, upper, lower, sense, **DAQP_SETTINGS)
+        self.lam = np.asarray(info["lam"]) if flag == 1 else None
         if flag == 1 or (flag == -1 and allow_infeasible):
             return np.asarray(x), flag
         raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp",
