@@ -2,7 +2,7 @@
 
 Each subcommand lives in its own module that exposes ``register(subparsers)``;
 the subparser it adds sets ``handler``, a function ``args -> dict`` returning
-the JSON payload (the human-readable output is derived from the same payload).
+the JSON payload, or a result object with ``to_dict()`` (JSON) and ``__str__`` (text).
 
 Exit status: 0 on success, 1 when a design or a solve fails, 2 on bad input,
 always with one line on stderr and never a traceback (``--traceback`` shows it
@@ -29,6 +29,7 @@ COMMAND_MODULES = (
     "studies.allocate_command",
     "studies.bench_command",
     "studies.study_command",
+    "studies.compare_command",
     "studies.simulate_command",
     "studies.sweep_command",
     "studies.montecarlo_command",
@@ -141,8 +142,10 @@ def main(argv: list[str] | None = None) -> int:
         payload = args.handler(args)
         if getattr(args, "json", False):
             print(dumps(payload))
-        else:
+        elif isinstance(payload, dict):
             _print_text(payload, sys.stdout)
+        else:  # a result object: its own readable form
+            print(str(payload))
         return 0
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)

@@ -101,19 +101,20 @@ class SweepConfig:
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    duration_s: float = 4.0
+    """The Section 5 experiments (experiment-like motion, studies.trajectories) and the effects tried on them."""
     rate_hz: float = 1000.0
-    trajectory: str = "paper"
     actuator: str = "hydraulic"
     allocation: str = "two-norm"
-    scenarios: tuple[str, ...] = ("overestimated-as-written", "overestimated-as-ordered", "underestimated")
+    scenarios: tuple[str, ...] = ("overestimated", "overestimated-swapped", "underestimated")
+    effects: tuple[str, ...] = ("ideal", "hydraulic", "noise", "friction", "sampling", "fast", "all")
 
 
 @dataclass(frozen=True)
 class MonteCarloConfig:
     samples: int = 200
     executor: str = "process"
-    duration_s: float = 2.0
+    ratio_min: float = 0.5
+    ratio_max: float = 2.0
 
 
 @dataclass(frozen=True)
@@ -148,6 +149,8 @@ _CHOICES = {
     ("controllers", "method"): ("youla", "lmi"),
     ("simulation", "actuator"): ("hydraulic", "ideal"),
     ("simulation", "allocation"): ("two-norm", "inf-norm", "qp", "preload"),
+    ("simulation", "scenarios"): ("nominal", "overestimated", "overestimated-swapped", "underestimated"),
+    ("simulation", "effects"): ("ideal", "hydraulic", "noise", "friction", "sampling", "fast", "all"),
     ("montecarlo", "executor"): ("serial", "process", "dask"),
     ("study", "sections"): SECTION_NAMES,
     ("robust", "methods"): ("youla", "structured"),
@@ -155,8 +158,8 @@ _CHOICES = {
 }
 _POSITIVE = {"psi_deg", "crank_m", "min_length_m", "estimate", "nominal", "omega_a", "pole_scale_rad_s", "zeta",
              "basis", "force_limit_N", "angles", "b_ratio", "basis_sizes", "epsilons", "ratio_min", "ratio_max",
-             "points", "frequencies", "simulate_points", "duration_s", "rate_hz", "samples", "inertia_min",
-             "inertia_max", "torque_Nm"}
+             "points", "frequencies", "simulate_points", "rate_hz", "samples", "inertia_min",
+             "inertia_max", "torque_Nm", "ratio_min", "ratio_max"}
 
 
 def load_study(path: str | Path, *, quick: bool = False) -> StudyConfig:

@@ -20,11 +20,13 @@ from pathlib import Path
 from hinfdesign.controllers import JointController, paper_controller
 from hinfdesign.servo import pd_design, servo_pid_design
 
+from .jsonio import dumps, to_jsonable
 from .report_model import Paragraph, SectionResult
 from .report_writer import write_report
 from .study_config import ControllerConfig, StudyConfig, config_to_dict
 
-__all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_controllers"]
+__all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_controllers", "split_timings",
+           "TIMING_KEYS"]
 
 _PACKAGES = ("jointdesign", "numpy", "scipy", "control", "cvxpy", "clarabel", "matplotlib", "daqp")
 
@@ -129,13 +131,45 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, 
         "claims": [c.to_dict() for s in sections for c in s.claims],
         "sections": {s.name: s.data for s in sections},
     }
+    results, timings = split_timings(to_jsonable(results))
+    timings["section_seconds"] = {s.name: s.seconds for s in sections}
+    timings["total_seconds"] = seconds
     preamble = [Paragraph(
         f"Study file `{config.source}`{' (quick settings)' if quick else ''}; seed {config.study.seed}; "
         + "; ".join(f"{k} {v}" for k, v in _versions().items()) + ". "
         "Every claim below is evaluated from numbers computed in this run; none is asserted.")]
     preamble += _readings()
     write_report(out_dir, title=config.study.title, preamble=preamble, sections=sections, results=results)
+    (out_dir / "timings.json").write_text(dumps(timings) + "\n", encoding="utf-8")
     return StudyRun(out_dir=out_dir, sections=tuple(sections), results=results, seconds=seconds)
+
+
+#: Keys holding wall-clock times: kept out of results.json (which must be reproducible) and
+#: written to timings.json instead.
+TIMING_KEYS = frozenset({"seconds", "solve_seconds", "total_seconds"})
+
+
+def split_timings(data, path: str = "") -> tuple:
+    """Return (data without timing keys, {dotted path: time}) for plain JSON data."""
+    timings: dict = {}
+    if isinstance(data, dict):
+        kept = {}
+        for key, value in data.items():
+            where = f"{path}.{key}" if path else key
+            if key in TIMING_KEYS:
+                timings[where] = value
+            else:
+                kept[key], inner = split_timings(value, where)
+                timings.update(inner)
+        return kept, timings
+    if isinstance(data, list):
+        items = []
+        for i, value in enumerate(data):
+            item, inner = split_timings(value, f"{path}[{i}]")
+            items.append(item)
+            timings.update(inner)
+        return items, timings
+    return data, timings
 
 
 def _readings() -> list[Paragraph]:

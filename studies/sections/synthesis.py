@@ -80,7 +80,8 @@ def run(config, context) -> SectionResult:
     text = Paragraph("Every gamma is the weighted-sensitivity norm of the returned controller on the exact, "
                      "unregularised problem, computed by a Hamiltonian test and a dense grid independently of the "
                      "solver; the solver's own gamma is never reported as achieved.")
-    data = {"gamma_star": gamma_star, "rows": [list(r) for r in rows], "best_youla": best.to_dict()}
+    # Rows without their last column (seconds): results.json must not depend on the machine's speed.
+    data = {"gamma_star": gamma_star, "rows": [list(r[:-1]) for r in rows], "best_youla": best.to_dict()}
     return SectionResult(name="synthesis", title="Numerical H-infinity synthesis (Section 4.2)",
                          blocks=(text, table, figure), claims=(claim,), data=data)
 
