@@ -29,12 +29,31 @@ and the controller is recovered from M N' = I - X Y (SVD split for conditioning)
 Minimising gamma drives I - X Y towards singularity, so a second solve fixes
 gamma <= (1 + backoff) gamma_min and minimises trace(X + Y).
 
-What the numerics show on the paper's problem (D12 = 0, a singular problem,
-and weight modes at -epsilon): the LMI's own gamma tracks gamma* of the
-shifted problem closely, but [[X, I], [I, Y]] has condition ~1e10 and the
-reconstructed controller is poor: about +7e-2 above gamma* on the exact
-problem at epsilon = 0.1, unstable at 1e-2, and Clarabel fails below. This is
-why the Youla method exists; this one is kept as the cross-check the issue asks for.
+Reconstruction: both the explicit SGC formulas (M N' = I - X Y split by an
+SVD) and a fixed-Lyapunov bounded-real LMI in the controller matrices
+(X_cl = [[Y, Y - X^-1], [Y - X^-1, Y - X^-1]], Gahinet-Apkarian 1994 Sec. 4)
+are tried, each certified on the exact problem; the better one is returned.
+
+Measured (certified gamma / solver's minimum on the shifted problem):
+
+================  =========  ======================  =====================================
+problem           epsilon    certified (exact)       LMI minimum (shifted)
+================  =========  ======================  =====================================
+paper, b=3 w_a    0.1        gamma* (1 + 5.6e-3)     gamma* (1 + 1e-8)
+paper, b=3 w_a    0.01       unstable                gamma* (1 + 2e-5)
+paper, b=3 w_a    1e-3       Clarabel fails          (with X, Y <= 1e6 I: ~1e2)
+paper, b=4 w_a    0.1        |W(inf)| (attained)     |W(inf)|
+paper, b=2.5 w_a  0.1        |W(inf)| (1 + 7.8e-2)   |W(inf)| (1 + 4e-4)
+mixed (W2, W3)    any        Clarabel fails          -
+================  =========  ======================  =====================================
+
+So the LMI's *value* converges to the optimum as epsilon -> 0, but
+[[X, I], [I, Y]] has condition 2e9-8e11: the problem is singular (D12 = 0 for
+the paper's weight) and the shifted weight modes need Lyapunov variables
+growing as epsilon -> 0 (bounding them at 1e6 costs four orders of magnitude
+in gamma at epsilon = 1e-3), so no reconstruction recovers a controller near
+the LMI's value. The Youla method is the reference; this one is the
+cross-check the issue asks for, with its bounds stated as above.
 """
 
 from __future__ import annotations
@@ -51,7 +70,7 @@ import scipy.linalg
 from .coprime import realize_common_denominator, split_imaginary_axis_factor
 from .errors import InvalidArgumentError, SolverError
 from .mixed_sensitivity import OBJECTIVES, MixedSensitivityProblem
-from .synthesis_result import SynthesisResult, finish_result
+from .synthesis_result import SynthesisResult, certify, finish_result
 from .validation import require_positive
 
 __all__ = ["GeneralizedPlant", "generalized_plant", "lmi_synthesis", "lmi_epsilon_sweep", "DEFAULT_BACKOFF",
@@ -181,7 +200,7 @@ def _status_ok(status: str) -> bool:
     return status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
-def _solve_sgc(p: GeneralizedPlant, backoff: float, notes: list):
+def _solve_sgc(p: GeneralizedPlant, backoff: float, notes: list, variable_bound: float | None = None):
     import cvxpy as cp
     a, t = scipy.linalg.matrix_balance(p.a, permute=False, separate=False)
     tv = np.diag(t)
@@ -213,7 +232,10 @@ def _solve_sgc(p: GeneralizedPlant, backoff: float, notes: list):
     lmi = 0.5 * (lmi + lmi.T)
     coupling = cp.bmat([[x, np.eye(n)], [np.eye(n), y]])
     coupling = 0.5 * (coupling + coupling.T)
-    constraints = [lmi << -_MARGIN * np.eye(2 * n + 1 + nz), coupling >> _MARGIN * np.eye(2 * n)]
+    constraints = [lmi << -_MARGIN * np.eye(2 * n + 1 + nz), coupling >> _MARGIN * np.eye(2 * n),
+                   ]
+    if variable_bound is not None:
+        constraints += [x << variable_bound * np.eye(n), y << variable_bound * np.eye(n)]
     try:
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Solution may be inaccurate")
@@ -237,26 +259,86 @@ def _solve_sgc(p: GeneralizedPlant, backoff: float, notes: list):
     if status != cp.OPTIMAL:
         notes.append("CLARABEL reported an inaccurate solution of the LMI; the controller is certified "
                      "independently, but consider a larger epsilon or back-off")
-    xv, yv = x.value, y.value
+    xv, yv = 0.5 * (x.value + x.value.T), 0.5 * (y.value + y.value.T)
+    cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
+    mats = (a, b1, b2, c1, c2, d11, d12, d21)
+    candidates = {"explicit": _explicit_controller(mats, xv, yv, ah.value, bh.value, ch.value, dh.value, notes)}
+    try:
+        candidates["fixed-lyapunov"] = _fixed_lyapunov_controller(mats, xv, yv)
+    except SolverError as exc:
+        notes.append(f"the fixed-Lyapunov reconstruction failed ({exc}); using the explicit formulas only")
+    # controller input y and output u are unchanged by the state balancing of the plant
+    return candidates, float(gamma.value) * sigma, gamma_min * sigma, status, cond
+
+
+def _explicit_controller(mats, xv, yv, ahv, bhv, chv, dhv, notes):
+    """SGC 1997 inverse change of variables with M N' = I - X Y split by an SVD (balanced factors)."""
+    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    n = a.shape[0]
     u, s, vt = np.linalg.svd(np.eye(n) - xv @ yv)
     m_mat = u * np.sqrt(s)[None, :]
     n_mat = vt.T * np.sqrt(s)[None, :]
     if s.min() <= 1e-13 * s.max():
         notes.append(f"I - X Y is nearly singular (condition {s.max() / max(s.min(), 1e-300):.2g}); "
                      "increase the back-off")
-    dk = dh.value
+    dk = dhv
     m_inv_t = np.linalg.inv(m_mat).T
-    ck = (ch.value - dk @ c2 @ xv) @ m_inv_t
-    bk = np.linalg.solve(n_mat, bh.value - yv @ b2 @ dk)
-    ak = np.linalg.solve(n_mat, ah.value - n_mat @ bk @ c2 @ xv - yv @ b2 @ ck @ m_mat.T
+    ck = (chv - dk @ c2 @ xv) @ m_inv_t
+    bk = np.linalg.solve(n_mat, bhv - yv @ b2 @ dk)
+    ak = np.linalg.solve(n_mat, ahv - n_mat @ bk @ c2 @ xv - yv @ b2 @ ck @ m_mat.T
                          - yv @ (a + b2 @ dk @ c2) @ xv) @ m_inv_t
-    cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
-    # controller input y and output u are unchanged by the state balancing of the plant
-    return (ak, bk, ck, dk), float(gamma.value) * sigma, gamma_min * sigma, status, cond
+    return ak, bk, ck, dk
+
+
+def _fixed_lyapunov_controller(mats, xv, yv):
+    r"""Controller from the bounded-real LMI with the closed-loop Lyapunov matrix fixed (Gahinet-Apkarian 1994, Sec. 4).
+
+    X_cl = [[Y, Y - X^-1], [Y - X^-1, Y - X^-1]] has (X_cl^-1)_11 = X and is
+    positive definite iff [[X, I], [I, Y]] is. With X_cl fixed the closed-loop
+    bounded-real LMI is linear in Theta = [[A_K, B_K], [C_K, D_K]], solved
+    without inverting the ill-conditioned M, N of the explicit formulas.
+    """
+    import cvxpy as cp
+    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
+    x_inv = np.linalg.inv(xv)
+    e = yv - x_inv
+    e = 0.5 * (e + e.T)
+    p = np.block([[yv, e], [e, e]])
+    theta = cp.Variable((n + 1, n + 1))
+    gamma = cp.Variable()
+    zero = np.zeros((n, n))
+    a0 = np.block([[a, zero], [zero, zero]])
+    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, 1))]])
+    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((1, n))]])
+    b0 = np.vstack([b1, np.zeros((n, nw))])
+    d21t = np.vstack([np.zeros((n, nw)), d21])
+    c0 = np.hstack([c1, np.zeros((nz, n))])
+    d12t = np.hstack([np.zeros((nz, n)), d12])
+    acl = a0 + bt @ theta @ ct
+    bcl = b0 + bt @ theta @ d21t
+    ccl = c0 + d12t @ theta @ ct
+    dcl = d11 + d12t @ theta @ d21t
+    lmi = cp.bmat([[acl.T @ p + p @ acl, p @ bcl, ccl.T],
+                   [bcl.T @ p, -gamma * np.eye(nw), dcl.T],
+                   [ccl, dcl, -gamma * np.eye(nz)]])
+    lmi = 0.5 * (lmi + lmi.T)
+    prob = cp.Problem(cp.Minimize(gamma), [lmi << 0])
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+            prob.solve(solver=cp.CLARABEL, **_CLARABEL)
+    except cp.error.SolverError as exc:
+        raise SolverError(f"Clarabel failed: {exc}", solver="CLARABEL", status="exception") from None
+    if not _status_ok(prob.status):
+        raise SolverError("the fixed-Lyapunov LMI was not solved", solver="CLARABEL", status=str(prob.status))
+    t = theta.value
+    return t[:n, :n], t[:n, n:], t[n:, :n], t[n:, n:]
 
 
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
-                  backoff: float = DEFAULT_BACKOFF, reduction_rtol: float = 1e-4) -> SynthesisResult:
+                  backoff: float = DEFAULT_BACKOFF, variable_bound: float | None = None,
+                  reduction_rtol: float = 1e-4) -> SynthesisResult:
     """Full-order LMI synthesis (module docstring); gamma certified on the exact, unshifted problem.
 
     Parameters
@@ -265,6 +347,10 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
         Shift of the weights' imaginary-axis poles, relative to omega0 (> 0).
     backoff : float
         Relative gamma back-off of the conditioning solve, in [0, 1).
+    variable_bound : float, optional
+        If given, X, Y <= variable_bound I (balanced, normalised plant). Measured on the
+        paper's problem: 1e6 makes epsilon = 1e-3 solvable but only at gamma ~ 1e2, i.e.
+        the optimum needs ||X||, ||Y|| > 1e6 there (module docstring).
 
     Raises
     ------
@@ -278,12 +364,24 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     plant = generalized_plant(problem, epsilon=epsilon)
     notes: list[str] = []
     t0 = time.perf_counter()
-    (ak, bk, ck, dk), solver_gamma, gamma_min, status, cond = _solve_sgc(plant, backoff, notes)
+    if variable_bound is not None:
+        variable_bound = require_positive("variable_bound", variable_bound)
+    candidates, solver_gamma, gamma_min, status, cond = _solve_sgc(plant, backoff, notes, variable_bound)
     solve_seconds = time.perf_counter() - t0
     w0, g0 = plant.omega0, plant.gain0
-    controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
+    certified = {}
+    for name, (ak, bk, ck, dk) in candidates.items():
+        controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            certified[name] = (certify(problem, controller).gamma, controller)
+    # both reconstructions are certified on the exact problem; the better one is returned
+    chosen = min(certified, key=lambda k: certified[k][0])
+    controller = certified[chosen][1]
     options = {"epsilon": epsilon, "backoff": backoff, "omega0": w0, "generalized_plant_order": plant.a.shape[0],
-               "solver_gamma_min": gamma_min, "coupling_condition": cond}
+               "solver_gamma_min": gamma_min, "coupling_condition": cond, "reconstruction": chosen,
+               "variable_bound": variable_bound,
+               "certified_by_reconstruction": {k: v[0] for k, v in certified.items()}}
     return finish_result(method="lmi", problem=problem, controller=controller, solver="CLARABEL",
                          solver_status=status, solver_gamma=solver_gamma, solve_seconds=solve_seconds,
                          started=started, options=options, notes=notes, reduction_rtol=reduction_rtol)

@@ -30,3 +30,27 @@ def test_rejects_bad_epsilon_and_backoff():
         lmi_synthesis(paper_problem(), epsilon=0.0)
     with pytest.raises(InvalidArgumentError, match="backoff"):
         lmi_synthesis(paper_problem(), backoff=1.5)
+
+
+def test_lmi_and_youla_agree_where_the_bound_is_attained():
+    # b = 4 omega_a: gamma = |W(inf)| is attained (hinfdesign.youla docstring); both methods reach it.
+    from hinfdesign.youla import youla_synthesis
+    problem = paper_problem(b=4 * 15.0)
+    lmi = lmi_synthesis(problem, epsilon=0.1)
+    youla = youla_synthesis(problem, basis_size=8)
+    assert lmi.gamma == pytest.approx(youla.gamma, rel=1e-6)  # measured: equal to ~1e-12
+    assert lmi.gamma == pytest.approx(lmi.gamma_lower, rel=1e-6)
+
+
+def test_lmi_shifted_optimum_and_youla_bracket_the_unattained_infimum():
+    # b = 2.5 omega_a: the infimum |W(inf)| is not attained (hinfdesign.youla docstring). The shifted
+    # problem keeps W(inf), so its LMI optimum is >= |W(inf)|; measured 4e-4 above it at epsilon = 0.1.
+    # Youla's certified gamma (an upper bound on the optimum) is below the LMI's certified one
+    # (measured 1.13e-2 vs 1.20e-2): the LMI's reconstruction loses more than the basis truncation.
+    from hinfdesign.youla import youla_synthesis
+    problem = paper_problem(b=2.5 * 15.0)
+    lmi = lmi_synthesis(problem, epsilon=0.1)
+    youla = youla_synthesis(problem, basis_size=8)
+    bound = lmi.gamma_lower
+    assert bound * (1 - 1e-8) <= lmi.options["solver_gamma_min"] <= bound * (1 + 1e-3)
+    assert bound < youla.gamma <= lmi.gamma
