@@ -54,7 +54,7 @@ def test_weighted_and_prioritised_equal_reference(seed, m, n, norm):
     kw.update(weights=rng.uniform(0.2, 5.0, size=m), priority=rng.uniform(0.2, 5.0, size=n))
     ref = allocate(J, tau, norm=norm, method="cvxpy", **kw)
     for method in (["nullspace", "daqp"] if m == n + 1 else ["daqp"]):
-        assert_agree(allocate(J, tau, norm=norm, method=method, **kw), ref)
+        assert_agree(allocate(J, tau, norm=norm, method=method, **kw), ref, weights=kw["weights"])
 
 
 @settings(max_examples=15, deadline=None)
