@@ -80,6 +80,36 @@ def convergence_table(problem, gamma_star: float, omega_a: float) -> list[dict]:
     return rows
 
 
+MIXED_W2 = "0.01/25.5*(s/300+1)/(s/3000+1)"  # effort normalised by 510 N x 0.05 m
+MIXED_W3 = "0.2*(s/300+1)^2/(s/3000+1)^2"  # actuator roll-off (force loops at 314-628 rad/s)
+
+
+def mixed_table(omega_a: float, inertia: float) -> list[dict]:
+    """Certified gamma of each method on the mixed-sensitivity case, relative to the best lower bound."""
+    from hinfdesign.errors import JointDesignError
+    from hinfdesign.lmi_synthesis import lmi_synthesis
+    from hinfdesign.mixed_sensitivity import paper_problem
+    from hinfdesign.youla import youla_synthesis
+
+    problem = paper_problem(omega_a=omega_a, inertia_est=inertia, w2=MIXED_W2, w3=MIXED_W3)
+    bound, _ = problem.lower_bound()
+    runs = [(f"youla-{form}", f"N={n} pole={omega_a:g}", lambda f=form, n=n: youla_synthesis(
+        problem, basis_size=n, basis_pole=omega_a, formulation=f)) for n in (8, 16) for form in ("socp", "kyp")]
+    runs += [("lmi", f"eps={eps:g}", lambda e=eps: lmi_synthesis(problem, epsilon=e)) for eps in (1e-1, 1e-2)]
+    rows = []
+    for method, setting, fn in runs:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                result = fn()
+                rows.append({"method": method, "setting": setting, "gamma": result.gamma, "lower_bound": bound,
+                             "over_bound": result.gamma / bound - 1, "solver_gamma": result.solver_gamma,
+                             "gamma_reduced": result.certificate_reduced.gamma, "seconds": result.total_seconds})
+            except JointDesignError as exc:
+                rows.append({"method": method, "setting": setting, "gamma": math.nan, "error": str(exc)})
+    return rows
+
+
 def run(args) -> dict:
     from hinfdesign.mixed_sensitivity import paper_problem
 
@@ -104,4 +134,5 @@ def run(args) -> dict:
                "note": "wall-clock medians on a shared machine; each call includes certification"}
     if args.table:
         payload["convergence_table"] = convergence_table(problem, gamma_star, args.omega_a)
+        payload["mixed_sensitivity_table"] = mixed_table(args.omega_a, args.inertia_est)
     return payload
