@@ -1,8 +1,16 @@
-"""Force allocation: every solver of the ladder on the same random batch, with the Clarabel reference."""
+"""Force allocation: every solver of the ladder on the same random batch, with the Clarabel reference.
+
+Two cvxpy timings: ``"cvxpy re-solve m=2"``, one compiled DPP problem (least
+2-norm forces with ``J^T f = tau`` and the box, the Parameters ``J``, ``tau``)
+re-solved by Clarabel per sample, as a user would call cvxpy, is the
+reference of ``speedup_vs_cvxpy``; ``"cvxpy reference m=2"`` is the package's
+full staged reference (:mod:`allocation.cvxpy_reference`), whose answers give
+the disagreement column.
+"""
 
 from __future__ import annotations
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "run", "cvxpy_resolve"]
 
 
 def add_arguments(parser) -> None:
@@ -38,15 +46,18 @@ def run(args) -> dict:
     tau8 = rng8.normal(size=(small_n, 3))
     p8 = build_problem(J8, tau8, fmin=-1.0, fmax=1.0)
     ref_n = min(small_n, 50)
+    resolve = cvxpy_resolve(2, 1, FMAX)
     timings = time_side_by_side({
         "nullspace m=2 (solver)": lambda: solve_nullspace(big),
         "allocate m=2 (validation+solver)": lambda: allocate(J, tau, **box),
         "daqp m=2": lambda: solve_dense(small),
         "daqp m=8 n=3": lambda: solve_dense(p8),
-        "cvxpy m=2": lambda: solve_reference(small.subset(np.arange(small_n) < ref_n)),
+        "cvxpy re-solve m=2": lambda: resolve(J[:ref_n], tau[:ref_n]),
+        "cvxpy reference m=2": lambda: solve_reference(small.subset(np.arange(small_n) < ref_n)),
     }, repeats=int(args.repeats), items_per_call={"nullspace m=2 (solver)": args.batch,
                                                   "allocate m=2 (validation+solver)": args.batch,
-                                                  "daqp m=2": small_n, "daqp m=8 n=3": small_n, "cvxpy m=2": ref_n})
+                                                  "daqp m=2": small_n, "daqp m=8 n=3": small_n,
+                                                  "cvxpy re-solve m=2": ref_n, "cvxpy reference m=2": ref_n})
     ref_sub = small.subset(np.arange(small_n) < ref_n)
     ref, _ = solve_reference(ref_sub)
     ref8, _ = solve_reference(p8.subset(np.arange(small_n) < ref_n))
@@ -54,14 +65,44 @@ def run(args) -> dict:
     disagreement = {
         "nullspace m=2": float(np.max(np.abs(solve_nullspace(ref_sub).forces - ref)) / scale),
         "daqp m=2": float(np.max(np.abs(solve_dense(ref_sub) - ref)) / scale),
+        "cvxpy re-solve m=2 (unsaturated)": float(np.nanmax(np.abs(resolve(J[:ref_n], tau[:ref_n]) - ref))
+                                                   / scale),
         "daqp m=8 n=3": float(np.max(np.abs(solve_dense(p8.subset(np.arange(small_n) < ref_n)) - ref8))
                               / (1.0 + np.max(np.abs(ref8)))),
     }
     per_s = {name: t.items_per_s for name, t in timings.items()}
-    ref_rate = per_s["cvxpy m=2"]
+    ref_rate = per_s["cvxpy re-solve m=2"]
     return {"timings": timings,
             "allocations_per_s": per_s,
             "speedup_vs_cvxpy": {name: rate / ref_rate for name, rate in per_s.items()},
             "us_per_allocation": {name: 1e6 / rate for name, rate in per_s.items()},
             "worst_relative_disagreement_with_clarabel": disagreement,
             "saturated_fraction": float(np.mean(allocate(J[:10000], tau[:10000], **box).saturated))}
+
+
+def cvxpy_resolve(m: int, n: int, fmax: float):
+    """A function ``(J (N, m[, n]), tau (N[, n])) -> forces (N, m)``: one compiled DPP problem re-solved per sample.
+
+    ``min ||f||_2^2 s.t. J^T f = tau, |f| <= fmax`` with ``J`` and ``tau`` as
+    Parameters, solved by Clarabel at its defaults. Saturated samples (no
+    feasible force) are left NaN: this is a timing reference, not an allocator.
+    """
+    import cvxpy as cp
+    import numpy as np
+
+    f = cp.Variable(m)
+    Jp, taup = cp.Parameter((m, n)), cp.Parameter(n)
+    prob = cp.Problem(cp.Minimize(cp.sum_squares(f)), [Jp.T @ f == taup, cp.abs(f) <= fmax])
+
+    def solve(J, tau):
+        J, tau = np.reshape(J, (len(J), m, n)), np.reshape(tau, (len(J), n))
+        out = np.full((len(J), m), np.nan)
+        for k in range(len(J)):
+            Jp.value, taup.value = J[k], tau[k]
+            prob.solve(solver=cp.CLARABEL)
+            if prob.status == cp.OPTIMAL:
+                out[k] = f.value
+        return out
+
+    solve(np.eye(m, n)[None], np.zeros((1, n)))  # compile once, outside any timing
+    return solve

@@ -10,6 +10,6 @@ def test_bench_payload(capsys):
     assert code == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out["speedup_vs_cvxpy"]) == set(out["allocations_per_s"])
-    assert out["speedup_vs_cvxpy"]["cvxpy m=2"] == 1.0
+    assert out["speedup_vs_cvxpy"]["cvxpy re-solve m=2"] == 1.0
     # agreement with the reference: the tolerance of tests/allocation/allocation_cases.py
-    assert max(out["worst_relative_disagreement_with_clarabel"].values()) < 2e-5
+    assert max(out["worst_relative_disagreement_with_clarabel"].values()) < 1e-6
