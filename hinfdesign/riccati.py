@@ -22,6 +22,7 @@ import control
 import numpy as np
 
 from .errors import InvalidArgumentError, SolverError
+from .hinf_assumptions import require_hinf_assumptions
 from .lmi_synthesis import generalized_plant
 from .mixed_sensitivity import MixedSensitivityProblem
 from .synthesis_result import SynthesisResult, finish_result
@@ -81,6 +82,9 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
 
     Raises
     ------
+    InvalidArgumentError
+        If the regularised problem still violates an assumption of
+        :mod:`hinfdesign.hinf_assumptions` (named, with the fix).
     SolverError
         On timeout, crash or an exception of hinfsyn.
     """
@@ -90,6 +94,7 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
     if not np.isfinite(timeout):
         raise InvalidArgumentError("timeout", timeout, "a finite number of seconds")
     plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True, rho=rho)
+    require_hinf_assumptions(plant.state_space())
     t0 = time.perf_counter()
     (ak, bk, ck, dk), gamma = _hinfsyn_with_time_limit(plant.state_space(), timeout)
     solve_seconds = time.perf_counter() - t0
