@@ -53,6 +53,8 @@ def solve_nullspace(problem: AllocationProblem) -> NullspaceSolution:
     if problem.m != problem.n + 1:
         raise InvalidArgumentError("method", "nullspace", f"used with m = n + 1 actuators, got m={problem.m}, "
                                                           f"n={problem.n}")
+    if problem.m == 2 and problem.norm == "2" and problem.weights is None and not problem.has_preload:
+        return NullspaceSolution(forces=_two_actuators(problem), solved=np.ones(problem.size, dtype=bool))
     J = problem.J
     null = _null(J)
     preload = reachable_preload(problem)
@@ -68,6 +70,56 @@ def solve_nullspace(problem: AllocationProblem) -> NullspaceSolution:
             f[short], _ = _forces_for_torque(sub, sub.J, target, sub_null, sub_pre, collapse=True)
             solved[:] = True
     return NullspaceSolution(forces=np.clip(f, problem.fmin, problem.fmax), solved=solved)
+
+
+def _two_actuators(problem: AllocationProblem) -> np.ndarray:
+    """Least 2-norm forces for ``m = 2``, ``n = 1`` without preload, on 1-D arrays (the paper's joint).
+
+    The same method as the general path, written out: ``tau* = clamp(tau,
+    tau_lo, tau_hi)`` (``tau* = tau`` when attainable), ``f = p + u [j2, -j1]``
+    with ``p = J tau* / ||J||^2``, and ``u`` the clamp of 0 (``p`` is orthogonal
+    to the nullspace) to the interval the box allows; at a saturated ``tau*``
+    that interval is a point up to round-off, and its midpoint is taken.
+    """
+    j1, j2 = problem.J[:, 0, 0], problem.J[:, 1, 0]
+    lo1, lo2, hi1, hi2 = problem.fmin[:, 0], problem.fmin[:, 1], problem.fmax[:, 0], problem.fmax[:, 1]
+    with np.errstate(invalid="ignore"):  # 0 * inf where a bound is absent and j_i = 0: that term is 0
+        terms = [np.where(j1 > 0, j1 * hi1, j1 * lo1), np.where(j2 > 0, j2 * hi2, j2 * lo2),
+                 np.where(j1 > 0, j1 * lo1, j1 * hi1), np.where(j2 > 0, j2 * lo2, j2 * hi2)]
+    for term in terms:
+        term[np.isnan(term)] = 0.0
+    t_hi, t_lo = terms[0] + terms[1], terms[2] + terms[3]
+    scale = np.clip(problem.tau[:, 0], t_lo, t_hi)
+    scale /= j1 * j1 + j2 * j2
+    p1, p2 = j1 * scale, j2 * scale
+    low1, high1 = _step_interval(p1, j2, lo1, hi1)
+    low2, high2 = _step_interval(p2, -j1, lo2, hi2)
+    low, high = np.maximum(low1, low2), np.minimum(high1, high2)
+    u = np.minimum(np.maximum(0.0, low), high)
+    empty = low > high
+    if np.any(empty):
+        u[empty] = 0.5 * (low[empty] + high[empty])
+    out = np.empty((problem.size, 2))
+    np.clip(p1 + u * j2, lo1, hi1, out=out[:, 0])
+    np.clip(p2 - u * j1, lo2, hi2, out=out[:, 1])
+    return out
+
+
+def _step_interval(base, step, lower, upper):
+    """``[lo, hi]`` of ``u`` with ``lower <= base + u step <= upper`` (1-D arrays).
+
+    ``step = 0`` (the other ``j_i`` is 0) leaves ``u`` free: ``base`` is then
+    ``tau* / j_i``, inside the box because ``tau*`` is attainable (a round-off
+    outside it is clipped, not reported as an empty interval).
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = (lower - base) / step
+        b = (upper - base) / step
+    low, high = np.minimum(a, b), np.maximum(a, b)
+    zero = step == 0
+    if np.any(zero):
+        low[zero], high[zero] = -np.inf, np.inf
+    return low, high
 
 
 def _null(J: np.ndarray) -> np.ndarray:

@@ -101,3 +101,16 @@ def test_zero_entry_saturated_prefers_least_norm():
     for method in ("nullspace", "daqp", "cvxpy"):
         res = allocate(J, 100.0, fmin=-510, fmax=510, method=method)
         np.testing.assert_allclose(res.forces, [0.0, 510.0], atol=1e-5)
+
+
+def test_two_actuators_saturated_with_a_zero_entry_is_finite():
+    # j_i = 0 with tau beyond the box: f_i = 0 works nothing, so the other force takes its limit
+    # (test_zero_entry_saturated_prefers_least_norm, batched; round-off once made this NaN)
+    rng = np.random.default_rng(3)
+    J = rng.normal(size=(500, 2))
+    J[::2, 0] = 0.0
+    J[1::2, 1] = 0.0
+    res = allocate(J, 10.0 * rng.normal(size=500), fmin=-1.0, fmax=1.0, method="nullspace")
+    assert np.all(np.isfinite(res.forces))
+    np.testing.assert_allclose(res.forces[J == 0.0], 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.abs(res.forces[(J != 0.0) & res.saturated[:, None]]), 1.0)
