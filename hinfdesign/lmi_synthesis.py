@@ -58,7 +58,6 @@ cross-check the issue asks for, with its bounds stated as above.
 
 from __future__ import annotations
 
-import math
 import time
 import warnings
 from dataclasses import dataclass

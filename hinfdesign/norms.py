@@ -242,7 +242,7 @@ def _imaginary_eigenvalues(a, b, c, d, gamma: float, m: int, p: int) -> np.ndarr
     whose finite eigenvalues are those of the Hamiltonian H(gamma).
     """
     n = a.shape[0]
-    z_nm, z_np, z_mp = np.zeros((n, m)), np.zeros((n, p)), np.zeros((m, p))
+    z_nm, z_np = np.zeros((n, m)), np.zeros((n, p))
     big = np.block([
         [a, np.zeros((n, n)), b, z_np],
         [np.zeros((n, n)), -a.T, z_nm, -c.T],

@@ -30,7 +30,7 @@ import control
 import numpy as np
 import scipy.linalg
 
-from .coprime import realize_common_denominator, rational_response
+from .coprime import realize_common_denominator
 from .mixed_sensitivity import OBJECTIVES, MixedSensitivityProblem, stacked_response
 from .norms import hinf_norm
 from .polynomials import tf_coefficients

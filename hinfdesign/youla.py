@@ -206,7 +206,7 @@ def youla_controller(factorization: CoprimeFactorization, basis: LaguerreBasis, 
     aq, bq, cq, dq = basis.parameter(coefficients)
     ah, bh, ch, dh = realize_common_denominator([fact.y, fact.x], fact.h)
     af, bf, cf, df = realize_common_denominator([fact.d, -fact.n], fact.f)
-    nh, nq, nf = ah.shape[0], aq.shape[0], af.shape[0]
+    nh, nq = ah.shape[0], aq.shape[0]
     a = scipy.linalg.block_diag(ah, aq, af)
     a[nh + nq:, nh:nh + nq] = bf @ cq
     b = np.vstack([bh, bq, bf @ dq])

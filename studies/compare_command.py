@@ -81,7 +81,7 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
     from .scenarios import get_scenario
     from .simulation import JointParameters, simulate
     from .study_runner import build_controller
-    from .trajectories import experiment_trajectory
+    from .study_config import study_trajectory
 
     specs = {spec.name: spec for spec in config.controllers}
     names = list(specs) if names is None else names
@@ -91,7 +91,7 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
                                    f"at least two of the study's controllers: {', '.join(specs)}")
     scenarios = list(config.simulation.scenarios) if scenarios is None else scenarios
     scenario_objs = {name: get_scenario(name) for name in scenarios}
-    trajectory = experiment_trajectory()
+    trajectory = study_trajectory(config)
     actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()
     designs = {}
     for name in names:

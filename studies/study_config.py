@@ -22,7 +22,8 @@ from hinfdesign.errors import InvalidArgumentError
 __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
-    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "PAPER_STUDY_PATH",
+    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory",
+    "PAPER_STUDY_PATH",
 ]
 
 PAPER_STUDY_PATH = Path(__file__).with_name("paper.toml")
@@ -101,7 +102,14 @@ class SweepConfig:
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """The Section 5 experiments (experiment-like motion, studies.trajectories) and the effects tried on them."""
+    """The Section 5 experiments and the effects tried on them.
+
+    The reference is the experiment-like motion of :func:`studies.trajectories.experiment_trajectory`
+    (centre, +amplitude, -amplitude, centre; quintic moves of ``move_time_s``); it is also the motion
+    of the sweep's and the Monte Carlo's simulations. The effects table uses that function's defaults.
+    """
+    amplitude_rad: float = 0.5
+    move_time_s: float = 1.0
     rate_hz: float = 1000.0
     actuator: str = "hydraulic"
     allocation: str = "two-norm"
@@ -159,7 +167,7 @@ _CHOICES = {
 _POSITIVE = {"psi_deg", "crank_m", "min_length_m", "estimate", "nominal", "omega_a", "pole_scale_rad_s", "zeta",
              "basis", "force_limit_N", "angles", "b_ratio", "basis_sizes", "epsilons", "ratio_min", "ratio_max",
              "points", "frequencies", "simulate_points", "rate_hz", "samples", "inertia_min",
-             "inertia_max", "torque_Nm", "ratio_min", "ratio_max"}
+             "inertia_max", "torque_Nm", "ratio_min", "ratio_max", "amplitude_rad", "move_time_s"}
 
 
 def load_study(path: str | Path, *, quick: bool = False) -> StudyConfig:
@@ -269,6 +277,12 @@ def _line_of(text: str, key: str, table: str | None = None) -> int:
         if pattern.match(lines[i]):
             return i + 1
     return 1
+
+
+def study_trajectory(config: StudyConfig):
+    """The study's reference motion (see :class:`SimulationConfig`)."""
+    from .trajectories import experiment_trajectory
+    return experiment_trajectory(amplitude=config.simulation.amplitude_rad, move_time=config.simulation.move_time_s)
 
 
 def config_to_dict(config: StudyConfig) -> dict:

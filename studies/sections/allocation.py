@@ -67,7 +67,8 @@ def run(config, context) -> SectionResult:
                      f"{torque_errors['preload']:.2g} relative with F_pl = {settings.preload_N:g} N"),
     ]
 
-    fig, axes = new_figure(1, 2, width=12.0, height=4.2)
+    bounded = _bounded_forces(jac, capacity_formula, settings)
+    fig, axes = new_figure(1, 3, width=16.0, height=4.4)
     deg = np.degrees(gamma)
     ax = axes[0, 0]
     for f, label, style in ((f2, "2-norm (Eq. 8)", "-"), (finf, "inf-norm (Eq. 9)", "--"),
@@ -89,12 +90,28 @@ def run(config, context) -> SectionResult:
     ax.set_ylabel("torque (N m)")
     ax.set_title(f"Torque capacity with |f_i| <= {settings.force_limit_N:g} N")
     ax.legend(fontsize=7)
+    ax = axes[0, 2]
+    if bounded is not None:
+        for key, style, label in (("within", "-", f"tau = {settings.torque_Nm:g} N m"),
+                                  ("beyond", "--", "tau = 1.2x inf-norm capacity (saturated)")):
+            ax.plot(deg, bounded[key][:, 0], style, color="C0")
+            ax.plot(deg, bounded[key][:, 1], style, color="C1")
+            ax.plot([], [], style, color="k", label=label)
+        ax.axhline(settings.force_limit_N, color="0.5", lw=0.8)
+        ax.axhline(-settings.force_limit_N, color="0.5", lw=0.8)
+    ax.set_xlabel("joint angle gamma (deg)")
+    ax.set_ylabel("actuator force (N): f1 blue, f2 orange")
+    ax.set_title(f"QP: |f_i| <= {settings.force_limit_N:g} N, preload >= {settings.preload_N:g} N")
+    ax.legend(fontsize=7)
     columns = {"gamma_rad": gamma, "f1_two_norm_N": f2[:, 0], "f2_two_norm_N": f2[:, 1],
                "f1_inf_norm_N": finf[:, 0], "f2_inf_norm_N": finf[:, 1], "f1_preload_N": fpre[:, 0],
                "f2_preload_N": fpre[:, 1], "f1_blend_N": fblend[:, 0], "f2_blend_N": fblend[:, 1],
                "capacity_inf_norm_Nm": capacity_formula, "capacity_two_norm_Nm": capacity_two}
     if limited is not None:
         columns["achieved_with_limits_Nm"] = limited["achieved"]
+    if bounded is not None:
+        for key in ("within", "beyond"):
+            columns[f"f1_qp_{key}_N"], columns[f"f2_qp_{key}_N"] = bounded[key][:, 0], bounded[key][:, 1]
     figure = save_figure(fig, context.out_dir, "allocation",
                          "Actuator forces of each allocator over the angle range, and torque capacity under limits",
                          columns)
@@ -134,6 +151,18 @@ def _limited_allocation(jac, capacity, fmax, context):
             "max_capacity_rel_error": float(np.max(np.abs(achieved - capacity) / capacity)),
             "max_reference_rel_error": float(np.max(np.abs(reference_torque - capacity[sub]) / capacity[sub])),
             "max_force_over_limit": float(np.max(np.abs(result.forces)) / fmax)}
+
+
+def _bounded_forces(jac, capacity, settings):
+    """Minimum 2-norm forces with box limits and a minimum preload, within and beyond the capacity."""
+    try:
+        from allocation import allocate
+    except ImportError:
+        return None
+    limits = {"fmin": -settings.force_limit_N, "fmax": settings.force_limit_N, "preload": settings.preload_N}
+    within = allocate(jac, np.full(capacity.shape, settings.torque_Nm), **limits)
+    beyond = allocate(jac, 1.2 * capacity, **limits)
+    return {"within": np.asarray(within.forces), "beyond": np.asarray(beyond.forces)}
 
 
 def _inf_norm_claim(equal, inf_not_larger, capacity_formula, capacity_two, limited, torque_errors) -> Claim:

@@ -8,14 +8,14 @@ from ..executors import make_executor
 from ..figures import new_figure, save_figure
 from ..montecarlo import Uncertainty, monte_carlo
 from ..report_model import Paragraph, SectionResult, Table
-from ..trajectories import experiment_trajectory
+from ..study_config import study_trajectory
 
 __all__ = ["run"]
 
 
 def run(config, context) -> SectionResult:
     settings = config.montecarlo
-    trajectory = experiment_trajectory()
+    trajectory = study_trajectory(config)
     uncertainty = Uncertainty(ratio_min=settings.ratio_min, ratio_max=settings.ratio_max)
     executor = make_executor(settings.executor)
     result = monte_carlo(("hinf", "pid"), samples=settings.samples, trajectory=trajectory,

@@ -20,7 +20,7 @@ from ..ranking import tracking_comparison
 from ..report_model import Claim, Paragraph, SectionResult, Table
 from ..scenarios import get_scenario
 from ..simulation import JointParameters, simulate
-from ..trajectories import experiment_trajectory
+from ..study_config import study_trajectory
 
 __all__ = ["run", "DETERIORATION_FACTOR"]
 
@@ -30,7 +30,7 @@ DETERIORATION_FACTOR = 10.0
 
 def run(config, context) -> SectionResult:
     settings = config.simulation
-    trajectory = experiment_trajectory()
+    trajectory = study_trajectory(config)
     duration = trajectory.default_duration
     actuator = HydraulicActuator() if settings.actuator == "hydraulic" else IdealActuator()
     names = tuple(dict.fromkeys((*settings.scenarios, "nominal")))

@@ -8,7 +8,7 @@ from ..figures import new_figure, save_figure
 from ..linear_sweep import default_ratios, linear_sweep
 from ..nonlinear_sweep import simulated_sweep
 from ..report_model import Paragraph, SectionResult, Table
-from ..trajectories import experiment_trajectory
+from ..study_config import study_trajectory
 
 __all__ = ["run"]
 
@@ -19,7 +19,7 @@ def run(config, context) -> SectionResult:
     omega = np.logspace(-3, 5, settings.frequencies)
     sweeps = {name: linear_sweep(c, ratios, omega=omega) for name, c in context.controllers.items()}
     sim_ratios = default_ratios(settings.simulate_points, max(settings.ratio_min, 0.05), min(settings.ratio_max, 20.0))
-    trajectory = experiment_trajectory()
+    trajectory = study_trajectory(config)
     simulated = {name: simulated_sweep(c, sim_ratios, trajectory, duration=trajectory.default_duration)
                  for name, c in context.controllers.items()}
     agreement = {name: bool(np.array_equal(s.stable, s.stable_by_eigenvalues)) for name, s in sweeps.items()}

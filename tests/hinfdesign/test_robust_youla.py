@@ -10,7 +10,7 @@ from hinfdesign.controllers import paper_controller
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
 from hinfdesign.norms import frequency_response
 from hinfdesign.robust_youla import robust_performance_bound, robust_youla_design
-from hinfdesign.robustness import InertiaRange, worst_case_weighted_sensitivity
+from hinfdesign.robustness import InertiaRange
 from hinfdesign.weights import sensitivity_weight
 
 # The paper lead's exact worst case on [0.2, 1.5] (closed form, test_robustness.lead_worst_case).

@@ -1,7 +1,6 @@
 """Tests of the Youla synthesis (hinfdesign.youla): acceptance on the paper's problem, Sec. 4.2."""
 
 import math
-import warnings
 
 import numpy as np
 import pytest
