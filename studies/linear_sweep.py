@@ -20,7 +20,12 @@ factor g = 1/rho on the nominal loop, Section 4). Hence, on one frequency grid:
   has no finite acceleration): overshoot in percent and 2 % settling time, from
   the exact zero-order-hold recursion x_{k+1} = Phi x_k + Gamma with Phi, Gamma
   from one batched matrix exponential, on a horizon of 12 / (slowest decay rate)
-  per ratio, 1000 steps.
+  per ratio, 1000 steps (evaluated as products of matrix powers in blocks of 32
+  steps, not step by step; no eigendecomposition, so repeated poles are exact).
+
+Cost: the crossovers are found by bisection on the sorted ratios (only crossing
+(ratio, interval) pairs are evaluated); peak |S| and the bandwidth need one
+real pass over the ratios x frequencies block, in cache-sized chunks.
 
 Unstable ratios get peak |S| = inf, zero gain margins, and inf overshoot and
 settling time; ``stable`` says which.
@@ -40,7 +45,7 @@ from hinfdesign.validation import require_finite_array, require_positive
 
 __all__ = ["LinearSweep", "linear_sweep", "default_ratios", "default_frequencies"]
 
-_CHUNK = 1024
+_CHUNK = 256  # ratios per block of the ratios x grid arrays (2 MB: stays in cache)
 _STEP_POINTS = 1000
 _SETTLING_BAND = 0.02
 _HORIZON_TIME_CONSTANTS = 12.0
@@ -122,26 +127,8 @@ def linear_sweep(controller: JointController, ratios=None, *, omega=None, step_m
     poles = np.linalg.eigvals(companion)
     by_eig = np.all(poles.real < 0, axis=1)
 
-    pm, peak_s, bandwidth = np.empty(ratios.size), np.empty(ratios.size), np.empty(ratios.size)
-    for lo in range(0, ratios.size, _CHUNK):
-        sl = slice(lo, lo + _CHUNK)
-        rho = ratios[sl, None]
-        gap = log_l0[None, :] - np.log(rho)
-        cross = (gap[:, :-1] > 0) != (gap[:, 1:] > 0)
-        frac = gap[:, :-1] / np.where(cross, gap[:, :-1] - gap[:, 1:], 1.0)
-        ph = phase[:-1] + frac * np.diff(phase)
-        margin = (np.degrees(ph) + 180.0 + 180.0) % 360.0 - 180.0
-        pm[sl] = np.min(np.where(cross, margin, np.inf), axis=1)
-        denom = np.abs(rho + l0[None, :])
-        peak_s[sl] = np.max(rho / denom, axis=1)
-        below = np.abs(l0)[None, :] / denom < _HALF_POWER
-        first = np.argmax(below, axis=1)
-        has = below[np.arange(below.shape[0]), first]
-        t_lo = np.abs(l0[first - 1]) / denom[np.arange(below.shape[0]), first - 1]
-        t_hi = np.abs(l0[first]) / denom[np.arange(below.shape[0]), first]
-        w = (t_lo - _HALF_POWER) / np.where(t_lo != t_hi, t_lo - t_hi, 1.0)
-        bandwidth[sl] = np.where(has & (first > 0), np.exp(log_w[first - 1] + w * (log_w[first] - log_w[first - 1])),
-                                 np.where(has, omega[0], np.inf))
+    pm = _phase_margins(log_l0, phase, np.log(ratios))
+    peak_s, bandwidth = _sensitivity_peak_and_bandwidth(l0, omega, log_w, ratios)
     peak_s = np.where(stable, peak_s, np.inf)
 
     overshoot = np.full(ratios.size, np.inf)
@@ -154,6 +141,70 @@ def linear_sweep(controller: JointController, ratios=None, *, omega=None, step_m
                        settling_time_s=settling, stable_inertia_ratios=intervals)
 
 
+def _phase_margins(log_l0, phase, log_rho):
+    """Least phase margin over the crossovers of each ratio, ``inf`` without one (module docstring).
+
+    ``log|L_0| - log rho`` changes sign between grid points i and i + 1 iff
+    min(a, b) <= log rho < max(a, b) with a, b = log|L_0| at i, i + 1 (the same
+    test as comparing both differences with 0, exactly in IEEE arithmetic). With
+    the ratios sorted, the ratios crossing in each grid interval are one
+    contiguous run, found by bisection, so only the (ratio, interval) pairs that
+    do cross are evaluated: O(crossings + grid log ratios) instead of
+    ratios x grid. The interpolation is the same expression, pair by pair.
+    """
+    order = np.argsort(log_rho, kind="stable")
+    ordered = log_rho[order]
+    a, b = log_l0[:-1], log_l0[1:]
+    first = np.searchsorted(ordered, np.minimum(a, b), side="left")
+    counts = np.searchsorted(ordered, np.maximum(a, b), side="left") - first
+    interval = np.repeat(np.arange(a.size), counts)
+    run_start = np.cumsum(counts) - counts
+    rows = order[np.arange(interval.size) - np.repeat(run_start - first, counts)]
+    lr = log_rho[rows]
+    g0, g1 = log_l0[interval] - lr, log_l0[interval + 1] - lr
+    ph = phase[interval] + (g0 / (g0 - g1)) * (phase[interval + 1] - phase[interval])
+    margin = (np.degrees(ph) + 180.0 + 180.0) % 360.0 - 180.0
+    pm = np.full(log_rho.size, np.inf)
+    np.minimum.at(pm, rows, margin)
+    return pm
+
+
+def _sensitivity_peak_and_bandwidth(l0, omega, log_w, ratios):
+    """Peak of |S_rho| on the grid and the -3 dB bandwidth of T_rho, per ratio (module docstring).
+
+    With D = |rho + L_0|^2 = (rho + Re L_0)^2 + (Im L_0)^2 (real arithmetic on
+    the ratios x grid block, no complex magnitude per element): max |S| =
+    rho / sqrt(min D), and |T| < 1/sqrt(2) iff 2 |L_0|^2 < D. The interpolation
+    at the first such frequency uses |T| = |L_0| / |rho + L_0| at its two grid
+    points, as before.
+    """
+    nr = ratios.size
+    re, im2 = np.ascontiguousarray(l0.real), np.ascontiguousarray(l0.imag) ** 2
+    mag = np.abs(l0)
+    twice_mag2 = 2.0 * mag * mag
+    min_d = np.empty(nr)
+    first = np.empty(nr, dtype=np.intp)
+    buf = np.empty((min(_CHUNK, nr), omega.size))
+    for lo in range(0, nr, _CHUNK):
+        rho = ratios[lo:lo + _CHUNK, None]
+        d = buf[:rho.shape[0]]
+        np.add(rho, re, out=d)
+        np.multiply(d, d, out=d)
+        d += im2
+        d.min(axis=1, out=min_d[lo:lo + _CHUNK])
+        np.argmax(d > twice_mag2, axis=1, out=first[lo:lo + _CHUNK])
+    peak_s = ratios / np.sqrt(min_d)
+    prev = first - 1
+    t_lo = mag[prev] / np.abs(ratios + l0[prev])
+    t_hi = mag[first] / np.abs(ratios + l0[first])
+    at_first = ratios + re[first]
+    has = twice_mag2[first] < at_first * at_first + im2[first]  # the block's test at ``first`` (argmax is 0 if none)
+    w = (t_lo - _HALF_POWER) / np.where(t_lo != t_hi, t_lo - t_hi, 1.0)
+    bandwidth = np.where(has & (first > 0), np.exp(log_w[prev] + w * (log_w[first] - log_w[prev])),
+                         np.where(has, omega[0], np.inf))
+    return peak_s, bandwidth
+
+
 def raise_ratio(ratios):
     from hinfdesign.errors import InvalidArgumentError
 
@@ -162,12 +213,9 @@ def raise_ratio(ratios):
 
 def _step_metrics(companion, chi, q, poles):
     """Overshoot (%) and 2 % settling time of q/chi for each stable loop (module docstring)."""
-    from scipy.linalg import expm
-
     nb, n, _ = companion.shape
     # controllable canonical form (as scipy.signal.tf2ss): A = companion (first row -chi[1:]/chi0,
     # ones below the diagonal), B = e_1, C = num[1:] - d chi[1:]/chi0, D = d.
-    a = companion
     lead = chi[:, :1]
     num = q[None, :] / lead                      # q / chi0, degree n, coefficients n + 1
     d = num[:, 0]
@@ -176,37 +224,79 @@ def _step_metrics(companion, chi, q, poles):
     horizon = _HORIZON_TIME_CONSTANTS / decay
     dt = horizon / _STEP_POINTS
     aug = np.zeros((nb, n + 1, n + 1))
-    aug[:, :n, :n] = a * dt[:, None, None]
+    aug[:, :n, :n] = companion * dt[:, None, None]
     aug[:, 0, n] = dt
-    phi_gamma = expm(aug)
-    # the recursion unrolled over the n <= 4 states: n^2 vector operations of length B per step
-    phi = [[phi_gamma[:, i, j].copy() for j in range(n)] for i in range(n)]
-    gamma, c_rows = [phi_gamma[:, i, n].copy() for i in range(n)], [c[:, i].copy() for i in range(n)]
-    x = [np.zeros(nb) for _ in range(n)]
-    y = np.empty((_STEP_POINTS + 1, nb))
-    y[0] = d
-    for k in range(1, _STEP_POINTS + 1):
-        new = []
-        for i in range(n):
-            acc = gamma[i] + phi[i][0] * x[0]
-            for j in range(1, n):
-                acc += phi[i][j] * x[j]
-            new.append(acc)
-        x = new
-        out = d + c_rows[0] * x[0]
-        for i in range(1, n):
-            out += c_rows[i] * x[i]
-        y[k] = out
+    y = _step_samples(_expm(aug), np.concatenate([c, d[:, None]], axis=1), _STEP_POINTS)
     final = q[-1] / chi[:, -1]
-    overshoot = 100.0 * np.maximum(np.max(y, axis=0) - final, 0.0) / np.abs(final)
+    overshoot = 100.0 * np.maximum(np.max(y, axis=1) - final, 0.0) / np.abs(final)
     band = _SETTLING_BAND * np.abs(final)
-    dev = np.abs(y - final)
-    outside = dev > band
-    last = _STEP_POINTS - np.argmax(outside[::-1], axis=0)  # first sample of the final stay inside the band
-    cols = np.arange(nb)
+    dev = np.abs(y - final[:, None])
+    outside = dev > band[:, None]
+    last = _STEP_POINTS - np.argmax(outside[:, ::-1], axis=1)  # first sample of the final stay inside the band
+    rows = np.arange(nb)
     idx = np.minimum(last, _STEP_POINTS)
-    before, after = dev[idx - 1, cols], dev[idx, cols]
+    before, after = dev[rows, idx - 1], dev[rows, idx]
     frac = np.clip((before - band) / np.where(before != after, before - after, 1.0), 0.0, 1.0)
-    settling = np.where(outside.any(axis=0), (idx - 1 + frac) * dt, 0.0)
-    settling = np.where(outside[-1], np.inf, settling)
+    settling = np.where(outside.any(axis=1), (idx - 1 + frac) * dt, 0.0)
+    settling = np.where(outside[:, -1], np.inf, settling)
     return overshoot, settling
+
+
+def _step_samples(m, c_aug, steps):
+    r"""Samples y_k = c_aug M^k e_last, k = 0..steps, of each batch member: shape (B, steps + 1).
+
+    M = [[Phi, Gamma], [0, 1]] is the zero-order-hold matrix of the augmented
+    state z = [x; 1] (x_{k+1} = Phi x_k + Gamma, x_0 = 0, y_k = C x_k + D), so
+    this is the recursion x_{k+1} = Phi x_k + Gamma regrouped in blocks of L:
+    y_{jL+i} = (c_aug M^i) (M^{jL} e_last), i, j < L, from 2 L batched
+    vector-matrix products and one batched (L x n+1) (n+1 x L) product, instead
+    of ``steps`` sequential steps (a Python loop over time). Equal to the
+    recursion to round-off (``tests/studies/test_linear_sweep.py``).
+    """
+    nb, size, _ = m.shape
+    block = max(1, math.isqrt(steps) + 1)        # L^2 >= steps + 1
+    rows = np.empty((nb, size, block))           # column i: (c_aug M^i)^T
+    rows[:, :, 0] = c_aug
+    for i in range(1, block):
+        rows[:, :, i] = (rows[:, None, :, i - 1] @ m)[:, 0]
+    jump = m
+    for _ in range(block - 1):                   # M^L by L - 1 products (as the recursion; no squaring)
+        jump = jump @ m
+    cols = np.empty((nb, block, size))           # row j: (M^{jL} e_last)^T
+    cols[:, 0] = 0.0
+    cols[:, 0, -1] = 1.0
+    for j in range(1, block):
+        cols[:, j] = (jump @ cols[:, j - 1, :, None])[:, :, 0]
+    return (cols @ rows).reshape(nb, block * block)[:, :steps + 1]  # (j, i) -> k = j L + i
+
+
+# Higham (2005) degree-13 Pade coefficients and the 1-norm up to which it is exact to double precision.
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+           129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+           40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
+
+
+def _expm(a):
+    """Matrix exponentials of a batch (B, n, n): scaling and squaring with the degree-13 Pade approximant.
+
+    The algorithm of :func:`scipy.linalg.expm` for large norms, applied to the
+    whole batch at once (scipy loops over the batch in Python), each matrix
+    scaled by its own power of two; tested against scipy to round-off.
+    """
+    b = _PADE13
+    norm = np.abs(a).sum(axis=1).max(axis=1)
+    with np.errstate(divide="ignore"):
+        squarings = np.maximum(0, np.ceil(np.log2(norm / _THETA13))).astype(int)
+    a = a * np.ldexp(1.0, -squarings)[:, None, None]
+    ident = np.eye(a.shape[1])
+    a2 = a @ a
+    a4 = a2 @ a2
+    a6 = a2 @ a4
+    u = a @ (a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * ident)
+    v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * ident
+    r = np.linalg.solve(v - u, v + u)
+    for k in range(int(squarings.max(initial=0))):
+        todo = squarings > k
+        r[todo] = r[todo] @ r[todo]
+    return r
