@@ -42,6 +42,14 @@ are added to the grid (cutting planes) and the bisection is resumed. The
 design is then reduced (balanced truncation) and its exact worst case over
 the interval is computed (:mod:`hinfdesign.robustness`); the ratio of the
 bound to it is the conservatism of the sufficient condition.
+
+The complex-disc bound is nearly exact for its own optimum (conservatism 1.001
+on [0.2, 1.5]) but not for better designs: delta is real, so the exact
+condition |W S_0| <= gamma |1 + delta T_0| for real delta in [-r, r] admits
+designs whose complex bound is far above their worst case. With ``refine=True``
+(the default) a sequential convex refinement on that exact condition,
+certified by the exact worst case after every step
+(:mod:`hinfdesign.robust_youla_refine`), starts from the bisection's design.
 """
 
 from __future__ import annotations
@@ -59,6 +67,7 @@ from .controllers import JointController
 from .errors import InfeasibleDesignError, InvalidArgumentError, SolverError
 from .mixed_sensitivity import paper_problem
 from .reduction import reduce_controller
+from .robust_youla_refine import RobustRefinement, refine_robust_youla
 from .robustness import InertiaRange, WorstCaseSensitivity, worst_case_weighted_sensitivity
 from .structured import default_control_sensitivity_limit
 from .validation import require_positive
@@ -75,6 +84,10 @@ _MAX_ROUNDS = 4
 _DENSE_POINTS = 2000
 _PEAKS_PER_ROUND = 8
 _CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 300}
+# The refinement keeps r |T_0| <= 1 - this on its grid: robust stability against complex gain errors
+# |delta| <= r/(1 - 0.05) (phase as well as magnitude), so the bound stays finite. On [0.2, 1.5] it costs
+# 5 % of the exact worst case (0.01668 against 0.01592 without it, basis 12).
+_COMPLEX_MARGIN = 0.05
 _OK = {cp.OPTIMAL}
 _INACCURATE = {cp.OPTIMAL_INACCURATE}
 
@@ -95,8 +108,13 @@ class RobustYoulaDesign:
         The largest gamma found infeasible on the grid (a lower bound for this basis and condition only).
     worst_case : WorstCaseSensitivity
         The exact worst case of the reduced controller over the interval.
+    unrefined_worst_case : float
+        The exact worst case of the bisection's design (before the refinement).
+    refinement : RobustRefinement or None
+        The certified SCP refinement (:mod:`hinfdesign.robust_youla_refine`), None if ``refine=False``.
     conservatism : float
-        bound / worst_case.value (>= 1 when the reduction error is negligible).
+        bound / worst_case.value (>= 1 when the reduction error is negligible; inf when
+        r |T_0| >= 1 somewhere, which a refined design may reach since it is certified exactly).
     """
 
     controller: JointController
@@ -107,6 +125,8 @@ class RobustYoulaDesign:
     grid_gamma: float
     lower_gamma: float
     worst_case: WorstCaseSensitivity
+    unrefined_worst_case: float
+    refinement: RobustRefinement | None
     control_sensitivity: float
     max_control_sensitivity: float
     basis_size: int
@@ -125,6 +145,8 @@ class RobustYoulaDesign:
                 "centre_inertia": self.centre_inertia, "radius": self.radius, "bound": self.bound,
                 "grid_gamma": self.grid_gamma, "lower_gamma": self.lower_gamma,
                 "worst_case": self.worst_case.to_dict(), "conservatism": self.conservatism,
+                "unrefined_worst_case": self.unrefined_worst_case,
+                "refinement": None if self.refinement is None else self.refinement.to_dict(),
                 "control_sensitivity": self.control_sensitivity,
                 "max_control_sensitivity": self.max_control_sensitivity, "basis_size": self.basis_size,
                 "full_order": self.full_order, "reduced_order": self.reduced_order, "solves": self.solves,
@@ -133,8 +155,10 @@ class RobustYoulaDesign:
     def __str__(self) -> str:
         return (f"robust Youla design on I in {self.inertia_range} (I_0 = {self.centre_inertia:.6g}, "
                 f"r = {self.radius:.4g}): bound {self.bound:.6g}, exact worst case {self.worst_case.value:.6g} "
-                f"(conservatism {self.conservatism:.4g}); order {self.reduced_order} (from {self.full_order}); "
-                f"{self.solves} SOCP solves, {self.seconds:.3g} s")
+                f"(conservatism {self.conservatism:.4g}; {self.unrefined_worst_case:.6g} before refinement); "
+                f"order {self.reduced_order} (from {self.full_order}); {self.solves} SOCP solves"
+                f"{'' if self.refinement is None else f' + {len(self.refinement.steps)} SCP steps'}, "
+                f"{self.seconds:.3g} s")
 
 
 def robust_performance_bound(weighted_s, complementary, radius: float) -> float:
@@ -189,8 +213,9 @@ class _Problem:
 def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: float | None = None,
                         max_control_sensitivity: float | None = None, basis_size: int = 16,
                         basis_pole: float | None = None, grid_points: int = 200,
-                        bisection_rtol: float = _BISECTION_RTOL, reduction_rtol: float = 1e-6
-                        ) -> RobustYoulaDesign:
+                        bisection_rtol: float = _BISECTION_RTOL, reduction_rtol: float = 1e-6,
+                        refine: bool = True, refine_iterations: int = 20,
+                        complex_margin: float | None = _COMPLEX_MARGIN) -> RobustYoulaDesign:
     """Minimise the robust-performance bound over I in [I_min, I_max] by bisection on gamma.
 
     Parameters
@@ -208,6 +233,15 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
         Relative width of the final gamma bracket.
     reduction_rtol : float
         Balanced-truncation tolerance of the returned controller.
+    refine : bool
+        Run the certified SCP refinement on the exact real-interval worst case
+        (:mod:`hinfdesign.robust_youla_refine`) from the bisection's design; the
+        best certified design is returned, so it is never worse.
+    refine_iterations : int
+        Maximum SCP steps.
+    complex_margin : float or None
+        The refinement keeps r |T_0| <= 1 - complex_margin on its grid (complex-gain robust
+        stability, finite bound); None optimises for the real interval only.
 
     Raises
     ------
@@ -225,6 +259,12 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
     if isinstance(grid_points, bool) or not isinstance(grid_points, int) or grid_points < 10:
         raise InvalidArgumentError("grid_points", grid_points, "an integer >= 10")
     bisection_rtol = require_positive("bisection_rtol", bisection_rtol)
+    if not isinstance(refine, bool):
+        raise InvalidArgumentError("refine", refine, "True or False")
+    if isinstance(refine_iterations, bool) or not isinstance(refine_iterations, int) or refine_iterations < 1:
+        raise InvalidArgumentError("refine_iterations", refine_iterations, "an integer >= 1")
+    if complex_margin is not None and not 0 < complex_margin < 1:
+        raise InvalidArgumentError("complex_margin", complex_margin, "None or a number in (0, 1)")
     c_max = default_control_sensitivity_limit(rng, omega_a=omega_a) if max_control_sensitivity is None \
         else require_positive("max_control_sensitivity", max_control_sensitivity)
     centre, radius = rng.centre_gain_inertia, rng.gain_radius
@@ -274,18 +314,31 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
         peaks = dense[np.argsort(-ratio)[:_PEAKS_PER_ROUND]]
         omega = np.unique(np.concatenate([omega, peaks]))
 
-    full = maps.controller(best)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        reduced = reduce_controller(full, rtol=reduction_rtol)
-    feedback = control.tf(reduced.system)
-    worst = worst_case_weighted_sensitivity(feedback, rng, weight=problem.w1)
+    def reduce_and_certify(coefficients):
+        full = maps.controller(coefficients)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            reduced = reduce_controller(full, rtol=reduction_rtol)
+        return full, reduced, worst_case_weighted_sensitivity(control.tf(reduced.system), rng, weight=problem.w1)
+
+    full, reduced, worst = reduce_and_certify(best)
+    unrefined_worst, refinement = worst.value, None
+    if refine:
+        refinement = refine_robust_youla(problem, best, omega=omega, radius=radius, centre_inertia=centre,
+                                         floor=floor, c_max=c_max, certify=lambda c: reduce_and_certify(c)[2],
+                                         basis_size=basis_size, basis_pole=basis_pole, dense_omega=dense,
+                                         max_iterations=refine_iterations, complex_margin=complex_margin)
+        if refinement.worst_case < worst.value:
+            best = refinement.coefficients
+            full, reduced, worst = reduce_and_certify(best)
+    bound = dense_bound(best)
     controller = JointController(name="robust-youla", feedback=reduced.system, inertia_est=centre,
                                  feedforward=True, design={"coefficients": best})
     cs_a, cs_b = dense_maps.maps["CS"]
     cs_peak = float(np.max(np.abs(cs_a + cs_b @ best)))
     return RobustYoulaDesign(controller=controller, inertia_range=rng, centre_inertia=centre, radius=radius,
                              bound=bound, grid_gamma=upper * floor, lower_gamma=lower * floor, worst_case=worst,
+                             unrefined_worst_case=unrefined_worst, refinement=refinement,
                              control_sensitivity=cs_peak, max_control_sensitivity=c_max,
                              basis_size=basis_size, full_order=full.nstates, reduced_order=reduced.order,
                              solves=solves, rounds=rounds, seconds=time.perf_counter() - started)

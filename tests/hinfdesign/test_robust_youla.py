@@ -1,4 +1,5 @@
-"""Tests of the convex robust-performance design: its derivation, its bound and the exact worst case."""
+"""Tests of the convex robust-performance design: its derivation, its bound, the exact worst case and the
+certified SCP refinement (hinfdesign.robust_youla_refine)."""
 
 import math
 
@@ -10,7 +11,8 @@ from hinfdesign.controllers import paper_controller
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
 from hinfdesign.norms import frequency_response
 from hinfdesign.robust_youla import robust_performance_bound, robust_youla_design
-from hinfdesign.robustness import InertiaRange
+from hinfdesign.robust_youla_refine import real_delta_envelope
+from hinfdesign.robustness import InertiaRange, stable_inertia_intervals, worst_case_weighted_sensitivity
 from hinfdesign.weights import sensitivity_weight
 
 # The paper lead's exact worst case on [0.2, 1.5] (closed form, test_robustness.lead_worst_case).
@@ -20,9 +22,27 @@ LEAD_BASELINE_WORST = 0.0479756995
 BOUND_RTOL = 1e-4
 
 
+# The paper PID's (Eqs. 12-17, I_hat = sqrt(0.3)) exact worst case on [0.2, 1.5] is recomputed in the
+# tests; this is its value (worst_case_weighted_sensitivity), for the docstrings: 0.02810884.
+# The structured lead's exact worst case on [0.2, 1.5] (hinfdesign.structured.structured_design,
+# structure "lead", default options): too slow to recompute here.
+STRUCTURED_LEAD_WORST = 0.018622
+
+
 @pytest.fixture(scope="module")
 def design():
     return robust_youla_design((0.2, 1.5), basis_size=12)
+
+
+@pytest.fixture(scope="module")
+def unrefined():
+    return robust_youla_design((0.2, 1.5), basis_size=12, refine=False)
+
+
+@pytest.fixture(scope="module")
+def pid_worst():
+    return worst_case_weighted_sensitivity(paper_controller("pid", inertia_est=math.sqrt(0.3)).feedback,
+                                           (0.2, 1.5)).value
 
 
 def test_perturbed_sensitivity_identity():
@@ -78,9 +98,74 @@ def test_design_bound_against_a_dense_sweep(design):
 
 def test_report(design):
     record = design.to_dict()
-    for key in ("bound", "worst_case", "conservatism", "reduced_order", "solves"):
+    for key in ("bound", "worst_case", "conservatism", "reduced_order", "solves", "unrefined_worst_case"):
         assert key in record
+    assert len(record["refinement"]["history"]) == len(design.refinement.steps)
+    assert "before refinement" in str(design) and "accepted" in str(design.refinement)
     assert "conservatism" in str(design)
+
+
+def test_refinement_is_never_worse_and_its_history_is_certified(design, unrefined):
+    # The bisection is deterministic, so the refinement starts from the unrefined design exactly.
+    assert design.unrefined_worst_case == pytest.approx(unrefined.worst_case.value, rel=1e-9)
+    assert unrefined.refinement is None and unrefined.unrefined_worst_case == unrefined.worst_case.value
+    refinement = design.refinement
+    assert refinement.initial_worst_case == pytest.approx(unrefined.worst_case.value, rel=1e-9)
+    assert design.worst_case.value <= unrefined.worst_case.value
+    assert design.worst_case.value == pytest.approx(refinement.worst_case, rel=1e-12)
+    accepted = [step.worst_case for step in refinement.steps if step.accepted]
+    assert accepted and all(later < earlier for earlier, later in zip(accepted, accepted[1:]))
+    assert refinement.worst_case == min([refinement.initial_worst_case, *accepted])
+
+
+def test_refined_design_beats_the_baselines(design, unrefined, pid_worst):
+    # Measured: unrefined 0.028739 (1.6 % worse than the PID: the complex-delta bound it minimises is
+    # nearly exact for it but 13x the exact worst case of the refined design); refined 0.016679.
+    assert unrefined.worst_case.value > pid_worst  # why the refinement exists
+    assert pid_worst == pytest.approx(0.02810884, rel=1e-6)
+    assert design.worst_case.value < pid_worst < LEAD_BASELINE_WORST
+    assert design.worst_case.value < STRUCTURED_LEAD_WORST
+    assert design.worst_case.value >= 3 / 15**2  # |W(inf)|, Eq. (20): no design gets below it
+    assert design.control_sensitivity <= design.max_control_sensitivity * (1 + 1e-3)
+
+
+def test_refined_design_is_robustly_stable(design):
+    # Exact (the polynomial stability set) and independently on a dense set of inertias (closed-loop poles).
+    feedback = control.tf(design.controller.feedback)
+    assert any(lo < 0.2 and 1.5 < hi for lo, hi in stable_inertia_intervals(feedback))
+    n, d = feedback.num[0][0], feedback.den[0][0]
+    for inertia in np.geomspace(0.2, 1.5, 300):
+        poles = np.roots(np.polyadd(inertia * np.polymul([1.0, 0.0, 0.0], d), n))
+        assert np.max(poles.real) < 0
+
+
+def test_refined_design_keeps_the_complex_margin(design):
+    # r |T_0| <= 1 - 0.05 on the design grid keeps the complex-delta bound finite (and >= the exact value).
+    assert math.isfinite(design.bound)
+    assert design.worst_case.value <= design.bound * (1 + BOUND_RTOL)
+
+
+def test_real_only_refinement():
+    # Without the complex margin the refinement optimises the real interval alone: measured 0.015918,
+    # below the default's 0.016679; its complex-delta bound is then typically inf (r |T_0| > 1).
+    real_only = robust_youla_design((0.2, 1.5), basis_size=12, complex_margin=None)
+    assert real_only.worst_case.piece != "unstable" and real_only.worst_case.consistent
+    assert real_only.worst_case.value < STRUCTURED_LEAD_WORST
+    assert real_only.worst_case.value <= real_only.unrefined_worst_case
+
+
+def test_real_delta_envelope_against_a_delta_sweep():
+    # max over real |delta| <= r of |a|/|1 + delta t|: closed form against 20001 samples of delta.
+    rng = np.random.default_rng(0)
+    ws = rng.normal(size=50) + 1j * rng.normal(size=50)
+    t = rng.normal(size=50) + 1j * rng.normal(size=50)
+    deltas = np.linspace(-0.7, 0.7, 20001)
+    sweep = np.max(np.abs(ws)[:, None] / np.abs(1 + deltas[None, :] * t[:, None]), axis=1)
+    value, delta = real_delta_envelope(ws, t, 0.7)
+    assert np.all(np.abs(delta) <= 0.7)
+    assert np.all(value >= sweep * (1 - 1e-12))
+    assert value == pytest.approx(sweep, rel=1e-4)  # the delta sample spacing 7e-5
+    assert real_delta_envelope([1.0], [-2.0], 0.7)[0][0] == math.inf  # 1 + 0.5 (-2) = 0
 
 
 def test_tiny_gain_budget_is_infeasible():
@@ -96,3 +181,9 @@ def test_bad_options():
         robust_youla_design((0.2, 1.5), grid_points=3)
     with pytest.raises(InvalidArgumentError, match="^max_control_sensitivity="):
         robust_youla_design((0.2, 1.5), max_control_sensitivity=0.0)
+    with pytest.raises(InvalidArgumentError, match="^refine_iterations="):
+        robust_youla_design((0.2, 1.5), refine_iterations=0)
+    with pytest.raises(InvalidArgumentError, match="^complex_margin="):
+        robust_youla_design((0.2, 1.5), complex_margin=1.5)
+    with pytest.raises(InvalidArgumentError, match="^refine="):
+        robust_youla_design((0.2, 1.5), refine="yes")
