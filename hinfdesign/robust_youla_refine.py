@@ -160,7 +160,7 @@ class _Samples:
 
 
 def _step_problem(samples: _Samples, z_k, gamma_k, radius, floor, c_max, trust, complex_margin):
-    """The linearised SOCP of the module docstring around z_k; returns (z, t) or None if not solved."""
+    """The linearised SOCP of the module docstring around z_k; returns (z or None if not solved, samples)."""
     ws_a, ws_b, t_a, t_b, cs_a, cs_b = samples.rows
     _, t_k, _ = samples.responses(z_k)
     _, delta_star = real_delta_envelope(np.ones_like(t_k), t_k, radius)
