@@ -34,7 +34,8 @@ def format_value(value) -> str:
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(format_value(v) for v in value) + "]"
     if isinstance(value, dict):
-        return ", ".join(f"{k} = {format_value(v)}" for k, v in value.items())
+        return ", ".join(f"{k} = {{{format_value(v)}}}" if isinstance(v, dict) else f"{k} = {format_value(v)}"
+                         for k, v in value.items())
     return str(value)
 
 

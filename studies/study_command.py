@@ -27,17 +27,17 @@ def register(subparsers) -> None:
 
 def _run_paper(args) -> dict:
     from .study_config import PAPER_STUDY_PATH
-    return _execute(PAPER_STUDY_PATH, args)
+    return _execute(PAPER_STUDY_PATH, args, source="studies/paper.toml (shipped with jointdesign)")
 
 
 def _run_file(args) -> dict:
     return _execute(args.study, args)
 
 
-def _execute(path, args) -> dict:
+def _execute(path, args, source: str | None = None) -> dict:
     from .study_config import load_study
     from .study_runner import run_study
-    config = load_study(path, quick=args.quick)
+    config = load_study(path, quick=args.quick, source=source)
     study = run_study(config, args.out, quick=args.quick, progress=not args.no_progress)
     print(str(study), file=sys.stderr)
     return {"out": str(study.out_dir), "report_html": str(study.out_dir / "report.html"),

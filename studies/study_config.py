@@ -170,14 +170,14 @@ _POSITIVE = {"psi_deg", "crank_m", "min_length_m", "estimate", "nominal", "omega
              "inertia_max", "torque_Nm", "ratio_min", "ratio_max", "amplitude_rad", "move_time_s"}
 
 
-def load_study(path: str | Path, *, quick: bool = False) -> StudyConfig:
-    """Read and validate a study file (see module docstring)."""
+def load_study(path: str | Path, *, quick: bool = False, source: str | None = None) -> StudyConfig:
+    """Read and validate a study file (see module docstring); ``source`` names it in messages and reports."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc.strerror}") from None
-    return parse_study(text, source=str(path), quick=quick)
+    return parse_study(text, source=str(path) if source is None else source, quick=quick)
 
 
 def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> StudyConfig:
