@@ -7,9 +7,8 @@ with columns ``angle``, ``torque`` (and ``--out FILE.csv`` for the forces).
 from __future__ import annotations
 
 import csv
-import math
 
-from .cli import add_json_flag
+from .cli import add_json_flag, finite_float
 
 __all__ = ["register", "run"]
 
@@ -18,19 +17,19 @@ _NORM = {"two-norm": "2", "inf-norm": "inf", "one-norm": "1", "qp": "2", "lp": "
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("allocate", help="actuator forces for a joint torque (Sec. 3, issue 3)")
-    p.add_argument("--angle", type=float, help="joint angle gamma in rad")
-    p.add_argument("--torque", type=float, help="demanded joint torque in N m")
+    p.add_argument("--angle", type=finite_float, help="joint angle gamma in rad")
+    p.add_argument("--torque", type=finite_float, help="demanded joint torque in N m")
     p.add_argument("--angles", metavar="FILE.csv", help="trajectory CSV with columns angle, torque")
     p.add_argument("--out", metavar="FILE.csv", help="write the trajectory's forces here")
     p.add_argument("--method", choices=sorted(_NORM), default="two-norm",
                    help="norm (qp = 2-norm by DAQP, lp = inf-norm by DAQP)")
-    p.add_argument("--preload", type=float, help="minimum internal force along Eq. 10's n, in N")
-    p.add_argument("--blend", type=float, help="Sec. 3.3 weight of the 2-norm in [0, 1] (no limits)")
-    p.add_argument("--fmin", type=float, help="lower force limit in N")
-    p.add_argument("--fmax", type=float, help="upper force limit in N")
-    p.add_argument("--psi", type=float, help="separating angle in rad")
-    p.add_argument("--crank", type=float, help="crank arm length r in m")
-    p.add_argument("--min-length", type=float, help="shortest actuator length k in m")
+    p.add_argument("--preload", type=finite_float, help="minimum internal force along Eq. 10's n, in N")
+    p.add_argument("--blend", type=finite_float, help="Sec. 3.3 weight of the 2-norm in [0, 1] (no limits)")
+    p.add_argument("--fmin", type=finite_float, help="lower force limit in N")
+    p.add_argument("--fmax", type=finite_float, help="upper force limit in N")
+    p.add_argument("--psi", type=finite_float, help="separating angle in rad")
+    p.add_argument("--crank", type=finite_float, help="crank arm length r in m")
+    p.add_argument("--min-length", type=finite_float, help="shortest actuator length k in m")
     add_json_flag(p)
     p.set_defaults(handler=run)
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from importlib import metadata
 
@@ -153,6 +154,9 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(exc, 2, show_traceback)
     except (InfeasibleDesignError, SolverError, JointDesignError) as exc:
         return _fail(exc, 1, show_traceback)
+    except BrokenPipeError:  # e.g. piped into head: the reader left, nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print("jointdesign: interrupted", file=sys.stderr)
         return 130
