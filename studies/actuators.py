@@ -46,6 +46,10 @@ LARGE_AMPLITUDE_N, LARGE_AMPLITUDE_BANDWIDTH_HZ = 510.0, 50.0
 
 ACTUATOR_MODELS = ("hydraulic", "ideal")
 _BANDWIDTH_SLOPE = (LARGE_AMPLITUDE_BANDWIDTH_HZ - SMALL_AMPLITUDE_BANDWIDTH_HZ) / (LARGE_AMPLITUDE_N - SMALL_AMPLITUDE_N)
+# The constants of :meth:`HydraulicActuator.advance` as 0-d arrays: called once per simulated
+# step on small batches, its cost is call overhead, and numpy broadcasts 0-d arrays faster
+# than Python floats (same values, same results).
+_SMALL_N, _LARGE_N, _ONE, _TWO = (np.array(v) for v in (SMALL_AMPLITUDE_N, LARGE_AMPLITUDE_N, 1.0, 2.0))
 
 
 @dataclass(frozen=True)
@@ -78,6 +82,7 @@ class HydraulicActuator:
         object.__setattr__(self, "force_limit", require_positive("force_limit", self.force_limit))
         if self.rate_limit is not None:
             object.__setattr__(self, "rate_limit", require_positive("rate_limit", self.rate_limit))
+        object.__setattr__(self, "_limits", (np.array(-self.force_limit), np.array(self.force_limit)))
 
     @staticmethod
     def bandwidth_hz(amplitude, *, bandwidth_scale=1.0) -> np.ndarray:
@@ -98,17 +103,18 @@ class HydraulicActuator:
 
     def advance(self, force, command, h: float, coefficients: tuple) -> ActuatorStep:
         """:meth:`step` with the coefficients of :meth:`omega_h_coefficients` computed once per run."""
-        target = np.minimum(np.maximum(command, -self.force_limit), self.force_limit)
+        low, high = self._limits
+        target = np.minimum(np.maximum(command, low), high)
         saturated = target != command
-        amplitude = np.minimum(np.maximum(np.abs(target), SMALL_AMPLITUDE_N), LARGE_AMPLITUDE_N)
+        amplitude = np.minimum(np.maximum(np.abs(target), _SMALL_N), _LARGE_N)
         omega_h = coefficients[0] + coefficients[1] * amplitude
         decay = np.exp(-omega_h)
         gap = force - target
         final = target + gap * decay
         if self.rate_limit is None:
-            phi1 = (1.0 - decay) / omega_h
+            phi1 = (_ONE - decay) / omega_h
             mean = target + gap * phi1
-            double = target + gap * (2.0 * (1.0 - phi1) / omega_h)  # 2 (omega h - 1 + E)/(omega h)^2
+            double = target + gap * (_TWO * (_ONE - phi1) / omega_h)  # 2 (omega h - 1 + E)/(omega h)^2
         else:
             bound = self.rate_limit * h
             final = force + np.minimum(np.maximum(final - force, -bound), bound)

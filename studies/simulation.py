@@ -32,6 +32,12 @@ reported as *growing*; one whose actuators are saturated during more than half
 of the last third is reported as a *limit-cycle* (a loop that chatters between
 the force limits is not tracking, even if it stays in range). All three give
 ``stable = False``.
+
+Cost. The time loop is one Python iteration per sample; for small batches its
+cost is numpy call overhead, so the loop's scalars are 0-d arrays, the
+reference is indexed as 1-element views, and the tracking statistics are
+buffered and reduced in blocks (:class:`_Tally`); the trajectories are the same
+to the bit as a step-by-step formulation, the RMS sums to round-off.
 """
 
 from __future__ import annotations
@@ -208,25 +214,31 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     rng = np.random.default_rng(seed)
     noisy = bool(np.any(p.length_noise > 0))
     frictional = bool(np.any(p.coulomb_friction > 0) or np.any(p.viscous_friction > 0))
+    # Scalars of the time loop as 0-d arrays: numpy broadcasts them faster than Python floats,
+    # which matters when the per-step cost is call overhead (small batches); the values are unchanged.
+    const = lambda v: np.array(v, dtype=float)  # noqa: E731
     lam, r, psi = geometry.lam, geometry.crank, geometry.psi
-    a_sq, b_cos, lam_r = lam**2 + r**2, 2.0 * lam * r, lam * r
-    cpsi, spsi = math.cos(psi), math.sin(psi)
+    a_sq, b_cos, lam_r = const(lam**2 + r**2), const(2.0 * lam * r), lam * r
+    psi_, one, minus_one = const(psi), const(1.0), const(-1.0)
     low, high = geometry.angle_range
-    kmin, kmax = geometry.min_length, geometry.max_length
+    low_, high_ = const(low), const(high)
+    kmin, kmax = const(geometry.min_length), const(geometry.max_length)
     h = dt / substeps
+    h_, half_h2 = const(h), const(0.5 * h * h)
     iff = dc.inertia_est if dc.feedforward else 0.0
-    va, vb = dc.velocity_filter_coefficients()
-    ad, bd, cd, dd, d1 = dc.ad, dc.bd[:, 0:1], dc.cd[0:1, :], dc.dd, dc.derivative_gain
+    va, vb = (const(v) for v in dc.velocity_filter_coefficients())
+    ad, bd, cd, dd, d1 = dc.ad, dc.bd[:, 0:1], dc.cd[0:1, :], const(dc.dd), const(dc.derivative_gain)
     inv_inertia = 1.0 / p.inertia
 
-    sign = np.array([[1.0], [-1.0]])
+    signed_arm = np.array([[lam_r], [-lam_r]])
+    pair = np.empty((2, nb))
 
     def arms(g):
         """J(g) of Eq. 7 and the lengths of Eqs. 1-2, both (2, B): row i for actuator i."""
-        pair = np.empty((2, nb))
-        pair[0], pair[1] = g, psi - g
+        pair[0] = g
+        pair[1] = psi_ - g
         rho = np.sqrt(a_sq - b_cos * np.cos(pair))
-        return (lam_r * sign) * np.sin(pair) / rho, rho
+        return signed_arm * np.sin(pair) / rho, rho
 
     gamma = np.full(nb, ref.position[0])
     omega = np.full(nb, ref.velocity[0])
@@ -237,20 +249,20 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     alive = np.ones(nb, dtype=bool)
     div_time = np.full(nb, math.inf)
     start = int(math.ceil(metrics_start_s * rate_hz - 1e-9))
-    sum_e2, max_e = np.zeros(nb), np.zeros(nb)
-    peak_f, sat_count = np.zeros((2, nb)), np.zeros(nb)
-    win = max(1, steps // 3)
-    env_prev, env_last, sat_last = np.zeros(nb), np.zeros(nb), np.zeros(nb)
+    threshold_ = const(threshold)
     if record:
         rec_angle, rec_torque = np.empty((steps, nb)), np.empty((steps, nb))
         rec_force, rec_sat = np.empty((steps, 2, nb)), np.empty((steps, nb), dtype=bool)
     bw_scale, disturbance = p.bandwidth_scale, p.disturbance
-    pos, vel, acc = ref.position, ref.velocity, ref.acceleration
+    # the reference per step as 1-element views (array-array operations are the cheapest calls)
+    pos, vel = ref.position[:, None], ref.velocity[:, None]
+    feedforward = (iff * ref.acceleration)[:, None]
     noise_std = p.length_noise
+    tally = _Tally(nb, steps, start)
 
     scalar_state = dc.states == 1
     if scalar_state:
-        a_1, b_1, c_1 = float(ad[0, 0]), float(bd[0, 0]), float(cd[0, 0])
+        a_1, b_1, c_1 = const(ad[0, 0]), const(bd[0, 0]), const(cd[0, 0])
         xc = np.zeros(nb)
     act_coeffs = actuator.omega_h_coefficients(h, bw_scale)
     j_true, rho = arms(gamma)
@@ -258,9 +270,9 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         gamma_k, force_k = gamma, force
         e_true = pos[k] - gamma
         rho_m = np.minimum(np.maximum(rho + rng.standard_normal((2, nb)) * noise_std, kmin), kmax) if noisy else rho
-        cosines = np.minimum(np.maximum((a_sq - rho_m * rho_m) / b_cos, -1.0), 1.0)
+        cosines = np.minimum(np.maximum((a_sq - rho_m * rho_m) / b_cos, minus_one), one)
         arcs = np.arccos(cosines)
-        gm = np.where(rho_m[0] > rho_m[1], arcs[0], psi - arcs[1])  # Eqs. 3-4
+        gm = np.where(rho_m[0] > rho_m[1], arcs[0], psi_ - arcs[1])  # Eqs. 3-4
         v_est = va * v_est + vb * (gm - (gm if gm_prev is None else gm_prev))
         gm_prev = gm
         e = pos[k] - gm
@@ -271,7 +283,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         elif dc.states:
             u = u + (cd @ xc)[0]
             xc = ad @ xc + bd * e
-        tau = iff * acc[k] + u
+        tau = feedforward[k] + u
         j_meas = arms(gm)[0] if noisy else j_true  # without noise gamma_m = gamma to round-off
         f_cmd = allocator.pairwise(j_meas, tau)
         for sub in range(substeps):
@@ -283,33 +295,29 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
             if frictional:
                 drag = p.coulomb_friction * np.tanh(omega / FRICTION_VELOCITY) + p.viscous_friction * omega
                 t_mean, t_double = t_mean - drag, t_double - drag
-            gamma = gamma + h * omega + (0.5 * h * h) * t_double * inv_inertia
-            omega = omega + h * t_mean * inv_inertia
+            gamma = gamma + h_ * omega + half_h2 * t_double * inv_inertia
+            omega = omega + h_ * t_mean * inv_inertia
             force = act.final
         sat = act.saturated[0] | act.saturated[1]
         if record:
             rec_angle[k], rec_torque[k], rec_force[k], rec_sat[k] = gamma_k, tau, force_k, sat
         ae = np.abs(e_true)
-        if k >= start:
-            sum_e2 += e_true * e_true
-            np.maximum(max_e, ae, out=max_e)
-        np.maximum(peak_f, np.abs(act.mean), out=peak_f, where=alive)
-        sat_count += sat & alive
-        if k >= steps - win:
-            np.maximum(env_last, ae, out=env_last)
-            sat_last += sat
-        elif k >= steps - 2 * win:
-            np.maximum(env_prev, ae, out=env_prev)
-        bad = ~((gamma >= low) & (gamma <= high) & (ae <= threshold))
-        if bad.any():
+        tally.add(ae, act.mean, sat, alive)
+        good = (gamma >= low_) & (gamma <= high_) & (ae <= threshold_)
+        if not good.all():
+            tally.flush(alive)  # the samples up to this one count with the runs alive during them
+            bad = ~good
             newly = bad & alive
             div_time[newly] = (k + 1) * dt
-            alive &= ~bad
-            gamma = np.where(alive, gamma, np.clip(np.nan_to_num(gamma, nan=pos[0]), low, high))
+            alive &= good
+            gamma = np.where(alive, gamma, np.clip(np.nan_to_num(gamma, nan=pos[0, 0]), low, high))
             omega, v_est = np.where(alive, omega, 0.0), np.where(alive, v_est, 0.0)
             force = np.where(alive, force, 0.0)
             xc = np.where(alive, xc, 0.0)
         j_true, rho = arms(gamma)
+    tally.flush(alive)
+    sum_e2, max_e, peak_f, sat_count = tally.sum_e2, tally.max_e, tally.peak_f, tally.sat_count
+    env_prev, env_last, sat_last, win = tally.env_prev, tally.env_last, tally.sat_last, tally.win
 
     counted = max(1, steps - start)
     rms = np.sqrt(sum_e2 / counted)
@@ -326,6 +334,60 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         return SimulationResult(controller=controller.name, description=description, time=time, reference=ref,
                                 metrics=metrics)
     return SimulationResult(controller=controller.name, description=description, time=time, reference=ref,
-                            metrics=metrics, angle=rec_angle.T.copy(), error=pos[None, :] - rec_angle.T,
+                            metrics=metrics, angle=rec_angle.T.copy(), error=ref.position[None, :] - rec_angle.T,
                             torque=rec_torque.T.copy(), forces=rec_force.transpose(2, 0, 1).copy(),
                             saturated=rec_sat.T.copy())
+
+
+class _Tally:
+    """Per-step tracking statistics of :func:`simulate`, buffered and reduced a block of steps at a time.
+
+    Each step stores |e|, the mean actuator forces and the saturation flags
+    (three copies instead of a dozen small numpy calls); :meth:`flush` folds the
+    buffered steps into the running sums and maxima: sum of e^2 and max |e| from
+    ``start`` on, the error envelopes of the last two thirds, peak |f| and
+    saturated steps of the runs alive (``alive`` must not change between
+    flushes), saturated steps of the last third. Sums are accumulated block
+    by block, so they equal the step-by-step ones to round-off; maxima and
+    counts exactly.
+    """
+
+    BLOCK = 256
+
+    def __init__(self, nb: int, steps: int, start: int):
+        self.steps, self.start, self.win = steps, start, max(1, steps // 3)
+        self.sum_e2, self.max_e = np.zeros(nb), np.zeros(nb)
+        self.peak_f, self.sat_count = np.zeros((2, nb)), np.zeros(nb)
+        self.env_prev, self.env_last, self.sat_last = np.zeros(nb), np.zeros(nb), np.zeros(nb)
+        size = min(self.BLOCK, steps)
+        self._ae, self._mean = np.empty((size, nb)), np.empty((size, 2, nb))
+        self._sat = np.empty((size, nb), dtype=bool)
+        self._k0, self._n = 0, 0  # first step in the buffer, steps buffered
+
+    def add(self, ae, mean, sat, alive) -> None:
+        n = self._n
+        self._ae[n], self._mean[n], self._sat[n] = ae, mean, sat
+        self._n = n + 1
+        if self._n == self._ae.shape[0]:
+            self.flush(alive)
+
+    def flush(self, alive) -> None:
+        n, k0 = self._n, self._k0
+        if not n:
+            return
+        ae, sat = self._ae[:n], self._sat[:n]
+        counted = ae[max(0, self.start - k0):]
+        if counted.size:
+            self.sum_e2 += np.sum(counted * counted, axis=0)
+            np.maximum(self.max_e, counted.max(axis=0), out=self.max_e)
+        np.maximum(self.peak_f, np.abs(self._mean[:n]).max(axis=0), out=self.peak_f, where=alive)
+        self.sat_count += np.count_nonzero(sat, axis=0) * alive
+        last, prev = self.steps - self.win, self.steps - 2 * self.win  # last third from ``last``, the one before
+        if k0 + n > last:
+            tail = slice(max(0, last - k0), n)
+            np.maximum(self.env_last, ae[tail].max(axis=0), out=self.env_last)
+            self.sat_last += np.count_nonzero(sat[tail], axis=0)
+        if k0 < last and k0 + n > prev:
+            mid = ae[max(0, prev - k0):min(n, last - k0)]
+            np.maximum(self.env_prev, mid.max(axis=0), out=self.env_prev)
+        self._k0, self._n = k0 + n, 0

@@ -145,3 +145,43 @@ def test_hydraulic_loop_agrees_with_continuous_solve_ivp():
     # percent of the RMS error (0.05 % over 10 s when measured), 0.2 mrad in angle.
     assert res.metrics.rms_error_rad[0] == pytest.approx(np.sqrt(np.mean(e_ref**2)), rel=DISCRETISATION_TOL)
     assert np.max(np.abs(res.angle[0] - gamma)) < 5e-4
+
+
+# Block sums of e^2 against step-by-step ones: round-off of a few ulps of the sum.
+TALLY_SUM_RTOL = 1e-12
+
+
+@pytest.mark.parametrize("steps, start", [(1000, 0), (700, 333), (5, 2), (2, 0)])
+def test_tally_blocks_equal_step_by_step_accumulation(steps, start):
+    """studies.simulation._Tally (buffered, flushed on divergence) against the per-step updates it replaced."""
+    from studies.simulation import _Tally
+
+    rng = np.random.default_rng(steps)
+    nb = 3
+    ae, mean = np.abs(rng.standard_normal((steps, nb))), rng.standard_normal((steps, 2, nb)) * 300
+    sat = rng.random((steps, nb)) < 0.3
+    dies = {steps // 2: 1, steps - 1: 2}  # run 1 diverges mid-way, run 2 at the last step
+    tally, alive = _Tally(nb, steps, start), np.ones(nb, dtype=bool)
+    win = max(1, steps // 3)
+    sum_e2, max_e, peak_f, sat_count = np.zeros(nb), np.zeros(nb), np.zeros((2, nb)), np.zeros(nb)
+    env_prev, env_last, sat_last = np.zeros(nb), np.zeros(nb), np.zeros(nb)
+    for k in range(steps):
+        if k >= start:
+            sum_e2 += ae[k] ** 2
+            np.maximum(max_e, ae[k], out=max_e)
+        np.maximum(peak_f, np.abs(mean[k]), out=peak_f, where=alive)
+        sat_count += sat[k] & alive
+        if k >= steps - win:
+            np.maximum(env_last, ae[k], out=env_last)
+            sat_last += sat[k]
+        elif k >= steps - 2 * win:
+            np.maximum(env_prev, ae[k], out=env_prev)
+        tally.add(ae[k], mean[k], sat[k], alive)
+        if k in dies:
+            tally.flush(alive)
+            alive[dies[k]] = False
+    tally.flush(alive)
+    np.testing.assert_allclose(tally.sum_e2, sum_e2, rtol=TALLY_SUM_RTOL)
+    for got, want in [(tally.max_e, max_e), (tally.peak_f, peak_f), (tally.sat_count, sat_count),
+                      (tally.env_prev, env_prev), (tally.env_last, env_last), (tally.sat_last, sat_last)]:
+        np.testing.assert_array_equal(got, want)
