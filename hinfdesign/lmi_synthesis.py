@@ -29,31 +29,47 @@ and the controller is recovered from M N' = I - X Y (SVD split for conditioning)
 Minimising gamma drives I - X Y towards singularity, so a second solve fixes
 gamma <= (1 + backoff) gamma_min and minimises trace(X + Y).
 
-Reconstruction: both the explicit SGC formulas (M N' = I - X Y split by an
-SVD) and a fixed-Lyapunov bounded-real LMI in the controller matrices
-(X_cl = [[Y, Y - X^-1], [Y - X^-1, Y - X^-1]], Gahinet-Apkarian 1994 Sec. 4)
-are tried, each certified on the exact problem; the better one is returned.
+Solve and reconstruction (:mod:`hinfdesign.lmi_sgc`): the system matrix
+[[A, B], [C, 0]] is diagonally balanced, stage 1 is re-solved once in
+coordinates where its X, Y are balanced, the back-off stage is retried at a
+larger back-off when Clarabel fails, and both the explicit SGC formulas and a
+fixed-Lyapunov bounded-real LMI in the controller matrices (Gahinet-Apkarian
+1994 Sec. 4) are tried in each coordinate system; every candidate is certified
+on the exact problem and the best one is returned.
 
 Measured (certified gamma / solver's minimum on the shifted problem):
 
 ================  =========  ======================  =====================================
 problem           epsilon    certified (exact)       LMI minimum (shifted)
 ================  =========  ======================  =====================================
-paper, b=3 w_a    0.1        gamma* (1 + 5.6e-3)     gamma* (1 + 1e-8)
-paper, b=3 w_a    0.01       unstable                gamma* (1 + 2e-5)
-paper, b=3 w_a    1e-3       Clarabel fails          (with X, Y <= 1e6 I: ~1e2)
+paper, b=3 w_a    0.1        gamma* (1 + 2.0e-2)     gamma* (1 + 3e-8)
+paper, b=3 w_a    0.01       gamma* (1 + 4.7e-3)     gamma* (1 + 2e-5)
+paper, b=3 w_a    1e-3       unstable                gamma* (1 + 0.13)
 paper, b=4 w_a    0.1        |W(inf)| (attained)     |W(inf)|
-paper, b=2.5 w_a  0.1        |W(inf)| (1 + 7.8e-2)   |W(inf)| (1 + 4e-4)
-mixed (W2, W3)    any        Clarabel fails          -
+paper, b=2.5 w_a  0.1        |W(inf)| (1 + 0.22)     |W(inf)| (1 + 5e-4)
+paper, b=2.5 w_a  0.01       |W(inf)| (1 + 8.6e-3)   |W(inf)| (1 + 2.5e-3)
+mixed (W2, W3)    0.1        0.949                   0.20041
+mixed (W2, W3)    0.01       0.893                   0.20053
+mixed (W2, W3)    1e-3       0.21251                 0.20953
 ================  =========  ======================  =====================================
 
-So the LMI's *value* converges to the optimum as epsilon -> 0, but
-[[X, I], [I, Y]] has condition 2e9-8e11: the problem is singular (D12 = 0 for
-the paper's weight) and the shifted weight modes need Lyapunov variables
-growing as epsilon -> 0 (bounding them at 1e6 costs four orders of magnitude
-in gamma at epsilon = 1e-3), so no reconstruction recovers a controller near
-the LMI's value. The Youla method is the reference; this one is the
-cross-check the issue asks for, with its bounds stated as above.
+Mixed case (issue 4; omega0 = 202 rad/s, so epsilon = 0.1 moves the 1/s^2
+of W1 to -20 rad/s, beyond omega_a = 15): the shifted W1 is pointwise below
+W1 (|j w + e|^2 >= w^2) and the full-order LMI attains the shifted optimum,
+so its minimum is a *lower bound* on the exact optimum, while every certified
+gamma is an upper bound. At epsilon = 1e-3 this brackets the exact optimum in
+[0.2095, 0.2125], against the interpolation bound 0.2 = |W3(0)| and Youla's
+0.2135 (N = 16, pole 15). At larger epsilon the shifted problem no longer
+asks for the low-frequency gain that W1's double pole needs, and the
+controllers certify far worse (0.56-0.95). Before the system-matrix
+balancing Clarabel failed at every epsilon (:mod:`hinfdesign.lmi_sgc`).
+
+On the paper's problem [[X, I], [I, Y]] has condition 1e9-1e11: the problem
+is singular (D12 = 0 for the paper's weight) and the shifted weight modes
+need Lyapunov variables growing as epsilon -> 0, so no reconstruction
+recovers a controller near the LMI's value at epsilon = 1e-3. The Youla
+method is the reference; this one is the cross-check the issue asks for, with
+its bounds stated as above.
 """
 
 from __future__ import annotations
@@ -64,10 +80,10 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
-import scipy.linalg
 
 from .coprime import realize_common_denominator, split_imaginary_axis_factor
 from .errors import InvalidArgumentError, SolverError
+from .lmi_sgc import solve_sgc
 from .mixed_sensitivity import OBJECTIVES, MixedSensitivityProblem
 from .synthesis_result import SynthesisResult, certify, finish_result
 from .validation import require_positive
@@ -78,9 +94,6 @@ __all__ = ["GeneralizedPlant", "generalized_plant", "lmi_synthesis", "lmi_epsilo
 # Only epsilon ~ 0.1 omega0 gives a usable controller on the paper's problem (see the convergence table).
 DEFAULT_EPSILON = 1e-1
 DEFAULT_BACKOFF = 1e-2
-# Strictness margin of the LMIs (normalised problem).
-_MARGIN = 1e-8
-_CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 500}
 
 
 @dataclass(frozen=True)
@@ -194,147 +207,6 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
                             outputs=tuple(outputs), epsilon=epsilon, omega0=fact.omega0, gain0=fact.gain0)
 
 
-def _status_ok(status: str) -> bool:
-    import cvxpy as cp
-    return status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
-
-
-def _solve_sgc(p: GeneralizedPlant, backoff: float, notes: list, variable_bound: float | None = None):
-    import cvxpy as cp
-    a, t = scipy.linalg.matrix_balance(p.a, permute=False, separate=False)
-    tv = np.diag(t)
-    b1, b2 = p.b1 / tv[:, None], p.b2 / tv[:, None]
-    c2 = p.c2 * tv[None, :]
-    sigma = max(float(np.max(np.abs(p.d11))), float(np.max(np.abs(p.c1))), 1e-300)
-    c1 = p.c1 * tv[None, :] / sigma
-    d11, d12, d21 = p.d11 / sigma, p.d12 / sigma, p.d21
-    n, nz = a.shape[0], c1.shape[0]
-    x = cp.Variable((n, n), symmetric=True)
-    y = cp.Variable((n, n), symmetric=True)
-    ah = cp.Variable((n, n))
-    bh = cp.Variable((n, 1))
-    ch = cp.Variable((1, n))
-    dh = cp.Variable((1, 1))
-    gamma = cp.Variable()
-    m11 = a @ x + x @ a.T + b2 @ ch + (b2 @ ch).T
-    m21 = ah + (a + b2 @ dh @ c2).T
-    m22 = a.T @ y + y @ a + bh @ c2 + (bh @ c2).T
-    m31 = (b1 + b2 @ dh @ d21).T
-    m32 = (y @ b1 + bh @ d21).T
-    m41 = c1 @ x + d12 @ ch
-    m42 = c1 + d12 @ dh @ c2
-    m43 = d11 + d12 @ dh @ d21
-    lmi = cp.bmat([[m11, m21.T, m31.T, m41.T],
-                   [m21, m22, m32.T, m42.T],
-                   [m31, m32, -gamma * np.eye(1), m43.T],
-                   [m41, m42, m43, -gamma * np.eye(nz)]])
-    lmi = 0.5 * (lmi + lmi.T)
-    coupling = cp.bmat([[x, np.eye(n)], [np.eye(n), y]])
-    coupling = 0.5 * (coupling + coupling.T)
-    constraints = [lmi << -_MARGIN * np.eye(2 * n + 1 + nz), coupling >> _MARGIN * np.eye(2 * n),
-                   ]
-    if variable_bound is not None:
-        constraints += [x << variable_bound * np.eye(n), y << variable_bound * np.eye(n)]
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            stage1 = cp.Problem(cp.Minimize(gamma), constraints)
-            stage1.solve(solver=cp.CLARABEL, **_CLARABEL)
-            if not _status_ok(stage1.status):
-                raise SolverError("the Gahinet-Apkarian LMI was not solved; increase epsilon or the back-off",
-                                  solver="CLARABEL", status=str(stage1.status))
-            gamma_min = float(gamma.value)
-            status = str(stage1.status)
-            if backoff > 0:
-                stage2 = cp.Problem(cp.Minimize(cp.trace(x) + cp.trace(y)),
-                                    constraints + [gamma <= gamma_min * (1 + backoff)])
-                stage2.solve(solver=cp.CLARABEL, **_CLARABEL)
-                if not _status_ok(stage2.status):
-                    raise SolverError("the back-off LMI was not solved; increase the back-off", solver="CLARABEL",
-                                      status=str(stage2.status))
-                status = str(stage2.status)
-    except cp.error.SolverError as exc:
-        raise SolverError(f"Clarabel failed on the LMI: {exc}", solver="CLARABEL", status="exception") from None
-    if status != cp.OPTIMAL:
-        notes.append("CLARABEL reported an inaccurate solution of the LMI; the controller is certified "
-                     "independently, but consider a larger epsilon or back-off")
-    xv, yv = 0.5 * (x.value + x.value.T), 0.5 * (y.value + y.value.T)
-    cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
-    mats = (a, b1, b2, c1, c2, d11, d12, d21)
-    candidates = {"explicit": _explicit_controller(mats, xv, yv, ah.value, bh.value, ch.value, dh.value, notes)}
-    try:
-        candidates["fixed-lyapunov"] = _fixed_lyapunov_controller(mats, xv, yv)
-    except SolverError as exc:
-        notes.append(f"the fixed-Lyapunov reconstruction failed ({exc}); using the explicit formulas only")
-    # controller input y and output u are unchanged by the state balancing of the plant
-    return candidates, float(gamma.value) * sigma, gamma_min * sigma, status, cond
-
-
-def _explicit_controller(mats, xv, yv, ahv, bhv, chv, dhv, notes):
-    """SGC 1997 inverse change of variables with M N' = I - X Y split by an SVD (balanced factors)."""
-    a, b1, b2, c1, c2, d11, d12, d21 = mats
-    n = a.shape[0]
-    u, s, vt = np.linalg.svd(np.eye(n) - xv @ yv)
-    m_mat = u * np.sqrt(s)[None, :]
-    n_mat = vt.T * np.sqrt(s)[None, :]
-    if s.min() <= 1e-13 * s.max():
-        notes.append(f"I - X Y is nearly singular (condition {s.max() / max(s.min(), 1e-300):.2g}); "
-                     "increase the back-off")
-    dk = dhv
-    m_inv_t = np.linalg.inv(m_mat).T
-    ck = (chv - dk @ c2 @ xv) @ m_inv_t
-    bk = np.linalg.solve(n_mat, bhv - yv @ b2 @ dk)
-    ak = np.linalg.solve(n_mat, ahv - n_mat @ bk @ c2 @ xv - yv @ b2 @ ck @ m_mat.T
-                         - yv @ (a + b2 @ dk @ c2) @ xv) @ m_inv_t
-    return ak, bk, ck, dk
-
-
-def _fixed_lyapunov_controller(mats, xv, yv):
-    r"""Controller from the bounded-real LMI with the closed-loop Lyapunov matrix fixed (Gahinet-Apkarian 1994, Sec. 4).
-
-    X_cl = [[Y, Y - X^-1], [Y - X^-1, Y - X^-1]] has (X_cl^-1)_11 = X and is
-    positive definite iff [[X, I], [I, Y]] is. With X_cl fixed the closed-loop
-    bounded-real LMI is linear in Theta = [[A_K, B_K], [C_K, D_K]], solved
-    without inverting the ill-conditioned M, N of the explicit formulas.
-    """
-    import cvxpy as cp
-    a, b1, b2, c1, c2, d11, d12, d21 = mats
-    n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
-    x_inv = np.linalg.inv(xv)
-    e = yv - x_inv
-    e = 0.5 * (e + e.T)
-    p = np.block([[yv, e], [e, e]])
-    theta = cp.Variable((n + 1, n + 1))
-    gamma = cp.Variable()
-    zero = np.zeros((n, n))
-    a0 = np.block([[a, zero], [zero, zero]])
-    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, 1))]])
-    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((1, n))]])
-    b0 = np.vstack([b1, np.zeros((n, nw))])
-    d21t = np.vstack([np.zeros((n, nw)), d21])
-    c0 = np.hstack([c1, np.zeros((nz, n))])
-    d12t = np.hstack([np.zeros((nz, n)), d12])
-    acl = a0 + bt @ theta @ ct
-    bcl = b0 + bt @ theta @ d21t
-    ccl = c0 + d12t @ theta @ ct
-    dcl = d11 + d12t @ theta @ d21t
-    lmi = cp.bmat([[acl.T @ p + p @ acl, p @ bcl, ccl.T],
-                   [bcl.T @ p, -gamma * np.eye(nw), dcl.T],
-                   [ccl, dcl, -gamma * np.eye(nz)]])
-    lmi = 0.5 * (lmi + lmi.T)
-    prob = cp.Problem(cp.Minimize(gamma), [lmi << 0])
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            prob.solve(solver=cp.CLARABEL, **_CLARABEL)
-    except cp.error.SolverError as exc:
-        raise SolverError(f"Clarabel failed: {exc}", solver="CLARABEL", status="exception") from None
-    if not _status_ok(prob.status):
-        raise SolverError("the fixed-Lyapunov LMI was not solved", solver="CLARABEL", status=str(prob.status))
-    t = theta.value
-    return t[:n, :n], t[:n, n:], t[n:, :n], t[n:, n:]
-
-
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
                   backoff: float = DEFAULT_BACKOFF, variable_bound: float | None = None,
                   reduction_rtol: float = 1e-4) -> SynthesisResult:
@@ -365,7 +237,8 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     t0 = time.perf_counter()
     if variable_bound is not None:
         variable_bound = require_positive("variable_bound", variable_bound)
-    candidates, solver_gamma, gamma_min, status, cond = _solve_sgc(plant, backoff, notes, variable_bound)
+    mats = (plant.a, plant.b1, plant.b2, plant.c1, plant.c2, plant.d11, plant.d12, plant.d21)
+    candidates, solver_gamma, gamma_min, status, cond = solve_sgc(mats, backoff, notes, variable_bound)
     solve_seconds = time.perf_counter() - t0
     w0, g0 = plant.omega0, plant.gain0
     certified = {}

@@ -95,7 +95,7 @@ def mixed_table(omega_a: float, inertia: float) -> list[dict]:
     bound, _ = problem.lower_bound()
     runs = [(f"youla-{form}", f"N={n} pole={omega_a:g}", lambda f=form, n=n: youla_synthesis(
         problem, basis_size=n, basis_pole=omega_a, formulation=f)) for n in (8, 16) for form in ("socp", "kyp")]
-    runs += [("lmi", f"eps={eps:g}", lambda e=eps: lmi_synthesis(problem, epsilon=e)) for eps in (1e-1, 1e-2)]
+    runs += [("lmi", f"eps={eps:g}", lambda e=eps: lmi_synthesis(problem, epsilon=e)) for eps in (1e-1, 1e-2, 1e-3)]
     rows = []
     for method, setting, fn in runs:
         with warnings.catch_warnings():
