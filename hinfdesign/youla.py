@@ -28,7 +28,7 @@ Both optimise over the same finite basis, so they agree to solver accuracy
 with each other; the basis optimum is above the true optimum by a basis
 truncation error that shrinks with the basis size and depends on the pole
 (on the mixed-sensitivity test case, a pole near omega_a does far better
-than the geometric-mean omega0; see the bench's convergence table).
+than the geometric-mean omega0, hence :func:`default_basis_pole`).
 
 Everything is solved in scaled frequency x = s/omega0, objective normalised by
 its value at c = 0 and coefficients by their column norms. The achieved gamma
@@ -66,7 +66,8 @@ from .validation import require_choice
 from .youla_kyp import solve_kyp
 from .youla_socp import corner_frequencies, cutting_plane_socp, frequency_grid
 
-__all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_synthesis", "FORMULATIONS"]
+__all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_synthesis", "default_basis_pole",
+           "FORMULATIONS"]
 
 FORMULATIONS = ("socp", "kyp")
 DEFAULT_BASIS_SIZE = 16
@@ -152,8 +153,24 @@ class _Evaluator:
         return float(np.linalg.norm(a[0] + b[0] @ coefficients))
 
 
+def default_basis_pole(problem: MixedSensitivityProblem) -> float:
+    """The Laguerre pole used when none is given: the frequency scale of W1 alone (rad/s).
+
+    The geometric mean of W1's nonzero pole and zero magnitudes (with
+    multiplicity), i.e. the performance weight's band, where the closed-loop
+    bandwidth is set; the problem's omega0 when there is no W1. On the paper's
+    problem (W1 only) this is omega0 itself (19.7 rad/s for omega_a = 15). On
+    the mixed-sensitivity case of issue 4, omega0 (202 rad/s) is pulled up by the
+    300-3000 rad/s corners of W2 and W3; measured at N = 16 (certified gamma,
+    lower bound 0.2): pole 10: 0.2113, 15: 0.2135, 19.7 (this rule): 0.2163,
+    26: 0.2205, 40: 0.2313, omega0 = 202: 0.5428.
+    """
+    from .mixed_sensitivity import _frequency_scale
+    return problem.omega0 if problem.w1 is None else _frequency_scale(problem.w1)
+
+
 def _scaled_basis(problem: MixedSensitivityProblem, size: int, pole: float | None) -> LaguerreBasis:
-    pole = problem.omega0 if pole is None else pole
+    pole = default_basis_pole(problem) if pole is None else pole
     basis = laguerre_basis(size, pole)  # validates size and pole in physical units
     return LaguerreBasis(pole=basis.pole / problem.omega0, size=basis.size, constant=True)
 
@@ -168,7 +185,8 @@ def youla_affine_maps(problem: MixedSensitivityProblem, omega, *, basis_size: in
     omega : array_like
         Frequencies in rad/s (>= 0; inf allowed).
     basis_size, basis_pole : int, float
-        Laguerre functions (plus a constant) and their pole (rad/s, default omega0).
+        Laguerre functions (plus a constant) and their pole (rad/s, default
+        :func:`default_basis_pole`).
     coprime_pole : float, optional
         Pole of the coprime factors and the base controller (rad/s, default omega0).
 
@@ -254,7 +272,7 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
     basis_size : int
         Number of Laguerre functions (a constant is always added).
     basis_pole : float, optional
-        Laguerre pole (rad/s, > 0); default the problem's omega0.
+        Laguerre pole (rad/s, > 0); default :func:`default_basis_pole` (W1's frequency scale).
     coprime_pole : float, optional
         Pole of the coprime factors / base controller (rad/s); default omega0.
     grid_points : int

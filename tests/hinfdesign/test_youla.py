@@ -145,3 +145,18 @@ def test_socp_grid_spans_every_corner_frequency_by_three_decades():
     assert grid[0] == 0.0 and math.isinf(grid[-1])
     assert grid[1] == pytest.approx(15.0e-3, rel=1e-4) and grid[-2] == pytest.approx(3000.0e3, rel=1e-4)
     assert np.all(np.isin(corners, grid))
+
+
+def test_default_basis_pole_follows_the_performance_weight():
+    # youla.default_basis_pole: W1's frequency scale, (15^3 45)^(1/4) for Eq. 20 with omega_a = 15, b = 45;
+    # on the paper's problem (W1 only) it is omega0, so the acceptance designs above are unchanged.
+    from hinfdesign.youla import default_basis_pole
+    expected = (15.0**3 * 45.0) ** 0.25
+    assert default_basis_pole(paper_problem()) == pytest.approx(expected, rel=1e-9)
+    mixed = paper_problem(w2=MIXED_W2, w3=MIXED_W3)
+    assert mixed.omega0 > 10 * expected  # pulled up by the 300-3000 rad/s corners of W2 and W3
+    assert default_basis_pole(mixed) == pytest.approx(expected, rel=1e-9)
+    # measured at N = 8: 0.231 with the default against 1.54 with omega0 (docstring: 0.2163 vs 0.5428 at N = 16)
+    default = youla_synthesis(mixed, basis_size=8)
+    at_omega0 = youla_synthesis(mixed, basis_size=8, basis_pole=mixed.omega0)
+    assert default.gamma < 0.5 * at_omega0.gamma
