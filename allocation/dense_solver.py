@@ -2,27 +2,48 @@
 
 Chosen after measurement (``shared/notes/peers.md``): DAQP answers these tiny
 QPs in about 4 us, against 30-50 us for Clarabel set up directly and about
-1 ms for a cvxpy re-solve. Per sample (a Python loop over the batch):
+1 ms for a cvxpy re-solve. The problem is that of :mod:`allocation.problem`,
+with the (reachable, :func:`allocation.problem.reachable_preload`) preload.
+A vectorised screen first sorts the samples by route; then, per sample:
 
-1. the exact problem: minimise the norm subject to ``J^T f = tau``, the box
-   and the (reachable, :func:`allocation.problem.reachable_preload`) preload;
-   2-norm as a QP, infinity-norm (variables ``f, t``) and 1-norm
-   (``f, s``) as LPs;
-2. only if DAQP reports it infeasible: the least weighted torque error
-   ``|| P (J^T f - tau) ||^2`` over the box and preload, giving the unique
-   attainable torque ``tau*``; then step 1 with ``J^T f = tau*`` and, only
-   if DAQP finds that equality at a boundary point empty (round-off, ~2 % of
-   random saturated samples), with ``J^T f`` within ``TORQUE_BAND`` of
-   ``tau*`` (a band lets the forces move by band / sigma, hence not first);
+1. attainable, or not known to be unattainable: minimise the norm subject to
+   ``J^T f = tau``, the box and the preload (2-norm a QP; infinity-norm,
+   variables ``f, t``, and 1-norm, ``f, s``, LPs). DAQP's "infeasible" is
+   the verdict that the torque is out of reach;
+2. out of reach: the set of least-error forces is the face
+   ``{f in box and preload : J^T f = tau*}`` of the unique attainable torque
+   ``tau*``. It is found as:
+
+   - ``n = 1`` without preload, by the screen: ``tau`` beyond the extremes
+     ``sum_i max(j_i fmin_i, j_i fmax_i)`` (or the ``min``) of ``J^T f``; the
+     face is the box vertex there, with every ``f_i`` of a ``j_i = 0`` free;
+   - otherwise, by the least weighted torque error ``|| P (J^T f - tau) ||^2``
+     over the box and preload (forces ``f_1``, multipliers ``lam_1``). The
+     multipliers of one optimum hold for every optimum (the dual solution
+     does not depend on the primal one), so a bound or preload with a
+     non-zero ``lam_1`` is tight on the whole face (complementary
+     slackness) and is fixed as an equality;
+
+   on the free forces ``R``, the face is ``E_R f_R = E_R f_1,R`` with
+   ``E = [J^T; d^T]`` (the preload row where it is an equality). Where
+   ``E_R`` has full column rank (the generic saturated case, certified by
+   :func:`_clearly_full_column_rank` or an SVD) the face is the point
+   ``f_1`` and no more is solved. Otherwise the norm is minimised on the
+   face, written with the fixed bounds and an orthonormal basis of the row
+   space of ``E_R`` (:func:`_row_basis`): every equality row is then
+   independent of the others and of the fixed bounds, and ``f_1`` satisfies
+   them all, so the face is not empty up to round-off (the former
+   ``J^T f = tau*`` beside bounds implying it was reported empty by DAQP,
+   ~1 sample in 2000);
 3. for the LP norms, the least 2-norm among the optimal forces, as in the
    other solvers: a QP over the LP's optimal face, read off its multipliers
    (:meth:`_Sample._least_two_norm`), skipped where the face is a point.
 
-Singular Hessians (the LPs, stage 1's ``J P^2 J^T`` of rank n < m, the
+Singular Hessians (the LPs, stage 2's ``J P^2 J^T`` of rank n < m, the
 1-norm tie-break) are given to DAQP as they are: its proximal-point
 iterations solve them exactly (no ridge, so no bias), provided their stopping
-step ``eta_prox`` is tight (DAQP's default 1e-6 stopped stage 1 early, torque
-errors of 1e-5 were seen).
+step ``eta_prox`` is tight (DAQP's default 1e-6 stopped the least-error stage
+early, torque errors of 1e-5 were seen).
 
 Any DAQP exit flag other than optimal (or infeasible in step 1, which is the
 question asked) raises :class:`~hinfdesign.errors.SolverError` with the flag:
@@ -38,7 +59,8 @@ from hinfdesign.errors import SolverError
 
 from .problem import AllocationProblem, reachable_preload
 
-__all__ = ["solve_dense", "FACE_DUAL", "TORQUE_BAND", "DAQP_SETTINGS", "DAQP_STATUS"]
+__all__ = ["solve_dense", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
+           "DAQP_SETTINGS", "DAQP_STATUS"]
 
 _INF = 1e30  # DAQP's "no bound"
 # Accuracy asked of DAQP: forces are exact solutions of the final active set
@@ -52,31 +74,85 @@ DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000, "eta_prox": 1e-12}
 # genuine multiplier this small enlarges the face only to points whose norm
 # exceeds the optimum by ~1e-10 x their distance to it.
 FACE_DUAL = 1e-10
-# Half-width of the band around tau* = J^T f_1 in a saturated step 1 when the
-# equality is reported empty (relative to 1 + |tau*|): it moves f by at most
-# TORQUE_BAND / sigma_min(J), ~1e-9 relative for well-conditioned J.
-TORQUE_BAND = 1e-10
+# A least-error multiplier above this, relative to the largest, fixes its bound
+# or preload on the face (step 2). DAQP gives inactive constraints exactly 0
+# and active ones round-off of ~1e-16 relative; leaving a genuine smaller one
+# free loses nothing, since J^T f = tau* then implies it.
+LEAST_ERROR_DUAL = 1e-9
+# Singular values of the face's equality rows on the free forces below this
+# times ||E||_F (all forces) are round-off of a dependent row (one implied by
+# the fixed bounds); dropping one lets the torque move by at most this relative.
+FACE_RANK = 1e-10
+# A face is taken to be the point f1 without an SVD when the smallest singular value of its equality
+# rows on the free forces certainly exceeds this times ||E|| (_clearly_full_column_rank).
+POINT_CERTIFICATE = 1e-6
+# The screen calls a torque out of reach only beyond an extreme by this,
+# relative to 1 + the sum of the |terms| (the sum's round-off is ~m 1e-16 of it).
+SCREEN_TOL = 1e-12
+# Samples whose constraint data are built at once (bounds memory: CHUNK rows).
+CHUNK = 1024
 
 # DAQP's exit flags (daqp/include/constants.h): only 1 is accepted.
 DAQP_STATUS = {1: "optimal", 2: "soft optimal", 3: "no freedom", 4: "optimal inexact", -1: "infeasible",
                -2: "cycling", -3: "unbounded", -4: "iteration limit", -5: "nonconvex",
                -6: "overdetermined initial active set", -7: "time limit", -8: "unsupported"}
 
+_EQUALITY, _VERTEX, _LEAST_ERROR = 0, 1, 2
+
 
 def solve_dense(problem: AllocationProblem) -> np.ndarray:
     """Forces ``(N, m)`` solving every sample of ``problem``."""
     import daqp
 
-    preload = reachable_preload(problem)
+    route, vertex = _screen(problem)
     out = np.empty((problem.size, problem.m))
     solver = _Sample(problem, daqp.solve)
-    for k in range(problem.size):
-        out[k] = solver.solve(k, None if preload is None else preload[k])
+    for start in range(0, problem.size, CHUNK):
+        stop = min(problem.size, start + CHUNK)
+        solver.load(start, stop)
+        for k in range(start, stop):
+            out[k] = solver.solve(k, route[k], vertex[k])
     return np.clip(out, problem.fmin, problem.fmax)
 
 
+def _screen(problem: AllocationProblem):
+    """The route of every sample and, for ``n = 1`` without preload, the box vertex nearest ``tau``.
+
+    Per axis, ``J^T f`` over the box spans ``[sum_i min(J_ij fmin_i, J_ij fmax_i), sum_i max(...)]``: a
+    torque outside is out of reach (for ``n = 1`` without preload, exactly then). For ``n >= 2`` the same
+    test along ``y = tau`` (``tau^T J^T f <= sum_i max(y_i fmin_i, y_i fmax_i)`` with ``y = J tau``) catches
+    most of the rest; the remainder is found out by DAQP in step 1.
+    """
+    J, tau = problem.J, problem.tau
+    with np.errstate(invalid="ignore"):  # 0 * inf where a bound is absent and J_ij = 0: that term is 0
+        a, b = J * problem.fmin[:, :, None], J * problem.fmax[:, :, None]
+    a[J == 0.0], b[J == 0.0] = 0.0, 0.0
+    t_lo, t_hi = np.minimum(a, b).sum(axis=1), np.maximum(a, b).sum(axis=1)
+    route = np.full(problem.size, _EQUALITY, dtype=np.int8)
+    vertex = np.zeros((problem.size, problem.m))
+    if problem.n == 1 and not problem.has_preload:
+        above, below = tau[:, 0] > t_hi[:, 0], tau[:, 0] < t_lo[:, 0]
+        route[above | below] = _VERTEX
+        j = J[:, :, 0]
+        to_max = (j > 0) == above[:, None]
+        vertex = np.where(j == 0.0, 0.0, np.where(to_max, problem.fmax, problem.fmin))
+    else:
+        slack = SCREEN_TOL * (1.0 + np.abs(a).sum(axis=1) + np.abs(b).sum(axis=1))
+        out = np.any((tau > t_hi + slack) | (tau < t_lo - slack), axis=1)
+        if problem.n > 1:  # also along tau itself: y^T tau beyond the box's support sum_i max(y^T J_i f_i)
+            with np.errstate(invalid="ignore"):
+                y = np.einsum("kij,kj->ki", J, tau)
+                a, b = y * problem.fmin, y * problem.fmax
+            a[y == 0.0], b[y == 0.0] = 0.0, 0.0
+            reach = np.maximum(a, b).sum(axis=1)
+            out |= np.einsum("kj,kj->k", tau, tau) > reach + SCREEN_TOL * (1.0 + np.abs(a).sum(axis=1)
+                                                                          + np.abs(b).sum(axis=1))
+        route[out] = _LEAST_ERROR
+    return route, vertex
+
+
 class _Sample:
-    """Matrices for one (m, n, norm) reused across samples; rows are rewritten in place."""
+    """Constraint data for one (m, n, norm), built per chunk of samples; one sample's rows are views."""
 
     def __init__(self, problem: AllocationProblem, solve):
         self.p, self.solve_qp = problem, solve
@@ -86,10 +162,10 @@ class _Sample:
         w = np.ones(m) if problem.weights is None or problem.weights.ndim == 2 else problem.weights
         rows = n + (1 if problem.has_preload else 0)
         norm_rows = 0 if problem.norm == "2" else 2 * m
-        self.A = np.zeros((rows + norm_rows, self.nx))
-        self.sense = np.zeros(self.nx + rows + norm_rows, dtype=np.int32)
-        self.upper = np.zeros(self.nx + rows + norm_rows)
-        self.lower = np.zeros(self.nx + rows + norm_rows)
+        self.A0 = np.zeros((rows + norm_rows, self.nx))
+        self.sense0 = np.zeros(self.nx + rows + norm_rows, dtype=np.int32)
+        self.upper0 = np.zeros(self.nx + rows + norm_rows)
+        self.lower0 = np.zeros(self.nx + rows + norm_rows)
         self.cost = np.zeros(self.nx)
         self.H = np.zeros((self.nx, self.nx))
         if problem.norm == "2":
@@ -97,64 +173,111 @@ class _Sample:
         else:
             aux = np.arange(m, self.nx)
             r = slice(rows, rows + m), slice(rows + m, rows + 2 * m)
-            self.A[r[0], :m] = np.diag(w)
-            self.A[r[1], :m] = -np.diag(w)
-            self.A[rows:, m:] = -1.0 if problem.norm == "inf" else -np.vstack([np.eye(m), np.eye(m)])
-            self.upper[self.nx + rows:] = 0.0
-            self.lower[self.nx + rows:] = -_INF
-            self.upper[aux], self.lower[aux] = _INF, 0.0
+            self.A0[r[0], :m] = np.diag(w)
+            self.A0[r[1], :m] = -np.diag(w)
+            self.A0[rows:, m:] = -1.0 if problem.norm == "inf" else -np.vstack([np.eye(m), np.eye(m)])
+            self.upper0[self.nx + rows:] = 0.0
+            self.lower0[self.nx + rows:] = -_INF
+            self.upper0[aux], self.lower0[aux] = _INF, 0.0
             self.cost[aux] = 1.0
             self.H = None  # an LP: DAQP's proximal-point iterations solve it exactly, no ridge
         self.rows = rows
         self.tiebreak_H = np.eye(m)
-        self.tie_A = np.zeros((rows, m))
+        self.no_rows, self.zero_sense = np.zeros((0, m)), np.zeros(m, np.int32)
         prio = np.ones(n) if problem.priority is None else problem.priority
         self.prio2 = prio**2
+        self.preload = reachable_preload(problem)
+        self.box_lo, self.box_hi = np.maximum(problem.fmin, -_INF), np.minimum(problem.fmax, _INF)
 
-    def solve(self, k: int, preload) -> np.ndarray:
-        p, m, n = self.p, self.m, self.n
-        J, tau = p.J[k], p.tau[k]
-        lo, hi = np.maximum(p.fmin[k], -_INF), np.minimum(p.fmax[k], _INF)
-        self.A[:n, :m] = J.T
-        self.upper[:m], self.lower[:m] = hi, lo
-        t0 = self.nx
-        if preload is not None:
-            self.A[n, :m] = p.preload_direction[k]
-            self.lower[t0 + n] = preload
-            self.upper[t0 + n] = preload if p.preload_exact else _INF
-            self.sense[t0 + n] = 5 if p.preload_exact else 0
-        self.upper[t0:t0 + n] = self.lower[t0:t0 + n] = tau
-        self.sense[t0:t0 + n] = 5
-        x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense, allow_infeasible=True)
-        if flag == -1:
-            f1 = self._closest_torque(J, tau, lo, hi, preload)
-            target = J.T @ f1
-            self.upper[t0:t0 + n] = self.lower[t0:t0 + n] = target
+    def load(self, start: int, stop: int) -> None:
+        """Constraint matrices and bounds of samples ``start:stop`` (C-contiguous rows, as DAQP takes them)."""
+        p, m, n, t0, c = self.p, self.m, self.n, self.nx, stop - start
+        self.start = start
+        self.A_all = np.array(np.broadcast_to(self.A0, (c,) + self.A0.shape))
+        self.A_all[:, :n, :m] = np.transpose(p.J[start:stop], (0, 2, 1))
+        self.upper_all, self.lower_all = np.tile(self.upper0, (c, 1)), np.tile(self.lower0, (c, 1))
+        self.sense_all = np.tile(self.sense0, (c, 1))
+        self.upper_all[:, :m], self.lower_all[:, :m] = self.box_hi[start:stop], self.box_lo[start:stop]
+        self.upper_all[:, t0:t0 + n] = self.lower_all[:, t0:t0 + n] = p.tau[start:stop]
+        self.sense_all[:, t0:t0 + n] = 5
+        J, weighted = p.J[start:stop], p.J[start:stop] * self.prio2
+        self.gram_all = np.einsum("kij,klj->kil", J, J)  # J J^T: the face's Gram matrix without a preload row
+        self.H_all = np.einsum("kij,klj->kil", weighted, J)  # the least-error stage's J P^2 J^T and -J P^2 tau
+        self.c_all = -np.einsum("kij,kj->ki", weighted, p.tau[start:stop])
+        if self.preload is not None:
+            self.A_all[:, n, :m] = p.preload_direction[start:stop]
+            self.lower_all[:, t0 + n] = self.preload[start:stop]
+            self.upper_all[:, t0 + n] = self.preload[start:stop] if p.preload_exact else _INF
+            self.sense_all[:, t0 + n] = 5 if p.preload_exact else 0
+
+    def solve(self, k: int, route: int, vertex: np.ndarray) -> np.ndarray:
+        i = k - self.start
+        self.A, self.upper, self.lower, self.sense = self.A_all[i], self.upper_all[i], self.lower_all[i], \
+            self.sense_all[i]
+        if route == _EQUALITY:
             x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
                                  allow_infeasible=True)
-            if flag == -1:  # the equality at a boundary point is empty up to round-off: the band
-                band = TORQUE_BAND * (1.0 + np.max(np.abs(target)))
-                self.upper[t0:t0 + n], self.lower[t0:t0 + n] = target + band, target - band
-                self.sense[t0:t0 + n] = 0
-                x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
-                                     stage="least norm at the attainable torque")
-        f = x[:m]
-        if p.norm != "2":
-            f = self._least_two_norm(x, self.lam, lo, hi)
-        return f
+            if flag == 1:
+                return self._forces(x)
+        J = self.p.J[k]
+        if route == _VERTEX:
+            fixed, f1, pin_preload = J[:, 0] != 0.0, vertex, False
+        else:
+            x, lam = self._least_error(k)
+            lam = lam.tolist()  # short vectors: Python floats cost less than numpy calls here
+            big = LEAST_ERROR_DUAL * max(map(abs, lam))
+            pin = [1 if v > big else -1 if v < -big else 0 for v in lam[:self.m]]
+            f1 = np.array([u if s > 0 else w if s < 0 else v for s, u, w, v in
+                           zip(pin, self.upper[:self.m].tolist(), self.lower[:self.m].tolist(), x.tolist())])
+            fixed = np.array(pin, dtype=bool)
+            pin_preload = self.preload is not None and abs(lam[self.m]) > big
+        free = np.flatnonzero(~fixed)
+        if free.size == 0:
+            return f1  # a box vertex
+        exact = self.preload is not None and (self.p.preload_exact or pin_preload)
+        E = J.T if not exact else np.vstack([J.T, self.A[self.n, :self.m]])
+        gram = self.gram_all[k - self.start] if not exact else E.T @ E
+        if _clearly_full_column_rank(gram, free, E.shape[0]):
+            return f1  # the equalities fix the free forces too: the face is the point f1
+        basis = _row_basis(E, free)
+        if len(basis) == free.size:
+            return f1  # the equalities fix the free forces too: the face is the point f1
+        self._restrict_to_face(f1, fixed, free, len(E), basis)
+        x, _ = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
+                          stage="least norm on the least-error face")
+        return self._forces(x)
 
-    def _closest_torque(self, J, tau, lo, hi, preload):
-        p, m, n = self.p, self.m, self.n
-        H = (J * self.prio2) @ J.T
-        c = -(J * self.prio2) @ tau
-        A = self.A[n:self.rows, :m]
-        upper = np.concatenate([hi, self.upper[self.nx + n:self.nx + self.rows]])
-        lower = np.concatenate([lo, self.lower[self.nx + n:self.nx + self.rows]])
-        sense = np.concatenate([np.zeros(m, np.int32), self.sense[self.nx + n:self.nx + self.rows]])
-        x, _ = self._call(H, c, np.ascontiguousarray(A), upper, lower, sense, stage="least torque error")
-        return np.clip(x, lo, hi)
+    def _forces(self, x):
+        return x[:self.m] if self.p.norm == "2" else self._least_two_norm(x, self.lam)
 
-    def _least_two_norm(self, x, lam, lo, hi):
+    def _least_error(self, k):
+        """Forces and multipliers (box, then preload) of the least weighted torque error (step 2)."""
+        m, n, t0, rows = self.m, self.n, self.nx, self.rows
+        H, c = self.H_all[k - self.start], self.c_all[k - self.start]
+        if rows == n:
+            A, upper, lower, sense = self.no_rows, self.upper[:m], self.lower[:m], self.zero_sense
+        else:
+            A = np.ascontiguousarray(self.A[n:rows, :m])
+            upper = np.concatenate([self.upper[:m], self.upper[t0 + n:t0 + rows]])
+            lower = np.concatenate([self.lower[:m], self.lower[t0 + n:t0 + rows]])
+            sense = np.concatenate([self.zero_sense, self.sense[t0 + n:t0 + rows]])
+        x, _ = self._call(H, c, A, upper, lower, sense, stage="least torque error")
+        return x, self.lam.copy()  # x is clipped to the box with the other forces (solve_dense)
+
+    def _restrict_to_face(self, f1, fixed, free, replaced, basis):
+        """Rewrite the sample's rows as the least-error face: fixed bounds, ``E_R f_R = E_R f1_R`` (step 2)."""
+        m, t0, rank = self.m, self.nx, len(basis)
+        self.upper[:m][fixed] = self.lower[:m][fixed] = f1[fixed]
+        self.sense[:m][fixed] = 5
+        self.A[:replaced, :m] = 0.0
+        if rank:
+            self.A[:rank, free] = basis
+            self.upper[t0:t0 + rank] = self.lower[t0:t0 + rank] = basis @ f1[free]
+            self.sense[t0:t0 + rank] = 5
+        self.upper[t0 + rank:t0 + replaced], self.lower[t0 + rank:t0 + replaced] = _INF, -_INF
+        self.sense[t0 + rank:t0 + replaced] = 0
+
+    def _least_two_norm(self, x, lam):
         """Among forces with the optimal LP norm, the least 2-norm one (stage 3).
 
         The optimal face of an LP is the set of feasible points satisfying with
@@ -179,9 +302,9 @@ class _Sample:
         p, m, n, rows, nx = self.p, self.m, self.n, self.rows, self.nx
         w = np.ones(m) if p.weights is None else p.weights
         gen = slice(nx, nx + rows)
-        up = np.concatenate([hi, self.upper[gen]])
-        low = np.concatenate([lo, self.lower[gen]])
-        sense = np.concatenate([np.zeros(m, np.int32), self.sense[gen]])
+        up = np.concatenate([self.upper[:m], self.upper[gen]])
+        low = np.concatenate([self.lower[:m], self.lower[gen]])
+        sense = np.concatenate([self.sense[:m], self.sense[gen]])
         mult = np.concatenate([lam[:m], lam[gen]])
         pin_up, pin_low = mult > FACE_DUAL, mult < -FACE_DUAL
         low[pin_up], up[pin_low] = up[pin_up], low[pin_low]
@@ -226,3 +349,46 @@ class _Sample:
             return np.asarray(x), flag
         raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp",
                           status=DAQP_STATUS.get(flag, f"exit flag {flag}"))
+
+
+def _clearly_full_column_rank(gram: np.ndarray, free: np.ndarray, rows: int) -> bool:
+    """Whether ``E[:, free]`` certainly has full column rank, from ``gram = E^T E`` (no LAPACK call).
+
+    ``lambda_min(G) >= det(G) / trace(G)^(r-1)`` for ``G = E_R^T E_R`` (the other eigenvalues are at most
+    the trace); ``det`` is the product of the pivots of Gaussian elimination. The Gram matrix resolves
+    singular values only down to ~1e-8 ||E||, so the certificate asks POINT_CERTIFICATE ||E||; what it
+    does not certify goes to the SVD (:func:`_row_basis`).
+    """
+    r = free.size
+    if r > rows:
+        return False
+    full = gram.tolist()
+    cols = free.tolist()
+    G = [[full[a][b] for b in cols] for a in cols]
+    trace = sum(G[i][i] for i in range(r))
+    det = 1.0
+    for k in range(r):
+        pivot = G[k][k]
+        if pivot <= 0.0:
+            return False
+        det *= pivot
+        for i in range(k + 1, r):
+            ratio = G[i][k] / pivot
+            for j in range(k + 1, r):
+                G[i][j] -= ratio * G[k][j]
+    floor = POINT_CERTIFICATE**2 * sum(full[i][i] for i in range(len(full)))  # ||E||_F^2 = trace(E^T E)
+    return det > floor * trace ** (r - 1)
+
+
+def _row_basis(E: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """An orthonormal basis (rows) of the row space of ``E[:, free]``, singular values below FACE_RANK ||E|| dropped."""
+    from scipy.linalg import lapack  # LAPACK's dgesdd without numpy.linalg's wrapper: half the time here
+
+    sub = E[:, free]
+    tol = FACE_RANK * float(np.sqrt((E * E).sum()))
+    if free.size == 1:
+        return np.ones((1, 1)) if float(np.sqrt((sub * sub).sum())) > tol else np.zeros((0, 1))
+    _, sv, vt, info = lapack.dgesdd(sub, full_matrices=0)
+    if info != 0:
+        _, sv, vt = np.linalg.svd(sub, full_matrices=False)
+    return vt[:int((sv > tol).sum())]

@@ -138,12 +138,18 @@ def _particular(J: np.ndarray, tau: np.ndarray) -> np.ndarray:
     return np.einsum("kij,kj->ki", J, np.linalg.solve(gram, tau[:, :, None])[:, :, 0])
 
 
-def _interval(base: np.ndarray, step: np.ndarray, lower: np.ndarray, upper: np.ndarray):
-    """``[lo, hi]`` of ``x`` with ``lower <= base + x step <= upper`` for every component."""
+def _interval(base: np.ndarray, step: np.ndarray, lower: np.ndarray, upper: np.ndarray, *, attainable=False):
+    """``[lo, hi]`` of ``x`` with ``lower <= base + x step <= upper`` for every component.
+
+    A component with ``step = 0`` leaves ``x`` free if ``base`` is within its bounds, else empties the
+    interval; with ``attainable`` (the torque is known attainable) it always leaves ``x`` free, as
+    ``base`` is then within its bounds up to round-off, which the final clip removes (as in
+    :func:`_step_interval`).
+    """
     with np.errstate(divide="ignore", invalid="ignore"):
         a = (lower - base) / step
         b = (upper - base) / step
-    inside = (lower <= base) & (base <= upper)
+    inside = True if attainable else (lower <= base) & (base <= upper)
     low = np.where(step > 0, a, np.where(step < 0, b, np.where(inside, -np.inf, np.inf)))
     high = np.where(step > 0, b, np.where(step < 0, a, np.where(inside, np.inf, -np.inf)))
     return low.max(axis=1), high.min(axis=1)
@@ -151,7 +157,7 @@ def _interval(base: np.ndarray, step: np.ndarray, lower: np.ndarray, upper: np.n
 
 def _forces_for_torque(problem, J, tau, null, preload, *, collapse):
     p = _particular(J, tau)
-    lo, hi = _interval(p, null, problem.fmin, problem.fmax)
+    lo, hi = _interval(p, null, problem.fmin, problem.fmax, attainable=collapse)
     if preload is not None:
         # d = +-n, and d^T p = 0, so d^T f = s alpha
         s = np.einsum("ki,ki->k", problem.preload_direction, null)
@@ -164,6 +170,8 @@ def _forces_for_torque(problem, J, tau, null, preload, *, collapse):
     if collapse:  # tau* sits on the boundary: the interval is a point up to round-off
         mid = 0.5 * (lo + hi)
         lo, hi = np.where(feasible, lo, mid), np.where(feasible, hi, mid)
+    else:  # out of reach: alpha = 0, finite placeholder forces that the caller does not use (``solved``)
+        lo, hi = np.where(feasible, lo, 0.0), np.where(feasible, hi, 0.0)
     alpha = _best_alpha(problem, p, null, lo, hi)
     return p + alpha[:, None] * null, feasible
 
@@ -209,8 +217,8 @@ def _closest_torque(problem, null, preload):
         with np.errstate(invalid="ignore"):
             hi = np.where(j > 0, j * problem.fmax, np.where(j < 0, j * problem.fmin, 0.0)).sum(axis=1)
             lo = np.where(j > 0, j * problem.fmin, np.where(j < 0, j * problem.fmax, 0.0)).sum(axis=1)
-    else:  # exact preload: f = t u + alpha0 n with u = J / ||J||^2, alpha0 fixed
+    else:  # exact preload: f = t u + alpha0 n with u = J / ||J||^2, alpha0 fixed (and reachable in the box)
         s = np.einsum("ki,ki->k", problem.preload_direction, null)
         u = j / np.einsum("ki,ki->k", j, j)[:, None]
-        lo, hi = _interval((preload / s)[:, None] * null, u, problem.fmin, problem.fmax)
+        lo, hi = _interval((preload / s)[:, None] * null, u, problem.fmin, problem.fmax, attainable=True)
     return np.clip(tau, lo, hi)[:, None]

@@ -1,7 +1,8 @@
 """Force allocation: every solver of the ladder on the same random batch, with the Clarabel reference.
 
-Two cvxpy timings: ``"cvxpy re-solve m=2"``, one compiled DPP problem (least
-2-norm forces with ``J^T f = tau`` and the box, the Parameters ``J``, ``tau``)
+DAQP is timed on the paper's joint (``"daqp m=2"``) and on random problems
+for every (m, n) of ``GRID``. Two cvxpy timings: ``"cvxpy re-solve m=2"``,
+one compiled DPP problem (least 2-norm forces with ``J^T f = tau`` and the box, the Parameters ``J``, ``tau``)
 re-solved by Clarabel per sample, as a user would call cvxpy, is the
 reference of ``speedup_vs_cvxpy``; ``"cvxpy reference m=2"`` is the package's
 full staged reference (:mod:`allocation.cvxpy_reference`), whose answers give
@@ -10,7 +11,10 @@ the disagreement column.
 
 from __future__ import annotations
 
-__all__ = ["add_arguments", "run", "cvxpy_resolve"]
+__all__ = ["add_arguments", "run", "cvxpy_resolve", "GRID"]
+
+# (m, n) of the DAQP timings on random problems, beside the paper's joint (m = 2, n = 1).
+GRID = ((2, 1), (4, 1), (4, 2), (4, 3), (8, 1), (8, 2), (8, 3))
 
 
 def add_arguments(parser) -> None:
@@ -41,22 +45,24 @@ def run(args) -> dict:
     big = build_problem(J, tau, **box)
     small_n = min(args.small, args.batch)
     small = build_problem(J[:small_n], tau[:small_n], **box)
-    rng8 = np.random.default_rng(args.seed + 1)
-    J8 = rng8.normal(size=(small_n, 8, 3))
-    tau8 = rng8.normal(size=(small_n, 3))
-    p8 = build_problem(J8, tau8, fmin=-1.0, fmax=1.0)
+    grid = {}  # random J ~ N(0, 1), tau ~ N(0, 1), box [-1, 1]: some samples saturated
+    for m, n in GRID:
+        rng_mn = np.random.default_rng(args.seed + 1 + 10 * m + n)
+        grid[f"daqp m={m} n={n}"] = build_problem(rng_mn.normal(size=(small_n, m, n)),
+                                                  rng_mn.normal(size=(small_n, n)), fmin=-1.0, fmax=1.0)
+    p8 = grid["daqp m=8 n=3"]
     ref_n = min(small_n, 50)
     resolve = cvxpy_resolve(2, 1, FMAX)
     timings = time_side_by_side({
         "nullspace m=2 (solver)": lambda: solve_nullspace(big),
         "allocate m=2 (validation+solver)": lambda: allocate(J, tau, **box),
         "daqp m=2": lambda: solve_dense(small),
-        "daqp m=8 n=3": lambda: solve_dense(p8),
+        **{name: (lambda q=q: solve_dense(q)) for name, q in grid.items()},
         "cvxpy re-solve m=2": lambda: resolve(J[:ref_n], tau[:ref_n]),
         "cvxpy reference m=2": lambda: solve_reference(small.subset(np.arange(small_n) < ref_n)),
     }, repeats=int(args.repeats), items_per_call={"nullspace m=2 (solver)": args.batch,
                                                   "allocate m=2 (validation+solver)": args.batch,
-                                                  "daqp m=2": small_n, "daqp m=8 n=3": small_n,
+                                                  "daqp m=2": small_n, **dict.fromkeys(grid, small_n),
                                                   "cvxpy re-solve m=2": ref_n, "cvxpy reference m=2": ref_n})
     ref_sub = small.subset(np.arange(small_n) < ref_n)
     ref, _ = solve_reference(ref_sub)

@@ -114,3 +114,82 @@ def test_two_actuators_saturated_with_a_zero_entry_is_finite():
     assert np.all(np.isfinite(res.forces))
     np.testing.assert_allclose(res.forces[J == 0.0], 0.0, atol=1e-12)
     np.testing.assert_allclose(np.abs(res.forces[(J != 0.0) & res.saturated[:, None]]), 1.0)
+
+
+def _nullspace_directions(J, seed):
+    """Unit vectors in null(J^T), one per sample: a random combination of the last right singular vectors."""
+    n = J.shape[2]
+    _, _, vt = np.linalg.svd(np.transpose(J, (0, 2, 1)))
+    c = np.random.default_rng(seed).normal(size=(len(J), J.shape[1] - n))
+    d = np.einsum("kr,krm->km", c, vt[:, n:, :])
+    return d / np.linalg.norm(d, axis=1)[:, None]
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=seeds, m=st.integers(3, 8), n=st.integers(1, 3), norm=norms, exact=st.booleans(),
+       demand=st.sampled_from([0.3, 3.0]))
+def test_dense_solver_with_a_preload_equals_reference(seed, m, n, norm, exact, demand):
+    m = max(m, n + 1)
+    J, tau, kw = random_instance(seed, m, n, demand=demand)
+    pre = Preload(0.2, exact=exact, direction=_nullspace_directions(J, seed))
+    ref = allocate(J, tau, norm=norm, preload=pre, method="cvxpy", **kw)
+    fast = allocate(J, tau, norm=norm, preload=pre, method="daqp", **kw)
+    assert_agree(fast, ref)
+    assert_within_limits(fast, kw["fmin"], kw["fmax"])
+
+
+def test_saturated_face_at_a_vertex_is_solved():
+    # Found by fuzzing against the reference (m = 8, n = 2, weighted 1-norm, minimum preload, saturated):
+    # the former band stage, J^T f = tau* beside the bounds implying it, was reported infeasible by DAQP.
+    # The face now keeps only the independent rows (allocation.dense_solver, step 2).
+    J = np.array([[0.8580714037117617, -1.5353148112461295], [-0.36547308196786216, -0.08506939336051071],
+                  [0.2141310107163609, 2.316202658261127], [-2.375816451864014, -1.0942082555631405],
+                  [-0.8537335120760577, 1.639883023966327], [0.7283648593278856, -1.1873363222918252],
+                  [-1.5389798093599907, 0.6115504472709088], [-0.432778008034772, -0.4447642688219699]])
+    tau = np.array([5.254819354799052, 3.9505234475261393])
+    kw = {"fmin": -np.array([1.3777042707259257, 1.117151683375806, 1.328940071620258, 1.4251867269903138,
+                             0.6505041832964741, 0.8252509425678389, 0.7750185512410146, 0.7662653350800869]),
+          "fmax": np.array([1.2842947750586653, 1.195547327638514, 0.6096540115842506, 1.355513336232093,
+                            1.3771537335332757, 1.088233917597571, 1.0636860409139208, 0.5195490190409019]),
+          "weights": np.array([0.9309607263269553, 2.475234865690825, 2.514887739872815, 0.2646382826930365,
+                               2.7174570709731847, 0.6061130806428261, 0.27618019801402627, 1.7204532735195694]),
+          "preload": Preload(0.2, direction=[-0.13470854540541913, 0.34182071648592716, 0.0817339174660067,
+                                             -0.25835043635780164, -0.20032102610698235, 0.01813338562931018,
+                                             0.13278755647013651, 0.8564443683141082])}
+    ref = allocate(J, tau, norm="1", method="cvxpy", **kw)
+    fast = allocate(J, tau, norm="1", method="daqp", **kw)
+    assert fast.saturated and ref.saturated
+    assert_agree(fast, ref, weights=kw["weights"])
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_nullspace_leaves_saturated_samples_finite_with_zero_entries(n):
+    # Saturated samples with n >= 2 are left to DAQP (allocation.nullspace_solver docstring); their placeholder
+    # forces were NaN where a zero entry or row of J made a nullspace component 0 (an empty interval times 0).
+    from allocation import build_problem
+    from allocation.nullspace_solver import solve_nullspace
+
+    rng = np.random.default_rng(5)
+    J = rng.normal(size=(40, n + 1, n))
+    J[::4, 0, 0] = 0.0
+    J[1::4, 1, :] = 0.0
+    tau = 3.0 * rng.normal(size=(40, n))
+    sol = solve_nullspace(build_problem(J, tau, norm="inf", fmin=-1.0, fmax=1.0))
+    assert not np.all(sol.solved)
+    assert np.all(np.isfinite(sol.forces))
+    ref = allocate(J[:12], tau[:12], norm="inf", fmin=-1.0, fmax=1.0, method="cvxpy")
+    assert_agree(allocate(J[:12], tau[:12], norm="inf", fmin=-1.0, fmax=1.0, method="nullspace"), ref)
+
+
+def test_exact_preload_saturated_with_a_zero_entry_is_finite():
+    # Found by fuzzing against the reference: j1 = 0, an exact preload (f1 = -0.2 along n = [-1, 0], Eq. 10)
+    # and tau beyond reach. f2 = tau* / j2 sits on its bound up to one ulp, and its zero nullspace
+    # component emptied the interval: NaN forces marked solved. Expected: f1 from the preload, f2 at the
+    # bound that brings j2 f2 closest to tau (allocation.nullspace_solver docstring).
+    kw = {"fmin": [-0.8451540937672488, -1.0848033038911955], "fmax": [0.7015246011193434, 1.1669547198585377],
+          "preload": Preload(0.2, exact=True)}
+    J, tau = [0.0, -0.42891343145818034], -1.5993148535298336
+    for method in ("nullspace", "daqp", "cvxpy"):
+        res = allocate(J, tau, method=method, **kw)
+        assert res.saturated
+        np.testing.assert_allclose(res.forces, [-0.2, 1.1669547198585377], rtol=1e-9)
