@@ -236,7 +236,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     def arms(g):
         """J(g) of Eq. 7 and the lengths of Eqs. 1-2, both (2, B): row i for actuator i."""
         pair[0] = g
-        pair[1] = psi_ - g
+        np.subtract(psi_, g, pair[1])
         rho = np.sqrt(a_sq - b_cos * np.cos(pair))
         return signed_arm * np.sin(pair) / rho, rho
 
