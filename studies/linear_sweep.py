@@ -41,7 +41,7 @@ import numpy as np
 from hinfdesign.analysis import closed_loop_polynomial, stable_inertia_ratios
 from hinfdesign.controllers import JointController
 from hinfdesign.polynomials import tf_coefficients
-from hinfdesign.validation import require_finite_array, require_positive
+from hinfdesign.validation import require_finite_array
 
 __all__ = ["LinearSweep", "linear_sweep", "default_ratios", "default_frequencies"]
 
