@@ -4,12 +4,18 @@ Chosen after measurement (``shared/notes/peers.md``): DAQP answers these tiny
 QPs in about 4 us, against 30-50 us for Clarabel set up directly and about
 1 ms for a cvxpy re-solve. The problem is that of :mod:`allocation.problem`,
 with the (reachable, :func:`allocation.problem.reachable_preload`) preload.
-A vectorised screen first sorts the samples by route; then, per sample:
+A vectorised screen first sorts the samples by route. Equalities among the
+bounds are written as such: a locked force (``fmin_i = fmax_i``) and a
+preload at the extreme ``d^T f`` the box allows, which is the box vertex
+``f_i = fmax_i`` (``d_i > 0``) or ``fmin_i`` (``d_i < 0``) and replaces the
+preload row. Then, per sample:
 
 1. attainable, or not known to be unattainable: minimise the norm subject to
    ``J^T f = tau``, the box and the preload (2-norm a QP; infinity-norm,
    variables ``f, t``, and 1-norm, ``f, s``, LPs). DAQP's "infeasible" is
-   the verdict that the torque is out of reach;
+   the verdict that the torque is out of reach, and so is "overdetermined
+   initial active set" (more equalities than forces: torque rows, an exact
+   preload, locked forces), which step 2 then settles;
 2. out of reach: the set of least-error forces is the face
    ``{f in box and preload : J^T f = tau*}`` of the unique attainable torque
    ``tau*``. It is found as:
@@ -45,8 +51,8 @@ iterations solve them exactly (no ridge, so no bias), provided their stopping
 step ``eta_prox`` is tight (DAQP's default 1e-6 stopped the least-error stage
 early, torque errors of 1e-5 were seen).
 
-Any DAQP exit flag other than optimal (or infeasible in step 1, which is the
-question asked) raises :class:`~hinfdesign.errors.SolverError` with the flag:
+Any DAQP exit flag other than optimal (or infeasible / overdetermined in
+step 1, which is the question asked) raises :class:`~hinfdesign.errors.SolverError` with the flag:
 a stage that should be feasible by construction but is reported infeasible
 is a failure, not a reason to return another stage's forces.
 """
@@ -60,7 +66,7 @@ from hinfdesign.errors import SolverError
 from .problem import AllocationProblem, reachable_preload
 
 __all__ = ["solve_dense", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
-           "DAQP_SETTINGS", "DAQP_STATUS"]
+           "PRELOAD_EXTREME", "DAQP_SETTINGS", "DAQP_STATUS"]
 
 _INF = 1e30  # DAQP's "no bound"
 # Accuracy asked of DAQP: forces are exact solutions of the final active set
@@ -89,6 +95,10 @@ POINT_CERTIFICATE = 1e-6
 # The screen calls a torque out of reach only beyond an extreme by this,
 # relative to 1 + the sum of the |terms| (the sum's round-off is ~m 1e-16 of it).
 SCREEN_TOL = 1e-12
+# Components of the unit preload direction up to this are taken as 0 when the preload is at the
+# extreme of the box (_preload_at_extreme), and a preload within this (relative) of it is at it:
+# fixing f_i for a round-off d_i would move it across its box for nothing.
+PRELOAD_EXTREME = 1e-12
 # Samples whose constraint data are built at once (bounds memory: CHUNK rows).
 CHUNK = 1024
 
@@ -188,6 +198,34 @@ class _Sample:
         self.prio2 = prio**2
         self.preload = reachable_preload(problem)
         self.box_lo, self.box_hi = np.maximum(problem.fmin, -_INF), np.minimum(problem.fmax, _INF)
+        self.free_preload = np.zeros(problem.size, dtype=bool)
+        if self.preload is not None:
+            self._preload_at_extreme()
+        self.locked = self.box_lo == self.box_hi
+        self.all_locked = self.locked.all(axis=1)
+
+    def _preload_at_extreme(self) -> None:
+        """Where the preload is the extreme ``d^T f`` of the box, fix the box vertex attaining it, free its row.
+
+        ``{f in box : d^T f >= max}`` is the face ``f_i = fmax_i`` (``d_i > 0``), ``fmin_i`` (``d_i < 0``):
+        as bounds it is exact, where the single row ``d^T f >= max`` beside the bounds was reported
+        infeasible by DAQP (round-off at a vertex, as for ``J^T f = tau*``).
+        """
+        p, d = self.p, self.p.preload_direction
+        big = np.abs(d) > PRELOAD_EXTREME
+        with np.errstate(invalid="ignore"):
+            up = np.where(big, np.maximum(d * p.fmin, d * p.fmax), 0.0).sum(axis=1)
+            down = np.where(big, np.minimum(d * p.fmin, d * p.fmax), 0.0).sum(axis=1)
+        slack = PRELOAD_EXTREME * (1.0 + np.where(big, np.abs(d * p.fmin) + np.abs(d * p.fmax), 0.0).sum(axis=1))
+        top = np.isfinite(up) & (self.preload >= up - slack)
+        bottom = np.isfinite(down) & (self.preload <= down + slack) & p.preload_exact & ~top
+        for rows, sign in ((top, 1.0), (bottom, -1.0)):
+            if np.any(rows):
+                pin = big[rows]
+                value = np.where(sign * d[rows] > 0, p.fmax[rows], p.fmin[rows])
+                self.box_lo[rows] = np.where(pin, value, self.box_lo[rows])
+                self.box_hi[rows] = np.where(pin, value, self.box_hi[rows])
+        self.free_preload = top | bottom
 
     def load(self, start: int, stop: int) -> None:
         """Constraint matrices and bounds of samples ``start:stop`` (C-contiguous rows, as DAQP takes them)."""
@@ -209,19 +247,24 @@ class _Sample:
             self.lower_all[:, t0 + n] = self.preload[start:stop]
             self.upper_all[:, t0 + n] = self.preload[start:stop] if p.preload_exact else _INF
             self.sense_all[:, t0 + n] = 5 if p.preload_exact else 0
+            free = self.free_preload[start:stop]
+            self.upper_all[free, t0 + n], self.lower_all[free, t0 + n], self.sense_all[free, t0 + n] = _INF, -_INF, 0
+        self.sense_all[:, :m][self.locked[start:stop]] = 5
 
     def solve(self, k: int, route: int, vertex: np.ndarray) -> np.ndarray:
         i = k - self.start
         self.A, self.upper, self.lower, self.sense = self.A_all[i], self.upper_all[i], self.lower_all[i], \
             self.sense_all[i]
+        if self.all_locked[k]:
+            return self.lower[:self.m].copy()
         if route == _EQUALITY:
             x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
                                  allow_infeasible=True)
             if flag == 1:
                 return self._forces(x)
-        J = self.p.J[k]
+        J, locked = self.p.J[k], self.locked[k]
         if route == _VERTEX:
-            fixed, f1, pin_preload = J[:, 0] != 0.0, vertex, False
+            fixed, f1, pin_preload = (J[:, 0] != 0.0) | locked, np.where(locked, self.lower[:self.m], vertex), False
         else:
             x, lam = self._least_error(k)
             lam = lam.tolist()  # short vectors: Python floats cost less than numpy calls here
@@ -229,12 +272,12 @@ class _Sample:
             pin = [1 if v > big else -1 if v < -big else 0 for v in lam[:self.m]]
             f1 = np.array([u if s > 0 else w if s < 0 else v for s, u, w, v in
                            zip(pin, self.upper[:self.m].tolist(), self.lower[:self.m].tolist(), x.tolist())])
-            fixed = np.array(pin, dtype=bool)
-            pin_preload = self.preload is not None and abs(lam[self.m]) > big
+            fixed = np.array(pin, dtype=bool) | locked
+            pin_preload = self.preload is not None and abs(lam[self.m]) > big and not self.free_preload[k]
         free = np.flatnonzero(~fixed)
         if free.size == 0:
             return f1  # a box vertex
-        exact = self.preload is not None and (self.p.preload_exact or pin_preload)
+        exact = self.preload is not None and not self.free_preload[k] and (self.p.preload_exact or pin_preload)
         E = J.T if not exact else np.vstack([J.T, self.A[self.n, :self.m]])
         gram = self.gram_all[k - self.start] if not exact else E.T @ E
         if _clearly_full_column_rank(gram, free, E.shape[0]):
@@ -345,7 +388,7 @@ class _Sample:
     def _call(self, H, c, A, upper, lower, sense, *, allow_infeasible=False, stage="least norm"):
         x, _, flag, info = self.solve_qp(H, c, A, upper, lower, sense, **DAQP_SETTINGS)
         self.lam = np.asarray(info["lam"]) if flag == 1 else None
-        if flag == 1 or (flag == -1 and allow_infeasible):
+        if flag == 1 or (flag in (-1, -6) and allow_infeasible):
             return np.asarray(x), flag
         raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp",
                           status=DAQP_STATUS.get(flag, f"exit flag {flag}"))

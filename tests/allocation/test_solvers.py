@@ -193,3 +193,30 @@ def test_exact_preload_saturated_with_a_zero_entry_is_finite():
         res = allocate(J, tau, method=method, **kw)
         assert res.saturated
         np.testing.assert_allclose(res.forces, [-0.2, 1.1669547198585377], rtol=1e-9)
+
+
+@pytest.mark.parametrize("tau, saturated", [(1.0, False), (5.0, True)])
+def test_locked_actuator_with_an_exact_preload(tau, saturated):
+    # fmin = fmax locks f1 = 100; the exact preload d^T f = -110 along d = [j2, -j1] / ||J|| = [-0.8, -0.6]
+    # then fixes f2 = (110 - 80) / 0.6 = 50, so J^T f = 3 - 2 = 1 N m is the only torque. Three equalities
+    # on two forces: DAQP refused them ("overdetermined initial active set") when tau != 1.
+    kw = {"fmin": [100.0, -510.0], "fmax": [100.0, 510.0], "preload": Preload(-110.0, exact=True, direction=[-0.8, -0.6])}
+    for method in ("nullspace", "daqp"):
+        res = allocate([0.03, -0.04], tau, method=method, **kw)
+        np.testing.assert_allclose(res.forces, [100.0, 50.0], rtol=1e-12)
+        assert res.saturated == saturated and res.preload_met
+
+
+def test_preload_beyond_reach_takes_the_box_vertex():
+    # F = 10 exceeds max d^T f over the box [0.1, 1]^4, so it is relaxed to that maximum (allocation.problem,
+    # item 2), attained only at f_i = fmax_i where d_i > 0 and fmin_i where d_i < 0. Found by a search over
+    # random directions: the row d^T f = max beside the box was reported infeasible by DAQP.
+    J = np.array([-1.5771991506827037, 0.3729515417619218, -1.1437400921015901, -1.7159459517583207])
+    d = np.array([-0.7460611218043447, -0.1417087725780114, 0.00651994029289791, 0.6505912055085384])
+    d = d - J * (J @ d) / (J @ J)  # back into null(J^T) after the 17 printed digits
+    vertex = np.where(d > 0, 1.0, 0.1)
+    for exact in (False, True):
+        res = allocate(J, 0.28245182528524887, fmin=0.1, fmax=1.0, preload=Preload(10.0, exact=exact, direction=d),
+                       method="daqp")
+        np.testing.assert_allclose(res.forces, vertex, rtol=1e-12)
+        assert res.saturated and not res.preload_met
