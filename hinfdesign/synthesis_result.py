@@ -9,9 +9,11 @@ takes the problem and the returned controller only and computes
    cancelled exactly through the coprime factors of the plant
    (Zhou, Doyle and Glover 1996, Sec. 5.4):
 
-       [W1 S; W2 C S; W3 T] = [W1 M; W2 M C; W3 N C] (M + N C)^-1,
+       [W1 S; W2 C S; W3 T] = [W1 M Mc; W2 M Nc; W3 N Nc] (M Mc + N Nc)^-1,
 
-   every factor stable, so the realisation is stable iff the loop is; its
+   with C = Nc Mc^-1 a right-coprime factorisation of the controller (Mc = 1
+   for a stable one), every factor stable, so the realisation is stable iff
+   the loop is, whatever the controller's own poles; its
    norm is certified by the Hamiltonian method (:func:`hinfdesign.norms.hinf_norm`,
    Bruinsma and Steinbuch 1990);
 3. an independent dense frequency grid of W/(1 + G C) etc. evaluated pointwise
@@ -28,11 +30,14 @@ from dataclasses import dataclass, field
 
 import control
 import numpy as np
-import scipy.linalg
 
 from .coprime import realize_common_denominator
 from .mixed_sensitivity import OBJECTIVES, MixedSensitivityProblem, stacked_response
 from .norms import hinf_norm
+
+# A controller pole with real part above -this (relative to the largest pole modulus) is factored
+# through a right-coprime factorisation in the certificate (_controller_factors).
+_CONTROLLER_STABILITY_MARGIN = 1e-6
 from .polynomials import tf_coefficients
 from .reduction import ReducedSystem, balanced_realization, reduce_controller
 
@@ -84,17 +89,6 @@ def _ss(a, b, c, d):
     return tuple(np.atleast_2d(np.asarray(x, dtype=float)) for x in (a, b, c, d))
 
 
-def _series(first, second):
-    """second after first (SISO or SIMO second after SISO first)."""
-    a1, b1, c1, d1 = first
-    a2, b2, c2, d2 = second
-    n1, n2 = a1.shape[0], a2.shape[0]
-    a = np.block([[a1, np.zeros((n1, n2))], [b2 @ c1, a2]])
-    b = np.vstack([b1, b2 @ d1])
-    c = np.hstack([d2 @ c1, c2])
-    return a, b, c, d2 @ d1
-
-
 def _scaled_controller(controller, omega0: float, gain0: float):
     if isinstance(controller, control.TransferFunction):
         controller = control.ss(controller)
@@ -112,32 +106,57 @@ def _closed_loop_poles(fact, ctrl) -> np.ndarray:
     return np.linalg.eigvals(a) * fact.omega0 if a.size else np.zeros(0, dtype=complex)
 
 
-def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
-    """State space (scaled) of [W1 M; W2 M C; W3 N C] (M + N C)^-1 (module docstring, item 2).
+def _controller_factors(ctrl):
+    """Right-coprime factors C = Nc Mc^-1 over RH-inf sharing one state (Zhou, Doyle and Glover 1996, Thm 5.9).
 
-    One realisation with shared states: e = (M + N C)^-1 w, then u = C e, then
-    each weight factor on e (W1 M) or u (W2 M, W3 N), so the order is
-    (2 n_f + n_c) + n_c + sum(factor orders) rather than three copies of the
-    loop (the dense-grid and Hamiltonian costs grow with the cube of the order).
+    With a state feedback K that makes A_c - B_c K stable,
+    Mc = (A_c - B_c K, B_c, -K, 1) and Nc = (A_c - B_c K, B_c, C_c - D_c K, D_c).
+    A stable controller keeps K = 0 (Mc = 1, Nc = C). Returns (a_k, b_k, c_mc, d_mc, c_nc, d_nc).
+    """
+    ac, bc, cc, dc = ctrl
+    nc = ac.shape[0]
+    if nc == 0:
+        return ac, bc, np.zeros((1, 0)), np.ones((1, 1)), cc, dc
+    eig = np.linalg.eigvals(ac)
+    if np.max(eig.real) < -_CONTROLLER_STABILITY_MARGIN * max(1.0, float(np.max(np.abs(eig)))):
+        k = np.zeros((1, nc))
+    else:
+        k, _, _ = control.lqr(ac, bc, np.eye(nc), np.eye(1))
+        k = np.asarray(k, dtype=float)
+    a_k = ac - bc @ k
+    return a_k, bc, -k, np.ones((1, 1)), cc - dc @ k, dc
+
+
+def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
+    """State space (scaled) of [W1 M Mc; W2 M Nc; W3 N Nc] D^-1 with D = M Mc + N Nc (module docstring, item 2).
+
+    C = Nc Mc^-1 (:func:`_controller_factors`), so S = M Mc D^-1, C S = M Nc D^-1 and
+    T = N Nc D^-1, every factor stable: the realisation is stable iff the loop is,
+    also for a controller with unstable or integrating poles. One realisation with
+    shared states [x_k (Mc, Nc), x_m (M on Mc), x_n (N on Nc)]; p = Mc D^-1 w and
+    q = Nc D^-1 w are read off its states, and the weight factors (W1 M on p,
+    W2 M and W3 N on q) follow.
     """
     weights = problem.scaled_weights(fact)
     am, bm, cm, dm = realize_common_denominator([fact.d, fact.n], fact.f)
-    ac, bc, cc, dc = ctrl
-    nf, nc = am.shape[0], ac.shape[0]
-    # V = M + N C, input v_in: states [x_m (M), x_c, x_n (N driven by C's output)]
-    a_v = scipy.linalg.block_diag(am, ac, am)
-    a_v[nf + nc:, nf:nf + nc] = bm @ cc
-    b_v = np.vstack([bm, bc, bm @ dc])
-    c_v = np.hstack([cm[:1], dm[1:2] @ cc, cm[1:2]])
-    d_v = dm[:1] + dm[1:2] @ dc
-    d_inv = 1.0 / float(d_v[0, 0])
-    inverse = (a_v - b_v @ c_v * d_inv, b_v * d_inv, -c_v * d_inv, np.array([[d_inv]]))
-    # [e; u] = [1; C] e with e = inverse(w): the controller after the inverse, both outputs kept
-    a_l, b_l, c_l, d_l = _series(inverse, _ss(ac, bc, cc, np.vstack([dc])))
+    a_k, b_k, c_mc, d_mc, c_nc, d_nc = _controller_factors(ctrl)
+    nf, nk = am.shape[0], a_k.shape[0]
+    zeros = np.zeros
+    a_d = np.block([[a_k, zeros((nk, nf)), zeros((nk, nf))],
+                    [bm @ c_mc, am, zeros((nf, nf))],
+                    [bm @ c_nc, zeros((nf, nf)), am]])
+    b_d = np.vstack([b_k, bm @ d_mc, bm @ d_nc])
+    c_d = np.hstack([dm[:1] @ c_mc + dm[1:2] @ c_nc, cm[:1], cm[1:2]])
+    d_d = float((dm[:1] @ d_mc + dm[1:2] @ d_nc)[0, 0])
+    # v = D^-1 w = (w - c_d x)/d_d
+    a_l = a_d - b_d @ c_d / d_d
+    b_l = b_d / d_d
+    select_k = np.hstack([np.eye(nk), zeros((nk, 2 * nf))]) if nk else zeros((0, nk + 2 * nf))
+    c_p = c_mc @ select_k - d_mc @ c_d / d_d
+    d_p = d_mc / d_d
+    c_q = c_nc @ select_k - d_nc @ c_d / d_d
+    d_q = d_nc / d_d
     n_l = a_l.shape[0]
-    c_e = np.hstack([inverse[2], np.zeros((1, nc))])
-    d_e = inverse[3]
-    c_u, d_u = c_l, d_l
     factors = []
     for name in OBJECTIVES:
         if name not in weights:
@@ -147,7 +166,7 @@ def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
             num, den = fact.weight_times_n(wn, wd, name="w3")
         else:
             num, den = fact.weight_times_m(wn, wd, name=name[:2])
-        source = (c_e, d_e) if name == "w1_s" else (c_u, d_u)
+        source = (c_p, d_p) if name == "w1_s" else (c_q, d_q)
         factors.append((_ss(*realize_common_denominator([num], den)), source))
     sizes = [f[0][0].shape[0] for f in factors]
     n_total = n_l + sum(sizes)

@@ -56,3 +56,24 @@ def test_controller_dict_has_polynomials_and_balanced_matrices():
     assert set(out) >= {"num", "den", "A", "B", "C", "D"}
     system = control.ss(out["A"], out["B"], out["C"], out["D"])
     assert complex(system(0)) == pytest.approx(complex(lead_controller()(0)), rel=1e-12)
+
+
+def test_integrating_controller_is_certified_through_its_coprime_factors():
+    # C = Eq. 22 lead * (s + 1)/s has a pole at s = 0. Independent value: W S formed from
+    # polynomials, the weight's s^2 cancelled exactly against S's zeros at 0, normed by
+    # hinfdesign.norms (no coprime factors). A certificate that realised C's own poles
+    # would see an unstable mode and report inf although the loop is stable.
+    from hinfdesign.norms import hinf_norm
+    from hinfdesign.polynomials import strip_common_origin_roots, tf_coefficients
+    from hinfdesign.weights import sensitivity_weight
+
+    controller = lead_controller(15.0, 0.71) * control.tf([1.0, 1.0], [1.0, 0.0])
+    num_c, den_c = tf_coefficients(controller)
+    plant_den = 0.71 * np.array([1.0, 0.0, 0.0])
+    chi = np.polyadd(np.polymul(plant_den, den_c), num_c)
+    num_w, den_w = tf_coefficients(sensitivity_weight(15.0))
+    num, den = strip_common_origin_roots(np.polymul(num_w, np.polymul(plant_den, den_c)), np.polymul(den_w, chi))
+    reference = hinf_norm(control.tf(num, den)).value
+    cert = certify(paper_problem(), controller)
+    assert cert.closed_loop_stable and cert.consistent
+    assert cert.gamma == pytest.approx(reference, rel=1e-8)
