@@ -15,7 +15,8 @@ preload row. Then, per sample:
    variables ``f, t``, and 1-norm, ``f, s``, LPs). DAQP's "infeasible" is
    the verdict that the torque is out of reach, and so is "overdetermined
    initial active set" (more equalities than forces: torque rows, an exact
-   preload, locked forces), which step 2 then settles;
+   preload, locked forces), which step 2 then settles; so are the flags a
+   bounded problem reaches only by round-off (``STEP1_DEFERRED``);
 2. out of reach: the set of least-error forces is the face
    ``{f in box and preload : J^T f = tau*}`` of the unique attainable torque
    ``tau*``. It is found as:
@@ -51,8 +52,8 @@ iterations solve them exactly (no ridge, so no bias), provided their stopping
 step ``eta_prox`` is tight (DAQP's default 1e-6 stopped the least-error stage
 early, torque errors of 1e-5 were seen).
 
-Any DAQP exit flag other than optimal (or infeasible / overdetermined in
-step 1, which is the question asked) raises :class:`~hinfdesign.errors.SolverError` with the flag:
+Any DAQP exit flag other than optimal (or one of ``STEP1_DEFERRED`` in
+step 1, which step 2 settles) raises :class:`~hinfdesign.errors.SolverError` with the flag:
 a stage that should be feasible by construction but is reported infeasible
 is a failure, not a reason to return another stage's forces.
 """
@@ -66,7 +67,7 @@ from hinfdesign.errors import SolverError
 from .problem import AllocationProblem, reachable_preload
 
 __all__ = ["solve_dense", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
-           "PRELOAD_EXTREME", "DAQP_SETTINGS", "DAQP_STATUS"]
+           "PRELOAD_EXTREME", "STEP1_DEFERRED", "DAQP_SETTINGS", "DAQP_STATUS"]
 
 _INF = 1e30  # DAQP's "no bound"
 # Accuracy asked of DAQP: forces are exact solutions of the final active set
@@ -106,6 +107,12 @@ CHUNK = 1024
 DAQP_STATUS = {1: "optimal", 2: "soft optimal", 3: "no freedom", 4: "optimal inexact", -1: "infeasible",
                -2: "cycling", -3: "unbounded", -4: "iteration limit", -5: "nonconvex",
                -6: "overdetermined initial active set", -7: "time limit", -8: "unsupported"}
+
+# Exit flags of step 1 that hand the sample to step 2 rather than raise: infeasible (the torque is out
+# of reach), overdetermined (more equalities than forces), and unbounded, cycling or the iteration limit,
+# which a bounded problem can only reach through round-off on a thin feasible set (a torque within
+# ~1e-9 of a box vertex's, seen 1 in 6000 samples). Step 2 solves the same problem and raises on failure.
+STEP1_DEFERRED = (-1, -6, -3, -2, -4)
 
 _EQUALITY, _VERTEX, _LEAST_ERROR = 0, 1, 2
 
@@ -388,7 +395,7 @@ class _Sample:
     def _call(self, H, c, A, upper, lower, sense, *, allow_infeasible=False, stage="least norm"):
         x, _, flag, info = self.solve_qp(H, c, A, upper, lower, sense, **DAQP_SETTINGS)
         self.lam = np.asarray(info["lam"]) if flag == 1 else None
-        if flag == 1 or (flag in (-1, -6) and allow_infeasible):
+        if flag == 1 or (flag in STEP1_DEFERRED and allow_infeasible):
             return np.asarray(x), flag
         raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp",
                           status=DAQP_STATUS.get(flag, f"exit flag {flag}"))

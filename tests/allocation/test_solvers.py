@@ -220,3 +220,16 @@ def test_preload_beyond_reach_takes_the_box_vertex():
                        method="daqp")
         np.testing.assert_allclose(res.forces, vertex, rtol=1e-12)
         assert res.saturated and not res.preload_met
+
+
+def test_torque_a_hair_inside_a_vertex_is_solved():
+    # Found by fuzzing (tests/allocation/fuzz_reference.py --kind hard): tau = (1 - 1e-9) x the torque of the
+    # box vertex f_i = fmax_i (j_i > 0), fmin_i (j_i < 0), with j3 = 0 and f4 locked. The 1-norm LP's feasible
+    # set is a sliver and DAQP's step 1 ended "unbounded"; step 2 (allocation.dense_solver) settles it.
+    # The optimum is that vertex with f3 = 0, f1 moved inwards by 3e-10 / |j1| (it lowers |f1| too).
+    J = np.array([-0.741158656286172, 0.01198115883550411, 0.0, 0.6815580362182231])
+    fmin = np.array([-0.789484256132823, -1.3716747845259543, -1.4214319406055247, -0.4368465539698816])
+    fmax = np.array([1.2366916486797055, 1.1321611618033973, 1.4359492131491138, -0.4368465539698816])
+    res = allocate(J, 0.3009614133880746, norm="1", fmin=fmin, fmax=fmax, method="daqp")
+    assert not res.saturated and abs(res.torque_error) < 1e-12
+    np.testing.assert_allclose(res.forces, [fmin[0], fmax[1], 0.0, fmin[3]], atol=1e-8)
