@@ -221,11 +221,14 @@ class _Sample:
         p, d = self.p, self.p.preload_direction
         big = np.abs(d) > PRELOAD_EXTREME
         with np.errstate(invalid="ignore"):
-            up = np.where(big, np.maximum(d * p.fmin, d * p.fmax), 0.0).sum(axis=1)
-            down = np.where(big, np.minimum(d * p.fmin, d * p.fmax), 0.0).sum(axis=1)
-        slack = PRELOAD_EXTREME * (1.0 + np.where(big, np.abs(d * p.fmin) + np.abs(d * p.fmax), 0.0).sum(axis=1))
-        top = np.isfinite(up) & (self.preload >= up - slack)
-        bottom = np.isfinite(down) & (self.preload <= down + slack) & p.preload_exact & ~top
+            most = np.where(big, np.maximum(d * p.fmin, d * p.fmax), 0.0)
+            least = np.where(big, np.minimum(d * p.fmin, d * p.fmax), 0.0)
+        up, down = most.sum(axis=1), least.sum(axis=1)
+        with np.errstate(invalid="ignore"):  # inf - inf where unbounded: NaN, never at the extreme
+            top = self.preload >= up - PRELOAD_EXTREME * (1.0 + np.abs(most).sum(axis=1))
+            bottom = self.preload <= down + PRELOAD_EXTREME * (1.0 + np.abs(least).sum(axis=1))
+        top &= np.isfinite(up)
+        bottom &= np.isfinite(down) & p.preload_exact & ~top
         for rows, sign in ((top, 1.0), (bottom, -1.0)):
             if np.any(rows):
                 pin = big[rows]

@@ -233,3 +233,13 @@ def test_torque_a_hair_inside_a_vertex_is_solved():
     res = allocate(J, 0.3009614133880746, norm="1", fmin=fmin, fmax=fmax, method="daqp")
     assert not res.saturated and abs(res.torque_error) < 1e-12
     np.testing.assert_allclose(res.forces, [fmin[0], fmax[1], 0.0, fmin[3]], atol=1e-8)
+
+
+def test_preload_within_reach_of_a_one_sided_box_is_not_pinned():
+    # fmin_1 = -inf: the preload's reach max d^T f = 0.8 * 510 + 0.6 * 510 is finite while min d^T f is not;
+    # F = 5 is well inside it, so the answer is the unconstrained one: f = J tau / ||J||^2 + a n with
+    # d^T f = 5, i.e. [16, -13] (Eq. 8 plus the preload along n = d), not the vertex [510, 510].
+    kw = {"fmin": [-np.inf, -510.0], "fmax": [510.0, 510.0], "preload": Preload(5.0, direction=[0.8, 0.6])}
+    for method in ("daqp", "cvxpy"):
+        np.testing.assert_allclose(allocate([0.03, -0.04], 1.0, method=method, **kw).forces, [16.0, -13.0],
+                                   rtol=1e-9)
