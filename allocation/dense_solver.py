@@ -363,7 +363,8 @@ class _Sample:
         low[pin_up], up[pin_low] = up[pin_up], low[pin_low]
         sense[pin_up | pin_low] = 5
         plus, minus = lam[nx + rows:nx + rows + m] > FACE_DUAL, lam[nx + rows + m:] > FACE_DUAL
-        A = [self.A[:rows, :m]]
+        base = self.A[:rows, :m]
+        tight_rows = loose = None
         if p.norm == "1":
             zero = (lam[m:nx] < -FACE_DUAL) | (plus & minus)  # s_i >= 0 active
             low[:m][plus & ~zero] = np.maximum(low[:m][plus & ~zero], 0.0)
@@ -381,16 +382,25 @@ class _Sample:
                 tight = np.flatnonzero((plus | minus) & (np.arange(m) != a))
                 loose = np.flatnonzero(~(plus | minus))
                 eye = np.diag(w)
-                A += [sign[tight, None] * eye[tight] - ref_row, eye[loose] - ref_row, -eye[loose] - ref_row]
-                k = len(tight) + 2 * len(loose)
-                up = np.r_[up, np.zeros(k)]
-                low = np.r_[low, np.zeros(len(tight)), np.full(2 * len(loose), -_INF)]
-                sense = np.r_[sense, np.full(len(tight), 5, np.int32), np.zeros(2 * len(loose), np.int32)]
+                tight_rows = sign[tight, None] * eye[tight] - ref_row
+        equal = sense == 5
+        free = np.flatnonzero(~equal[:m])
+        eq_rows = base[equal[m:]] if tight_rows is None else np.concatenate([base[equal[m:]], tight_rows])
+        if free.size == 0 or (len(eq_rows) >= free.size and _clearly_full_column_rank(eq_rows.T @ eq_rows, free,
+                                                                                        len(eq_rows))):
+            return x[:m]  # the LP optimum is unique
+        A = [base]
+        if tight_rows is not None:
+            A += [tight_rows, eye[loose] - ref_row, -eye[loose] - ref_row]
+            k = len(tight) + 2 * len(loose)
+            up = np.concatenate([up, np.zeros(k)])
+            low = np.concatenate([low, np.zeros(len(tight)), np.full(2 * len(loose), -_INF)])
+            sense = np.concatenate([sense, np.full(len(tight), 5, np.int32), np.zeros(2 * len(loose), np.int32)])
         A = np.ascontiguousarray(np.vstack(A))
         equal = sense == 5
         fixing = np.vstack([np.eye(m)[equal[:m]], A[equal[m:]]])
         if len(fixing) >= m and np.linalg.matrix_rank(fixing) == m:
-            return x[:m]  # the LP optimum is unique
+            return x[:m]  # the LP optimum is unique (below the certificate's resolution)
         f, _ = self._call(self.tiebreak_H, np.zeros(m), A, up, low, sense.astype(np.int32),
                           stage="least 2-norm tie-break")
         return f
@@ -415,6 +425,15 @@ def _clearly_full_column_rank(gram: np.ndarray, free: np.ndarray, rows: int) -> 
     r = free.size
     if r > rows:
         return False
+    if r > 3:  # Cholesky by LAPACK beats r^3 / 3 Python operations here; the pivots are diag(L)^2
+        from scipy.linalg import lapack
+
+        sub = gram[np.ix_(free, free)]
+        factor, info = lapack.dpotrf(sub, lower=1)
+        if info != 0:
+            return False
+        det = float(np.prod(np.diag(factor))) ** 2
+        return det > POINT_CERTIFICATE**2 * float(np.trace(gram)) * float(np.trace(sub)) ** (r - 1)
     full = gram.tolist()
     cols = free.tolist()
     G = [[full[a][b] for b in cols] for a in cols]

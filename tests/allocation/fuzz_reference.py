@@ -7,7 +7,7 @@ Each case is 4 samples. ``random``: m 2..8, n 1..3, every norm, limits on or
 off, demands 0.3 / 1 / 3 (some saturated), no / minimum / exact preload
 along a random direction in null(J^T), weights and priorities, a zero entry
 of J. ``hard``: 25 % zero entries, positive-only boxes (cable robots) and
-boxes with one locked force, torques at a box vertex's torque (1 - 1e-9,
+boxes with one locked force, one-sided boxes, torques at a box vertex's torque (1 - 1e-9,
 1, 1 + 1e-9). Where Clarabel fails (common on ``hard``, at those vertices)
 the fast solvers must still answer within the limits and agree with each
 other. Comparison: :func:`allocation_cases.assert_agree`, extended by the
@@ -79,7 +79,7 @@ def hard_case(seed):
     J = r.normal(size=(4, m, n))
     if r.random() < 0.5:
         J[r.random(size=J.shape) < 0.25] = 0.0
-    kind = r.integers(3)
+    kind = r.integers(4)
     if kind == 1:
         lo, hi = r.uniform(0.0, 0.2, size=m), r.uniform(0.8, 1.5, size=m)
     else:
@@ -87,11 +87,15 @@ def hard_case(seed):
         if kind == 2:
             i = int(r.integers(m))
             lo[i] = hi[i] = r.uniform(-0.5, 0.5)
+        if kind == 3:  # one-sided and absent bounds
+            side = r.random(size=m)
+            lo[side < 0.3], hi[side > 0.7] = -np.inf, np.inf
     how = r.integers(3)
     if how == 0:
         tau = r.normal(size=(4, n)) * 3
     elif how == 1:
         v = np.where(r.random(size=(4, m)) < 0.5, lo, hi)
+        v[~np.isfinite(v)] = 0.0  # an absent bound: a finite force instead
         tau = np.einsum("kij,ki->kj", J, v) * (1 + r.choice([-1e-9, 0.0, 1e-9], size=(4, 1)))
     else:
         tau = r.normal(size=(4, n)) * 0.5
@@ -128,7 +132,8 @@ def main(argv=None) -> int:
             for res in outs:
                 assert np.all(np.isfinite(res.forces))
                 if "fmin" in kw:
-                    assert_within_limits(res, kw["fmin"], kw["fmax"])
+                    with np.errstate(invalid="ignore"):  # inf * 0 in the relative tolerance of an absent bound
+                        assert_within_limits(res, kw["fmin"], kw["fmax"])
                 if ref is not None:
                     agree(res, ref, kw["weights"])
             if ref is None and len(outs) == 2:
