@@ -1,7 +1,8 @@
 """Force allocation: every solver of the ladder on the same random batch, with the Clarabel reference.
 
 DAQP is timed on the paper's joint (``"daqp m=2"``) and on random problems
-for every (m, n) of ``GRID``. Two cvxpy timings: ``"cvxpy re-solve m=2"``,
+for every (m, n) of ``GRID`` (least 2-norm), and for m = 8, n = 3 with the
+infinity- and 1-norm. Two cvxpy timings: ``"cvxpy re-solve m=2"``,
 one compiled DPP problem (least 2-norm forces with ``J^T f = tau`` and the box, the Parameters ``J``, ``tau``)
 re-solved by Clarabel per sample, as a user would call cvxpy, is the
 reference of ``speedup_vs_cvxpy``; ``"cvxpy reference m=2"`` is the package's
@@ -51,6 +52,8 @@ def run(args) -> dict:
         grid[f"daqp m={m} n={n}"] = build_problem(rng_mn.normal(size=(small_n, m, n)),
                                                   rng_mn.normal(size=(small_n, n)), fmin=-1.0, fmax=1.0)
     p8 = grid["daqp m=8 n=3"]
+    for norm in ("inf", "1"):  # the LP norms on the largest problem (their tie-break stage included)
+        grid[f"daqp m=8 n=3 {norm}-norm"] = build_problem(p8.J, p8.tau, norm=norm, fmin=-1.0, fmax=1.0)
     ref_n = min(small_n, 50)
     resolve = cvxpy_resolve(2, 1, FMAX)
     timings = time_side_by_side({
