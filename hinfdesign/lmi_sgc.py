@@ -38,18 +38,17 @@ at a back-off of 5e-2.
 
 from __future__ import annotations
 
-import warnings
 
 import numpy as np
 import scipy.linalg
 
 from .errors import SolverError
+from .clarabel import solve_with_clarabel
 
 __all__ = ["solve_sgc", "system_balancing", "lyapunov_balancing"]
 
 # Strictness margin of the LMIs (normalised problem).
 _MARGIN = 1e-8
-_CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 500}
 # Re-solves of stage 1 in coordinates where its X, Y are balanced: on the mixed case the first pass takes gamma
 # from 0.2025 to 0.2006 (epsilon = 0.01) and further passes change it by < 2e-4 relative, at ~0.15 s each.
 _REBALANCE_PASSES = 1
@@ -134,12 +133,9 @@ class _SgcProgram:
         import cvxpy as cp
         problem = cp.Problem(cp.Minimize(objective), self.constraints + list(extra))
         try:
-            with warnings.catch_warnings():
-                warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-                problem.solve(solver=cp.CLARABEL, **_CLARABEL)
-        except cp.error.SolverError:
+            return solve_with_clarabel(problem, what="the LMI", max_iter=500)
+        except SolverError:
             return "exception"
-        return str(problem.status)
 
     def values(self):
         xv, yv = self.x.value, self.y.value
@@ -273,12 +269,7 @@ def _fixed_lyapunov_controller(mats, xv, yv):
                    [ccl, dcl, -gamma * np.eye(nz)]])
     lmi = 0.5 * (lmi + lmi.T)
     prob = cp.Problem(cp.Minimize(gamma), [lmi << 0])
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            prob.solve(solver=cp.CLARABEL, **_CLARABEL)
-    except cp.error.SolverError as exc:
-        raise SolverError(f"Clarabel failed: {exc}", solver="CLARABEL", status="exception") from None
+    solve_with_clarabel(prob, what="the fixed-Lyapunov LMI", max_iter=500)
     if not _status_ok(prob.status):
         raise SolverError("the fixed-Lyapunov LMI was not solved", solver="CLARABEL", status=str(prob.status))
     t = theta.value

@@ -65,6 +65,7 @@ import numpy as np
 
 from .controllers import JointController
 from .errors import InfeasibleDesignError, InvalidArgumentError, SolverError
+from .clarabel import solve_with_clarabel
 from .mixed_sensitivity import paper_problem
 from .reduction import reduce_controller
 from .robust_youla_refine import RobustRefinement, refine_robust_youla
@@ -83,7 +84,6 @@ _CUT_RTOL = 1e-3
 _MAX_ROUNDS = 4
 _DENSE_POINTS = 2000
 _PEAKS_PER_ROUND = 8
-_CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 300}
 # The refinement keeps r |T_0| <= 1 - this on its grid: robust stability against complex gain errors
 # |delta| <= r/(1 - 0.05) (phase as well as magnitude), so the bound stays finite. On [0.2, 1.5] it costs
 # 5 % of the exact worst case (0.01668 against 0.01592 without it, basis 12).
@@ -197,11 +197,8 @@ class _Problem:
 
     def solve(self, gamma_units: float) -> tuple[float, np.ndarray | None]:
         self.gamma.value = gamma_units
-        try:
-            self.problem.solve(solver=cp.CLARABEL, **_CLARABEL)
-        except cp.SolverError as exc:
-            raise SolverError(f"robust Youla SOCP failed at gamma = {gamma_units:.6g} |W(inf)|: {exc}",
-                              solver="CLARABEL", status="error") from None
+        solve_with_clarabel(self.problem, what=f"the robust Youla SOCP at gamma = {gamma_units:.6g} |W(inf)|",
+                            max_iter=300)
         status = self.problem.status
         if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
             return math.inf, None  # the gain budget alone cannot be met

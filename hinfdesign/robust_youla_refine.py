@@ -48,13 +48,13 @@ from __future__ import annotations
 
 import math
 import time
-import warnings
 from dataclasses import dataclass
 
 import cvxpy as cp
 import numpy as np
 
 from .errors import SolverError
+from .clarabel import solve_with_clarabel
 from .youla import youla_affine_maps
 
 __all__ = ["RefinementStep", "RobustRefinement", "refine_robust_youla", "real_delta_envelope"]
@@ -73,7 +73,6 @@ _STALL_STEPS = 2
 _STALL_RTOL = 1e-4
 # Peaks of each candidate's dense envelope added as frequency cuts.
 _PEAKS_PER_STEP = 6
-_CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 300}
 
 
 @dataclass(frozen=True)
@@ -189,11 +188,9 @@ def _step_problem(samples: _Samples, z_k, gamma_k, radius, floor, c_max, trust, 
         complementary = cp.norm(cp.vstack([t_a.real + t_b.real @ z, t_a.imag + t_b.imag @ z]), 2, axis=0)
         constraints.append(radius * complementary <= 1.0 - complex_margin)
     problem = cp.Problem(cp.Minimize(t), constraints)
-    try:
-        with warnings.catch_warnings():  # an inaccurate step is harmless: every candidate is certified exactly
-            warnings.simplefilter("ignore", UserWarning)
-            problem.solve(solver=cp.CLARABEL, **_CLARABEL)
-    except cp.SolverError:
+    try:  # an inaccurate step is harmless: every candidate is certified exactly
+        solve_with_clarabel(problem, what="a refinement step", max_iter=300)
+    except SolverError:
         return None, rows.size
     if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
         return None, rows.size

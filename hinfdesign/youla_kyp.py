@@ -35,13 +35,12 @@ back-off on gamma followed by min trace(P) trades optimality for conditioning.
 
 from __future__ import annotations
 
-import warnings
 
 import numpy as np
 import scipy.linalg
 
 from .coprime import realize_common_denominator
-from .errors import SolverError
+from .clarabel import solve_with_clarabel
 from .mixed_sensitivity import OBJECTIVES
 
 __all__ = ["realize_affine_objectives", "solve_kyp"]
@@ -57,7 +56,6 @@ _KYP_MARGIN = 0.0
 # Bound on P (input-normal, normalised coordinates): keeps the LMI well posed when it is singular at the optimum.
 _KYP_P_BOUND = 1e4
 # Clarabel tolerances: tighter than its defaults, since the optimum is certified to 1e-9.
-_CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 400}
 
 
 def _common_denominator(part_a, part_b):
@@ -160,20 +158,15 @@ def solve_kyp(parts: dict, basis, backoff: float, notes: list, status_check) -> 
     lmi = 0.5 * (lmi + lmi.T)
     constraints = [lmi << -_KYP_MARGIN * np.eye(size), p >> 0, p << _KYP_P_BOUND * np.eye(n)]
     stage1 = cp.Problem(cp.Minimize(gamma), constraints)
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            stage1.solve(solver=cp.CLARABEL, **_CLARABEL)
-            status_check(stage1.status, "CLARABEL", notes)
-            gamma_opt = float(gamma.value)
-            status = str(stage1.status)
-            if backoff > 0:
-                stage2 = cp.Problem(cp.Minimize(cp.trace(p)), constraints + [gamma <= gamma_opt * (1 + backoff)])
-                stage2.solve(solver=cp.CLARABEL, **_CLARABEL)
-                status_check(stage2.status, "CLARABEL", notes)
-                status = str(stage2.status)
-    except cp.error.SolverError as exc:
-        raise SolverError(f"Clarabel failed on the bounded-real LMI ({n} states after the controllable "
-                          f"projection): {exc}; try a smaller basis or the SOCP formulation", solver="CLARABEL",
-                          status="exception") from None
+    what = (f"the bounded-real LMI ({n} states after the controllable projection; try a smaller basis or the "
+            "SOCP formulation)")
+    solve_with_clarabel(stage1, what=what)
+    status_check(stage1.status, "CLARABEL", notes)
+    gamma_opt = float(gamma.value)
+    status = str(stage1.status)
+    if backoff > 0:
+        stage2 = cp.Problem(cp.Minimize(cp.trace(p)), constraints + [gamma <= gamma_opt * (1 + backoff)])
+        solve_with_clarabel(stage2, what=what)
+        status_check(stage2.status, "CLARABEL", notes)
+        status = str(stage2.status)
     return np.asarray(coef.value) / col, float(gamma.value) * sigma, status, n

@@ -40,7 +40,7 @@ import warnings
 import numpy as np
 import scipy.optimize
 
-from .errors import SolverError
+from .clarabel import solve_with_clarabel
 
 __all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_socp"]
 
@@ -59,7 +59,6 @@ _MAX_PEAKS = 40
 # Corner frequencies closer than this (relative) are one corner (a triple root is found to ~1e-5).
 _MERGE_RTOL = 1e-3
 # Clarabel tolerances: tighter than its defaults, since the optimum is certified to 1e-9.
-_CLARABEL = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9, "max_iter": 400}
 
 
 def corner_frequencies(problem, extra=()) -> np.ndarray:
@@ -103,12 +102,7 @@ def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check) -> tuple
     t = cp.Variable()
     residual = p0 + cp.reshape(p1 @ c, (k, 2 * j), order="C")
     prob = cp.Problem(cp.Minimize(t), [cp.norm(residual, 2, axis=1) <= t])
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            prob.solve(solver=cp.CLARABEL, **_CLARABEL)
-    except cp.error.SolverError as exc:
-        raise SolverError(f"Clarabel failed on the SOCP: {exc}", solver="CLARABEL", status="exception") from None
+    solve_with_clarabel(prob, what="the SOCP")
     status_check(prob.status, "CLARABEL", notes)
     return np.asarray(c.value) / col, float(t.value) * sigma, str(prob.status)
 
