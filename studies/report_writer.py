@@ -16,9 +16,10 @@ from .report_model import FigureRef, Paragraph, SectionResult, Table
 
 __all__ = ["write_report", "format_value"]
 
-_CSS = """body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1000px;margin:2em auto;
+_CSS = """body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1150px;margin:2em auto;
 padding:0 1em;line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.92em}
-th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top}th{background:#eee}
+th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:break-word}
+td:last-child{overflow-wrap:anywhere;min-width:14em}td:first-child{min-width:9em}th{background:#eee}
 .holds{color:#176f2c;font-weight:bold}.fails{color:#b00020;font-weight:bold}figure{margin:1.5em 0}
 img{max-width:100%}figcaption{font-size:0.9em;color:#444}code{background:#f4f4f4;padding:0 3px}"""
 
@@ -44,8 +45,9 @@ def write_report(out_dir: Path, *, title: str, preamble: list[Paragraph | Table]
     """Write the three files into ``out_dir`` and return their paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
     claims = [c for s in sections for c in s.claims]
-    claims_table = Table(headers=("claim", "paper", "holds", "measured", "reason"),
-                         rows=tuple((c.id, c.source, c.holds, format_value(c.measured), c.reason) for c in claims),
+    claims_table = Table(headers=("claim", "paper", "the paper says", "holds", "why, in numbers", "measured"),
+                         rows=tuple((c.id, c.source, c.statement, c.holds, c.reason, format_value(c.measured))
+                                    for c in claims),
                          caption="Every claim of the paper, judged on the numbers computed in this run.")
     body = [("Claims", [claims_table])] + [(s.title, list(s.blocks)) for s in sections]
     paths = {"md": out_dir / "report.md", "html": out_dir / "report.html", "json": out_dir / "results.json"}
