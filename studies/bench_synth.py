@@ -43,7 +43,6 @@ def _methods(problem, omega_a: float, inertia: float):
 
 def convergence_table(problem, gamma_star: float, omega_a: float) -> list[dict]:
     """Rows of (method, setting, gamma/gamma* - 1, order, reduced order, seconds); failures are rows too."""
-    from hinfdesign.errors import JointDesignError
     from hinfdesign.lmi_synthesis import lmi_synthesis
     from hinfdesign.riccati import riccati_synthesis
     from hinfdesign.youla import youla_synthesis
@@ -64,19 +63,24 @@ def convergence_table(problem, gamma_star: float, omega_a: float) -> list[dict]:
         for rho in (1e-1, 1e-2, 1e-3):
             runs.append(("riccati", f"eps={eps:g} rho={rho:g}",
                          lambda e=eps, r=rho: riccati_synthesis(problem, epsilon=e, rho=r, timeout=20.0)))
+    return _table_rows(runs, lambda r: {
+        "excess": r.gamma / gamma_star - 1, "reduced_excess": r.certificate_reduced.gamma / gamma_star - 1,
+        "solver_excess": r.solver_gamma / gamma_star - 1, "order": r.order, "order_reduced": r.reduced.order,
+        "stable": r.closed_loop_stable, "seconds": r.total_seconds}, failed={"excess": math.nan})
+
+
+def _table_rows(runs, record, *, failed: dict) -> list[dict]:
+    """One row per (method, setting, design function); a design that fails is a row with its error."""
+    from hinfdesign.errors import JointDesignError
+
     rows = []
     for method, setting, fn in runs:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
-                result = fn()
-                rows.append({"method": method, "setting": setting, "excess": result.gamma / gamma_star - 1,
-                             "reduced_excess": result.certificate_reduced.gamma / gamma_star - 1,
-                             "solver_excess": result.solver_gamma / gamma_star - 1, "order": result.order,
-                             "order_reduced": result.reduced.order, "stable": result.closed_loop_stable,
-                             "seconds": result.total_seconds})
+                rows.append({"method": method, "setting": setting, **record(fn())})
             except JointDesignError as exc:
-                rows.append({"method": method, "setting": setting, "excess": math.nan, "error": str(exc)})
+                rows.append({"method": method, "setting": setting, **failed, "error": str(exc)})
     return rows
 
 
@@ -86,7 +90,6 @@ MIXED_W3 = "0.2*(s/300+1)^2/(s/3000+1)^2"  # actuator roll-off (force loops at 3
 
 def mixed_table(omega_a: float, inertia: float) -> list[dict]:
     """Certified gamma of each method on the mixed-sensitivity case, relative to the best lower bound."""
-    from hinfdesign.errors import JointDesignError
     from hinfdesign.lmi_synthesis import lmi_synthesis
     from hinfdesign.mixed_sensitivity import paper_problem
     from hinfdesign.youla import youla_synthesis
@@ -96,18 +99,9 @@ def mixed_table(omega_a: float, inertia: float) -> list[dict]:
     runs = [(f"youla-{form}", f"N={n} pole={omega_a:g}", lambda f=form, n=n: youla_synthesis(
         problem, basis_size=n, basis_pole=omega_a, formulation=f)) for n in (8, 16) for form in ("socp", "kyp")]
     runs += [("lmi", f"eps={eps:g}", lambda e=eps: lmi_synthesis(problem, epsilon=e)) for eps in (1e-1, 1e-2, 1e-3)]
-    rows = []
-    for method, setting, fn in runs:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            try:
-                result = fn()
-                rows.append({"method": method, "setting": setting, "gamma": result.gamma, "lower_bound": bound,
-                             "over_bound": result.gamma / bound - 1, "solver_gamma": result.solver_gamma,
-                             "gamma_reduced": result.certificate_reduced.gamma, "seconds": result.total_seconds})
-            except JointDesignError as exc:
-                rows.append({"method": method, "setting": setting, "gamma": math.nan, "error": str(exc)})
-    return rows
+    return _table_rows(runs, lambda r: {
+        "gamma": r.gamma, "lower_bound": bound, "over_bound": r.gamma / bound - 1, "solver_gamma": r.solver_gamma,
+        "gamma_reduced": r.certificate_reduced.gamma, "seconds": r.total_seconds}, failed={"gamma": math.nan})
 
 
 def run(args) -> dict:
