@@ -12,39 +12,8 @@ I in [I_min, I_max]. This module computes, without sampling the parameter:
    can grow about its centre (in the loop gain g = I_hat/I, as in
    :mod:`hinfdesign.robust_youla`) while the worst case stays below a level.
 
-Why the worst case over I is exact
-----------------------------------
-Write Ws2(s) = W(s) s^2 (the paper's W, Eq. 20, has exactly the plant's double
-pole at 0, so Ws2 is bounded at 0) and S_I = I s^2/(I s^2 + C). At a fixed
-frequency w, with c = C(j w),
-
-    F(I, w) = |W S_I(j w)|^2 = I^2 |Ws2|^2 / |c - I w^2|^2
-            = I^2 |Ws2|^2 / (I^2 w^4 - 2 I w^2 Re c + |c|^2),
-
-a ratio of quadratics in the one real parameter. Its derivative in I has the
-sign of |c|^2 - I w^2 Re c, so for fixed w the maximum over [I_min, I_max] is in
-closed form: at I_max if Re c <= 0, otherwise at I*(w) = |c|^2/(w^2 Re c)
-clipped to the interval. At an unclipped I* the value is
-
-    Phi_free(w) = |Ws2|^2 |c|^2 / (w^4 (Im c)^2),
-
-which is infinite exactly where some real I puts a closed-loop pole at j w
-(c = I w^2), the rank-one real-parameter case of the structured singular value
-(Zhou, Doyle and Glover, *Robust and Optimal Control*, 1996, Sec. 11.2;
-the zero-exclusion principle of Barmish, *New Tools for Robustness of Linear
-Systems*, 1994, for the stability part). The worst case is therefore the
-supremum over w in [0, inf] of one continuous function Phi(w) = max_I F(I, w),
-made of three rational pieces (F at I_min, F at I_max, Phi_free) that switch
-where I*(w) = I_min or I_max. Its maximum is at a stationary point of one
-piece, at a switching point, or at w = 0 or w = inf. For a controller given by
-polynomials of moderate degree these are all roots of real polynomials in
-u = w^2 (N' D - N D' = 0 for each piece N/D; |n|^2 - I u Re(n conj d) = 0 for
-the switches), found on a frequency-scaled copy; every candidate is evaluated
-on Phi directly, refined by a bounded scalar search, and joined by the local
-maxima of Phi on a dense logarithmic grid (which alone carries high-order
-controllers). The result is then certified independently: the Hamiltonian
-norm (:func:`hinfdesign.norms.hinf_norm`) of W S_I at the worst inertia and at
-both end points must not exceed it.
+The worst case over I is exact: :mod:`hinfdesign.sensitivity_envelope` derives the
+closed-form maximum over I at each frequency that this search runs on.
 
 Limits: |W S_I(j inf)| = |W(inf)| = b/omega_a^3 for every I and every proper C
 (S_I(inf) = 1 because the plant has relative degree 2), so no controller gets
@@ -63,8 +32,10 @@ import scipy.optimize
 from .analysis import stable_gain_intervals
 from .controllers import JointController
 from .errors import InvalidArgumentError
+from .inertia_range import InertiaRange
 from .norms import NormCertificate, hinf_norm
 from .polynomials import strip_common_origin_roots, tf_coefficients, trim
+from .sensitivity_envelope import SensitivityEnvelope, weight_times_s2
 from .validation import require_positive
 from .weights import sensitivity_weight
 
@@ -84,62 +55,8 @@ __all__ = [
 # The worst case and the Hamiltonian certificate must agree to this (relative); the
 # certificate's own bracket is 1e-9 and the scalar refinement 1e-10 in log w.
 _CERT_RTOL = 1e-6
-# Polynomial candidates are skipped above this degree in u = w^2 (np.roots loses accuracy);
-# the grid and its refinement then carry the search.
-_MAX_EXACT_DEGREE = 60
-# Roots with |Im| below this (relative, on the scaled copy) count as real.
-_REAL_ROOT_TOL = 1e-6
 _GRID_POINTS = 3000
 _REFINE_TOP = 12
-
-
-@dataclass(frozen=True)
-class InertiaRange:
-    """A closed interval [minimum, maximum] of true inertias, 0 < minimum <= maximum."""
-
-    minimum: float
-    maximum: float
-
-    def __post_init__(self):
-        lo = require_positive("inertia_min", self.minimum)
-        hi = require_positive("inertia_max", self.maximum)
-        if hi < lo:
-            raise InvalidArgumentError("inertia_max", hi, f"a number >= inertia_min={lo:g}")
-
-    @classmethod
-    def parse(cls, value) -> "InertiaRange":
-        """Accept an ``InertiaRange``, a pair (lo, hi) or the text "lo:hi"."""
-        if isinstance(value, InertiaRange):
-            return value
-        if isinstance(value, str):
-            parts = value.split(":")
-            try:
-                lo, hi = (float(p) for p in parts)
-            except ValueError:
-                raise InvalidArgumentError("inertia_range", value, "'I_MIN:I_MAX' with two numbers > 0") from None
-            return cls(lo, hi)
-        try:
-            lo, hi = value
-        except (TypeError, ValueError):
-            raise InvalidArgumentError("inertia_range", value, "a pair (I_min, I_max) or 'I_MIN:I_MAX'") from None
-        return cls(lo, hi)
-
-    @property
-    def geometric_mean(self) -> float:
-        return math.sqrt(self.minimum * self.maximum)
-
-    @property
-    def centre_gain_inertia(self) -> float:
-        """I_0 = 2 I_min I_max/(I_min + I_max): the inertia of the centre gain g_0 (harmonic mean)."""
-        return 2.0 * self.minimum * self.maximum / (self.minimum + self.maximum)
-
-    @property
-    def gain_radius(self) -> float:
-        """r = (g_max - g_min)/(g_max + g_min) = (I_max - I_min)/(I_max + I_min) < 1."""
-        return (self.maximum - self.minimum) / (self.maximum + self.minimum)
-
-    def __str__(self) -> str:
-        return f"[{self.minimum:g}, {self.maximum:g}]"
 
 
 @dataclass(frozen=True)
@@ -245,15 +162,6 @@ def stable_inertia_intervals(controller) -> tuple[tuple[float, float], ...]:
     return tuple(sorted((1.0 / hi if hi else math.inf, 1.0 / lo if lo else math.inf) for lo, hi in gains))
 
 
-def _weight_times_s2(weight) -> tuple[np.ndarray, np.ndarray]:
-    num, den = tf_coefficients(weight)
-    num2, den2 = strip_common_origin_roots(np.polymul(num, [1.0, 0.0, 0.0]), den)
-    if den2[-1] == 0.0:
-        raise InvalidArgumentError("weight", "more than two poles at s = 0",
-                                   "a weight with at most the plant's double pole at s = 0")
-    return num2, den2
-
-
 def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.TransferFunction:
     """Return W S_I with the weight's integrators cancelled exactly (a minimal SISO realisation).
 
@@ -262,69 +170,10 @@ def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.
     inertia = require_positive("inertia", inertia)
     _, feedback, _ = _split(controller, None)
     n, d = tf_coefficients(feedback)
-    wn, wd = _weight_times_s2(sensitivity_weight() if weight is None else weight)
+    wn, wd = weight_times_s2(sensitivity_weight() if weight is None else weight)
     chi = trim(np.polyadd(inertia * np.polymul([1.0, 0.0, 0.0], d), n))
     num, den = strip_common_origin_roots(inertia * np.polymul(wn, d), np.polymul(wd, chi))
     return control.tf(num, den)
-
-
-class SensitivityEnvelope:
-    """Phi(w) = max over I in [lo, hi] of |W S_I(j w)|^2 and the maximising I (module docstring).
-
-    Built from polynomials (highest power first) for speed inside optimisers:
-    controller n/d, and Ws2 = W s^2 = wn/wd (see :meth:`build`).
-    """
-
-    def __init__(self, n, d, wn, wd, lo, hi):
-        self.n, self.d, self.wn, self.wd, self.lo, self.hi = n, d, wn, wd, lo, hi
-        self.integrating = d[-1] == 0.0
-
-    @classmethod
-    def build(cls, num, den, inertia_range, weight=None) -> "SensitivityEnvelope":
-        """Envelope of the controller num/den over ``inertia_range`` with ``weight`` (default Eq. 20)."""
-        rng = InertiaRange.parse(inertia_range)
-        wn, wd = _weight_times_s2(sensitivity_weight() if weight is None else weight)
-        return cls(trim(num), trim(den), wn, wd, rng.minimum, rng.maximum)
-
-    def evaluate(self, omega):
-        omega = np.atleast_1d(np.asarray(omega, dtype=float))
-        s = 1j * omega
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ws2 = np.polyval(self.wn, s) / np.polyval(self.wd, s)
-            c = np.polyval(self.n, s) / np.polyval(self.d, s)
-            u = omega**2
-            ratio = np.where(c.real > 0, np.abs(c) ** 2 / (u * c.real), np.inf)
-            inertia = np.clip(np.where(np.isnan(ratio), np.inf, ratio), self.lo, self.hi)
-            value = inertia**2 * np.abs(ws2) ** 2 / np.abs(c - inertia * u) ** 2
-        at_zero = omega == 0.0
-        if np.any(at_zero):  # c is real at w = 0: F increases in I; zero if C integrates
-            c0 = np.polyval(self.n, 0.0) / np.polyval(self.d, 0.0) if not self.integrating else math.inf
-            ws0 = np.polyval(self.wn, 0.0) / np.polyval(self.wd, 0.0)
-            value[at_zero] = 0.0 if self.integrating else (self.hi * ws0 / c0) ** 2
-            inertia[at_zero] = self.hi
-        return value, inertia
-
-    def stationary_candidates(self) -> np.ndarray | None:
-        """Positive frequencies where a piece is stationary or the pieces switch (None if degree too high)."""
-        scale = _frequency_scale(self.n, self.d, self.wn, self.wd)
-        n, d, wn, wd = (_scale(p, scale) for p in (self.n, self.d, self.wn, self.wd))
-        sq = _squared_magnitude_u
-        n2, d2, a2, b2 = sq(n), sq(d), sq(wn), sq(wd)
-        re_nd, im_nd2 = _cross_terms_u(n, d)
-        pieces = []
-        for inertia in (self.lo, self.hi):
-            i_scaled = inertia * scale**2
-            chi = np.polyadd(i_scaled * np.polymul([1.0, 0.0, 0.0], d), n)
-            pieces.append((np.polymul(a2, d2), np.polymul(b2, sq(chi))))
-        pieces.append((np.polymul(a2, n2), np.polymul(b2, np.polymul([1.0, 0.0, 0.0], im_nd2))))
-        polys = [np.polysub(np.polymul(np.polyder(num), den), np.polymul(num, np.polyder(den)))
-                 for num, den in pieces]
-        polys += [np.polysub(n2, inertia * scale**2 * np.polymul([1.0, 0.0], re_nd)) for inertia in (self.lo, self.hi)]
-        if max(trim(p).size for p in polys) - 1 > _MAX_EXACT_DEGREE:
-            return None
-        roots = [_positive_real_roots(p) for p in polys]
-        u = np.concatenate(roots) if roots else np.zeros(0)
-        return np.sqrt(u) * scale
 
 
 def weighted_sensitivity_envelope(controller, inertia_range, omega, *, weight=None) -> tuple[np.ndarray, np.ndarray]:
@@ -332,7 +181,7 @@ def weighted_sensitivity_envelope(controller, inertia_range, omega, *, weight=No
     lo_hi = InertiaRange.parse(inertia_range)
     _, feedback, _ = _split(controller, None)
     n, d = tf_coefficients(feedback)
-    wn, wd = _weight_times_s2(sensitivity_weight() if weight is None else weight)
+    wn, wd = weight_times_s2(sensitivity_weight() if weight is None else weight)
     value, inertia = SensitivityEnvelope(n, d, wn, wd, lo_hi.minimum, lo_hi.maximum).evaluate(omega)
     return np.sqrt(value), inertia
 
@@ -368,7 +217,7 @@ def worst_case_weighted_sensitivity(controller, inertia_range, *, weight=None,
                                     piece="unstable", certificate=None, endpoint_values=(math.inf, math.inf),
                                     exact_candidates=False, consistent=True)
     n, d = tf_coefficients(feedback)
-    wn, wd = _weight_times_s2(weight)
+    wn, wd = weight_times_s2(weight)
     env = SensitivityEnvelope(n, d, wn, wd, rng.minimum, rng.maximum)
     w_inf = _weight_at_infinity(weight)
 
@@ -502,56 +351,3 @@ def _grid(n, d, wn, wd, rng: InertiaRange, points: int) -> np.ndarray:
     mags = np.concatenate(mags)
     mags = mags[mags > 0]
     return np.concatenate([[0.0], np.geomspace(mags.min() * 1e-3, mags.max() * 1e3, points)])
-
-
-def _frequency_scale(*polys) -> float:
-    roots = np.concatenate([np.abs(np.roots(trim(p))) for p in polys if trim(p).size > 1])
-    roots = roots[roots > 0]
-    return float(np.exp(np.mean(np.log(roots)))) if roots.size else 1.0
-
-
-def _scale(poly, scale: float) -> np.ndarray:
-    poly = trim(poly)
-    out = poly * scale ** np.arange(poly.size - 1, -1, -1.0)
-    return out / np.max(np.abs(out))
-
-
-def _even_part_u(poly_w: np.ndarray) -> np.ndarray:
-    """Coefficients in u = w^2 of an even polynomial in w (highest power first)."""
-    poly_w = trim(poly_w)
-    if (poly_w.size - 1) % 2:
-        poly_w = np.concatenate([[0.0], poly_w])
-    return trim(poly_w[::2])
-
-
-def _real_imag_w(poly) -> tuple[np.ndarray, np.ndarray]:
-    poly = trim(poly)
-    degree = poly.size - 1
-    real, imag = np.zeros(poly.size), np.zeros(poly.size)
-    for index, c in enumerate(poly):
-        unit = (1j) ** (degree - index)
-        real[index], imag[index] = c * unit.real, c * unit.imag
-    return real, imag
-
-
-def _squared_magnitude_u(poly) -> np.ndarray:
-    re, im = _real_imag_w(poly)
-    return _even_part_u(np.polyadd(np.polymul(re, re), np.polymul(im, im)))
-
-
-def _cross_terms_u(n, d) -> tuple[np.ndarray, np.ndarray]:
-    """Re(n conj d) and Im(n conj d)^2 at s = j w, as polynomials in u = w^2."""
-    nr, ni = _real_imag_w(n)
-    dr, di = _real_imag_w(d)
-    re = np.polyadd(np.polymul(nr, dr), np.polymul(ni, di))
-    im = np.polysub(np.polymul(ni, dr), np.polymul(nr, di))
-    return _even_part_u(re), _even_part_u(np.polymul(im, im))
-
-
-def _positive_real_roots(poly) -> np.ndarray:
-    poly = trim(poly)
-    if poly.size <= 1 or not np.any(poly):
-        return np.zeros(0)
-    roots = np.roots(poly / np.max(np.abs(poly)))
-    real = roots[np.abs(roots.imag) <= _REAL_ROOT_TOL * (1.0 + np.abs(roots))].real
-    return real[real > 0]
