@@ -12,7 +12,7 @@ preload row. Then, per sample:
 
 1. attainable, or not known to be unattainable: minimise the norm subject to
    ``J^T f = tau``, the box and the preload (2-norm a QP; infinity-norm,
-   variables ``f, t``, and 1-norm, ``f, s``, LPs). DAQP's "infeasible" is
+   variables ``f, t``, and 1-norm, ``f = u - v``, LPs). DAQP's "infeasible" is
    the verdict that the torque is out of reach, and so is "overdetermined
    initial active set" (more equalities than forces: torque rows, an exact
    preload, locked forces), which step 2 then settles; so are the flags a
@@ -47,6 +47,13 @@ preload row. Then, per sample:
    (:mod:`allocation.dense_tiebreak`), skipped where DAQP's working set shows
    the face is a point.
 
+The 1-norm LP is ``min sum_i w_i (u_i + v_i)`` with ``u_i`` in
+``[max(fmin_i, 0), max(fmax_i, 0)]`` and ``v_i`` in ``[max(-fmax_i, 0),
+max(-fmin_i, 0)]``: these bounds give exactly ``f = u - v`` in the box, and
+as ``w_i > 0`` every optimum has ``u_i v_i = 0``, so ``sum_i w_i |f_i|`` is
+its cost. Only the torque and preload rows are rows (an epigraph ``f, s``
+has ``2 m`` more): DAQP solves it in about half the time.
+
 Singular Hessians (the LPs, stage 2's ``J P^2 J^T`` of rank n < m, the
 1-norm tie-break) are given to DAQP as they are: its proximal-point
 iterations solve them exactly (no ridge, so no bias), provided their stopping
@@ -67,7 +74,7 @@ from .daqp_call import DAQP_SETTINGS, DAQP_STATUS, NO_BOUND as _INF, STEP1_DEFER
 from .dense_face import FACE_RANK, POINT_CERTIFICATE, clearly_full_column_rank, row_basis
 from .dense_screen import (EQUALITY as _EQUALITY, LEAST_ERROR as _LEAST_ERROR, PRELOAD_EXTREME, SCREEN_TOL,
                            VERTEX as _VERTEX, preload_at_extreme, screen)
-from .dense_tiebreak import FACE_DUAL, least_two_norm
+from .dense_tiebreak import FACE_DUAL, least_two_norm, least_two_norm_split
 from .problem import AllocationProblem, reachable_preload
 
 __all__ = ["solve_dense", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
@@ -107,7 +114,7 @@ class _Sample:
         self.nx = m + {"2": 0, "inf": 1, "1": m}[problem.norm]
         w = np.ones(m) if problem.weights is None or problem.weights.ndim == 2 else problem.weights
         rows = n + (1 if problem.has_preload else 0)
-        norm_rows = 0 if problem.norm == "2" else 2 * m
+        norm_rows = 2 * m if problem.norm == "inf" else 0
         self.A0 = np.zeros((rows + norm_rows, self.nx))
         self.sense0 = np.zeros(self.nx + rows + norm_rows, dtype=np.int32)
         self.upper0 = np.zeros(self.nx + rows + norm_rows)
@@ -116,12 +123,15 @@ class _Sample:
         self.H = np.zeros((self.nx, self.nx))
         if problem.norm == "2":
             self.H[:] = np.diag(w) if problem.weights is None or problem.weights.ndim == 1 else problem.weights
+        elif problem.norm == "1":
+            self.cost[:] = np.concatenate([w, w])  # f = u - v, u, v >= 0: sum_i w_i (u_i + v_i) (see above)
+            self.H = None
         else:
             aux = np.arange(m, self.nx)
             r = slice(rows, rows + m), slice(rows + m, rows + 2 * m)
             self.A0[r[0], :m] = np.diag(w)
             self.A0[r[1], :m] = -np.diag(w)
-            self.A0[rows:, m:] = -1.0 if problem.norm == "inf" else -np.vstack([np.eye(m), np.eye(m)])
+            self.A0[rows:, m:] = -1.0
             self.upper0[self.nx + rows:] = 0.0
             self.lower0[self.nx + rows:] = -_INF
             self.upper0[aux], self.lower0[aux] = _INF, 0.0
@@ -132,7 +142,9 @@ class _Sample:
         prio = np.ones(n) if problem.priority is None else problem.priority
         self.prio2 = prio**2
         self.preload = reachable_preload(problem)
-        self.box_lo, self.box_hi = np.maximum(problem.fmin, -_INF), np.minimum(problem.fmax, _INF)
+        # C order: a row is passed to DAQP as bounds (step 2), and DAQP reads the buffer ignoring strides
+        self.box_lo = np.ascontiguousarray(np.maximum(problem.fmin, -_INF))
+        self.box_hi = np.ascontiguousarray(np.minimum(problem.fmax, _INF))
         self.free_preload = np.zeros(problem.size, dtype=bool)
         if self.preload is not None:
             self.free_preload = preload_at_extreme(problem, self.preload, self.box_lo, self.box_hi)
@@ -147,7 +159,13 @@ class _Sample:
         self.A_all[:, :n, :m] = np.transpose(p.J[start:stop], (0, 2, 1))
         self.upper_all, self.lower_all = np.tile(self.upper0, (c, 1)), np.tile(self.lower0, (c, 1))
         self.sense_all = np.tile(self.sense0, (c, 1))
-        self.upper_all[:, :m], self.lower_all[:, :m] = self.box_hi[start:stop], self.box_lo[start:stop]
+        lo, hi = self.box_lo[start:stop], self.box_hi[start:stop]
+        if p.norm == "1":  # u in [max(lo, 0), max(hi, 0)], v in [max(-hi, 0), max(-lo, 0)]: exactly f in [lo, hi]
+            self.A_all[:, :n, m:] = -self.A_all[:, :n, :m]
+            self.upper_all[:, :m], self.lower_all[:, :m] = np.maximum(hi, 0.0), np.maximum(lo, 0.0)
+            self.upper_all[:, m:2 * m], self.lower_all[:, m:2 * m] = np.maximum(-lo, 0.0), np.maximum(-hi, 0.0)
+        else:
+            self.upper_all[:, :m], self.lower_all[:, :m] = hi, lo
         self.upper_all[:, t0:t0 + n] = self.lower_all[:, t0:t0 + n] = p.tau[start:stop]
         self.sense_all[:, t0:t0 + n] = 5
         J, weighted = p.J[start:stop], p.J[start:stop] * self.prio2
@@ -156,19 +174,23 @@ class _Sample:
         self.c_all = -np.einsum("kij,kj->ki", weighted, p.tau[start:stop])
         if self.preload is not None:
             self.A_all[:, n, :m] = p.preload_direction[start:stop]
+            if p.norm == "1":
+                self.A_all[:, n, m:] = -p.preload_direction[start:stop]
             self.lower_all[:, t0 + n] = self.preload[start:stop]
             self.upper_all[:, t0 + n] = self.preload[start:stop] if p.preload_exact else _INF
             self.sense_all[:, t0 + n] = 5 if p.preload_exact else 0
             free = self.free_preload[start:stop]
             self.upper_all[free, t0 + n], self.lower_all[free, t0 + n], self.sense_all[free, t0 + n] = _INF, -_INF, 0
         self.sense_all[:, :m][self.locked[start:stop]] = 5
+        if p.norm == "1":
+            self.sense_all[:, m:2 * m][self.locked[start:stop]] = 5
 
     def solve(self, k: int, route: int, vertex: np.ndarray) -> np.ndarray:
         i = k - self.start
         self.A, self.upper, self.lower, self.sense = self.A_all[i], self.upper_all[i], self.lower_all[i], \
             self.sense_all[i]
         if self.all_locked[k]:
-            return self.lower[:self.m].copy()
+            return self.box_lo[k].copy()
         if route == _EQUALITY:
             x, flag = self._call(self.H, self.cost, self.A, self.upper, self.lower, self.sense,
                                  allow_infeasible=True)
@@ -176,14 +198,14 @@ class _Sample:
                 return self._forces(x)
         J, locked = self.p.J[k], self.locked[k]
         if route == _VERTEX:
-            fixed, f1, pin_preload = (J[:, 0] != 0.0) | locked, np.where(locked, self.lower[:self.m], vertex), False
+            fixed, f1, pin_preload = (J[:, 0] != 0.0) | locked, np.where(locked, self.box_lo[k], vertex), False
         else:
-            x, lam = self._least_error(k)
+            x, lam = self._least_error(k, self.box_hi[k], self.box_lo[k])
             lam = lam.tolist()  # short vectors: Python floats cost less than numpy calls here
             big = LEAST_ERROR_DUAL * max(map(abs, lam))
             pin = [1 if v > big else -1 if v < -big else 0 for v in lam[:self.m]]
             f1 = np.array([u if s > 0 else w if s < 0 else v for s, u, w, v in
-                           zip(pin, self.upper[:self.m].tolist(), self.lower[:self.m].tolist(), x.tolist())])
+                           zip(pin, self.box_hi[k].tolist(), self.box_lo[k].tolist(), x.tolist())])
             fixed = np.array(pin, dtype=bool) | locked
             pin_preload = self.preload is not None and abs(lam[self.m]) > big and not self.free_preload[k]
         free = np.flatnonzero(~fixed)
@@ -205,19 +227,22 @@ class _Sample:
     def _forces(self, x):
         if self.p.norm == "2":
             return x[:self.m]
+        if self.p.norm == "1":
+            return least_two_norm_split(x, self.lam, self.A, self.upper, self.lower, self.sense, m=self.m,
+                                        solve_qp=self._tiebreak_qp)
         return least_two_norm(x, self.lam, self.A, self.upper, self.lower, self.sense, m=self.m, rows=self.rows,
-                              norm=self.p.norm, weights=self.p.weights, solve_qp=self._tiebreak_qp)
+                              weights=self.p.weights, solve_qp=self._tiebreak_qp)
 
-    def _least_error(self, k):
+    def _least_error(self, k, box_hi, box_lo):
         """Forces and multipliers (box, then preload) of the least weighted torque error (step 2)."""
         m, n, t0, rows = self.m, self.n, self.nx, self.rows
         H, c = self.H_all[k - self.start], self.c_all[k - self.start]
         if rows == n:
-            A, upper, lower, sense = self.no_rows, self.upper[:m], self.lower[:m], self.zero_sense
+            A, upper, lower, sense = self.no_rows, box_hi, box_lo, self.zero_sense
         else:
             A = np.ascontiguousarray(self.A[n:rows, :m])
-            upper = np.concatenate([self.upper[:m], self.upper[t0 + n:t0 + rows]])
-            lower = np.concatenate([self.lower[:m], self.lower[t0 + n:t0 + rows]])
+            upper = np.concatenate([box_hi, self.upper[t0 + n:t0 + rows]])
+            lower = np.concatenate([box_lo, self.lower[t0 + n:t0 + rows]])
             sense = np.concatenate([self.zero_sense, self.sense[t0 + n:t0 + rows]])
         x, _ = self._call(H, c, A, upper, lower, sense, stage="least torque error")
         return x, self.lam.copy()  # x is clipped to the box with the other forces (solve_dense)
@@ -225,7 +250,15 @@ class _Sample:
     def _restrict_to_face(self, f1, fixed, free, replaced, basis):
         """Rewrite the sample's rows as the least-error face: fixed bounds, ``E_R f_R = E_R f1_R`` (step 2)."""
         m, t0, rank = self.m, self.nx, len(basis)
-        self.upper[:m][fixed] = self.lower[:m][fixed] = f1[fixed]
+        if self.p.norm == "1":  # f = u - v: u_i, v_i fixed at the parts of f1_i
+            self.upper[:m][fixed] = self.lower[:m][fixed] = np.maximum(f1[fixed], 0.0)
+            self.upper[m:2 * m][fixed] = self.lower[m:2 * m][fixed] = np.maximum(-f1[fixed], 0.0)
+            self.sense[m:2 * m][fixed] = 5
+            self.A[:replaced, m:] = 0.0
+            if rank:
+                self.A[:rank, m + free] = -basis
+        else:
+            self.upper[:m][fixed] = self.lower[:m][fixed] = f1[fixed]
         self.sense[:m][fixed] = 5
         self.A[:replaced, :m] = 0.0
         if rank:
