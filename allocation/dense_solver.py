@@ -94,13 +94,14 @@ def solve_dense(problem: AllocationProblem) -> np.ndarray:
     import daqp
 
     route, vertex = screen(problem)
+    route = route.tolist()  # Python ints: the per-sample loop compares them
     out = np.empty((problem.size, problem.m))
     solver = _Sample(problem, daqp.solve)
     for start in range(0, problem.size, CHUNK):
         stop = min(problem.size, start + CHUNK)
         solver.load(start, stop)
         for k in range(start, stop):
-            out[k] = solver.solve(k, route[k], vertex[k])
+            out[k] = solver.solve(k, route[k], vertex)
     return np.clip(out, problem.fmin, problem.fmax)
 
 
@@ -169,9 +170,10 @@ class _Sample:
         self.upper_all[:, t0:t0 + n] = self.lower_all[:, t0:t0 + n] = p.tau[start:stop]
         self.sense_all[:, t0:t0 + n] = 5
         J, weighted = p.J[start:stop], p.J[start:stop] * self.prio2
-        self.gram_all = np.einsum("kij,klj->kil", J, J)  # J J^T: the face's Gram matrix without a preload row
-        self.H_all = np.einsum("kij,klj->kil", weighted, J)  # the least-error stage's J P^2 J^T and -J P^2 tau
-        self.c_all = -np.einsum("kij,kj->ki", weighted, p.tau[start:stop])
+        JT = np.transpose(J, (0, 2, 1))  # batched matmul: a third of einsum's time here
+        self.gram_all = J @ JT  # J J^T: the face's Gram matrix without a preload row
+        self.H_all = weighted @ JT  # the least-error stage's J P^2 J^T and -J P^2 tau
+        self.c_all = -(weighted @ p.tau[start:stop, :, None])[:, :, 0]
         if self.preload is not None:
             self.A_all[:, n, :m] = p.preload_direction[start:stop]
             if p.norm == "1":
@@ -186,6 +188,7 @@ class _Sample:
             self.sense_all[:, m:2 * m][self.locked[start:stop]] = 5
 
     def solve(self, k: int, route: int, vertex: np.ndarray) -> np.ndarray:
+        """Forces of sample ``k`` (of the loaded chunk) on its ``route``; ``vertex`` as from the screen, (N, m)."""
         i = k - self.start
         self.A, self.upper, self.lower, self.sense = self.A_all[i], self.upper_all[i], self.lower_all[i], \
             self.sense_all[i]
@@ -198,7 +201,7 @@ class _Sample:
                 return self._forces(x)
         J, locked = self.p.J[k], self.locked[k]
         if route == _VERTEX:
-            fixed, f1, pin_preload = (J[:, 0] != 0.0) | locked, np.where(locked, self.box_lo[k], vertex), False
+            fixed, f1, pin_preload = (J[:, 0] != 0.0) | locked, np.where(locked, self.box_lo[k], vertex[k]), False
         else:
             x, lam = self._least_error(k, self.box_hi[k], self.box_lo[k])
             lam = lam.tolist()  # short vectors: Python floats cost less than numpy calls here
