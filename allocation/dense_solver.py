@@ -54,8 +54,7 @@ as ``w_i > 0`` every optimum has ``u_i v_i = 0``, so ``sum_i w_i |f_i|`` is
 its cost. Only the torque and preload rows are rows (an epigraph ``f, s``
 has ``2 m`` more): DAQP solves it in about half the time.
 
-Singular Hessians (the LPs, stage 2's ``J P^2 J^T`` of rank n < m, the
-1-norm tie-break) are given to DAQP as they are: its proximal-point
+Singular Hessians (the LPs, stage 2's ``J P^2 J^T`` of rank n < m) are given to DAQP as they are: its proximal-point
 iterations solve them exactly (no ridge, so no bias), provided their stopping
 step ``eta_prox`` is tight (DAQP's default 1e-6 stopped the least-error stage
 early, torque errors of 1e-5 were seen).
@@ -170,10 +169,9 @@ class _Sample:
         self.upper_all[:, t0:t0 + n] = self.lower_all[:, t0:t0 + n] = p.tau[start:stop]
         self.sense_all[:, t0:t0 + n] = 5
         J, weighted = p.J[start:stop], p.J[start:stop] * self.prio2
-        JT = np.transpose(J, (0, 2, 1))  # batched matmul: a third of einsum's time here
-        self.gram_all = J @ JT  # J J^T: the face's Gram matrix without a preload row
-        self.H_all = weighted @ JT  # the least-error stage's J P^2 J^T and -J P^2 tau
-        self.c_all = -(weighted @ p.tau[start:stop, :, None])[:, :, 0]
+        self.gram_all = np.einsum("kij,klj->kil", J, J)  # J J^T: the face's Gram matrix without a preload row
+        self.H_all = np.einsum("kij,klj->kil", weighted, J)  # the least-error stage's J P^2 J^T and -J P^2 tau
+        self.c_all = -np.einsum("kij,kj->ki", weighted, p.tau[start:stop])
         if self.preload is not None:
             self.A_all[:, n, :m] = p.preload_direction[start:stop]
             if p.norm == "1":

@@ -22,6 +22,19 @@ def test_one_norm_tie_takes_the_least_two_norm():
     np.testing.assert_allclose(f, [[0.5, 0.5]], atol=FORCE_TOL)
 
 
+@pytest.mark.parametrize("fmin, fmax, tau, expected", [
+    # f = u - v with u in [max(fmin, 0), max(fmax, 0)], v in [max(-fmax, 0), max(-fmin, 0)]: a positive-only
+    # box (v = 0), a negative-only one (u = 0) and a one-sided one. Every f on f1 + f2 = tau within the box
+    # and of one sign ties; the least 2-norm one is (tau / 2, tau / 2).
+    (0.2, 1.0, 1.0, [0.5, 0.5]),
+    (-1.0, -0.2, -1.0, [-0.5, -0.5]),
+    (-np.inf, 1.0, -3.0, [-1.5, -1.5]),
+])
+def test_one_norm_tie_in_a_one_signed_box(fmin, fmax, tau, expected):
+    f = solve_dense(build_problem(np.array([[[1.0], [1.0]]]), np.array([[tau]]), norm="1", fmin=fmin, fmax=fmax))
+    np.testing.assert_allclose(f, [expected], atol=FORCE_TOL)
+
+
 def test_inf_norm_tie_takes_the_least_two_norm():
     # min max|f_i| s.t. f1 = 0.5 (J = e1), |f| <= 1: optimum t = 0.5 with f2, f3 anywhere in [-0.5, 0.5];
     # the least 2-norm one is (0.5, 0, 0).
