@@ -111,6 +111,8 @@ def _figure(context, sizes, youla, lmi, riccati, gamma_star):
     excess = np.array([max(r.gamma / gamma_star - 1, 1e-16) for r in youla])
     axes[0, 0].loglog(sizes, excess, "o-", label="Youla SOCP (exact problem)")
     axes[0, 0].axhline(GAMMA_RTOL, color="0.5", ls=":", label="1e-6 target")
+    axes[0, 0].set_xticks(list(sizes), [str(n) for n in sizes])
+    axes[0, 0].minorticks_off()
     axes[0, 0].set_xlabel("Laguerre basis size N")
     axes[0, 0].set_ylabel("gamma/gamma* - 1 (certified)")
     axes[0, 0].set_title("Youla convergence")
