@@ -11,7 +11,6 @@ from __future__ import annotations
 import importlib
 import math
 import platform
-import sys
 import time
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -20,6 +19,7 @@ from pathlib import Path
 from hinfdesign.controllers import JointController, paper_controller
 from hinfdesign.servo import pd_design, servo_pid_design
 
+from .executors import progress_bar
 from .jsonio import dumps, to_jsonable
 from .report_model import Paragraph, SectionResult
 from .report_writer import write_report
@@ -107,7 +107,7 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, 
     context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
                            controllers=build_controllers(config))
     sections: list[SectionResult] = []
-    bar = _progress(config.study.sections, progress)
+    bar = progress_bar(len(config.study.sections), description="study", enabled=progress)
     for name in config.study.sections:
         bar.set_description(name)
         section_start = time.perf_counter()
@@ -181,24 +181,3 @@ def _readings() -> list[Paragraph]:
         "allocation/closed_forms.py. The joint geometry (psi = 90 deg, r = 0.05 m, k = 0.20 m), the PID poles "
         "(a pair with zeta = 0.9 and a real pole, all of modulus 10 rad/s, chosen to give the paper's margins) "
         "and the actuator model (force loop from 100 Hz at 20 N to 50 Hz at 510 N) are this toolkit's defaults.")]
-
-
-class _NoBar:
-    def set_description(self, _):
-        pass
-
-    def update(self, _):
-        pass
-
-    def close(self):
-        pass
-
-
-def _progress(names, enabled: bool):
-    if not enabled:
-        return _NoBar()
-    try:
-        from tqdm import tqdm
-    except ImportError:  # tqdm is a dependency; keep working without it
-        return _NoBar()
-    return tqdm(total=len(names), file=sys.stderr, unit="section", leave=False)
