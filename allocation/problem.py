@@ -275,7 +275,7 @@ def _preload(preload, j3, size, m, n):
         if m != n + 1:
             raise InvalidArgumentError("preload", preload, "a Preload with a direction when m > n + 1 "
                                                            "(the nullspace of J^T has dimension m - n)")
-        from .closed_forms import nullspace_direction
+        from allocation.closed_forms import nullspace_direction
         return force, nullspace_direction(j3), bool(spec.exact)
     d = require_finite_array("preload.direction", spec.direction, ndim=(1, 2))
     try:

@@ -1,54 +1,67 @@
 """Control design and analysis for the redundantly actuated joint (Boulet and Hayward, Section 4).
 
-Modules, one idea each:
+Wings (sub-packages), imports running downwards only:
 
-- :mod:`~hinfdesign.plant`, :mod:`~hinfdesign.weights`: G(s) = 1/(I s^2) (Eq. 11) and W(s) (Eq. 20);
-- :mod:`~hinfdesign.analytic`: the closed-form optimal sensitivity and lead controller (Eqs. 21-22);
-- :mod:`~hinfdesign.servo`: the robust-servomechanism PID (Eqs. 12-17) and the baseline PD;
-- :mod:`~hinfdesign.controllers`: the three as one :class:`JointController` type;
-- :mod:`~hinfdesign.analysis`: exact margins and stable inertia-ratio intervals;
-- :mod:`~hinfdesign.norms`: the independent H-infinity norm certifier;
-- :mod:`~hinfdesign.mixed_sensitivity`, :mod:`~hinfdesign.tf_expression`: synthesis problems and weights
-  written as expressions in s;
-- :mod:`~hinfdesign.youla` (with ``youla_socp``, ``youla_kyp``, ``coprime``, ``laguerre``),
-  :mod:`~hinfdesign.lmi_synthesis` (with ``lmi_sgc``), :mod:`~hinfdesign.riccati`
-  (with ``hinf_assumptions``): numerical synthesis, each certified by
-  :mod:`~hinfdesign.synthesis_result` and reduced by :mod:`~hinfdesign.reduction`;
-- :mod:`~hinfdesign.robustness` (with ``inertia_range``, ``sensitivity_envelope``),
-  :mod:`~hinfdesign.robust_youla` (with ``robust_youla_refine``), :mod:`~hinfdesign.structured`:
-  analysis and design over a range of inertias;
-- :mod:`~hinfdesign.errors`, :mod:`~hinfdesign.validation`, :mod:`~hinfdesign.clarabel`: the shared
-  exception hierarchy, checks and convex-solver call.
+- :mod:`hinfdesign.errors`, :mod:`hinfdesign.validation`: the ground floor (exception hierarchy, argument checks);
+- :mod:`hinfdesign.numerics`: polynomials and the frequency scale, coprime factors, Laguerre bases, the
+  independent H-infinity norm certifier, model reduction;
+- :mod:`hinfdesign.paper`: the paper's plant and weight (Eqs. 11, 20), the closed-form design (Eqs. 21-22),
+  the servo PID (Eqs. 12-17) and the three as one controller type;
+- :mod:`hinfdesign.analysis`: exact margins and stable inertia-ratio intervals;
+- :mod:`hinfdesign.synthesis`: mixed-sensitivity problems, Youla / LMI / Riccati synthesis, certification,
+  and :func:`synthesize`, the one dispatch on a method name;
+- :mod:`hinfdesign.robust`: analysis and design over a range of inertias;
+- ``hinfdesign._convex``: one Clarabel call and one status table for every convex program.
+
+Public names are exported lazily: ``import hinfdesign`` is cheap, and each name loads its module on first use.
 """
 
-from .analysis import LoopAnalysis, analyze_loop, loop_response, stable_gain_intervals, stable_inertia_ratios
-from .analytic import AnalyticDesign, analytic_hinf_design, lead_controller, optimal_sensitivity
-from .controllers import CONTROLLER_NAMES, JointController, paper_controller
-from .errors import InfeasibleDesignError, InvalidArgumentError, JointDesignError, SolverError
-from .norms import NormCertificate, hinf_norm
-from .plant import PAPER_INERTIA_ESTIMATE, joint_plant
-from .servo import DEFAULT_PD_POLES, DEFAULT_PID_POLES, PDDesign, ServoPIDDesign, pd_design, servo_pid_design
-from .weights import PAPER_B_RATIO, PAPER_OMEGA_A, sensitivity_weight
-from .mixed_sensitivity import MixedSensitivityProblem, mixed_sensitivity_problem, paper_problem
-from .synthesis_result import SynthesisResult, certify
-from .youla import youla_synthesis
-from .lmi_synthesis import lmi_synthesis
-from .riccati import riccati_synthesis
-from .robustness import InertiaRange, robustness_analysis, worst_case_weighted_sensitivity
-from .robust_youla import robust_youla_design
-from .structured import structured_design
+from hinfdesign._lazy import lazy_exports
 
-__all__ = [
-    "joint_plant", "PAPER_INERTIA_ESTIMATE",
-    "sensitivity_weight", "PAPER_OMEGA_A", "PAPER_B_RATIO",
-    "AnalyticDesign", "analytic_hinf_design", "lead_controller", "optimal_sensitivity",
-    "PDDesign", "ServoPIDDesign", "pd_design", "servo_pid_design", "DEFAULT_PID_POLES", "DEFAULT_PD_POLES",
-    "JointController", "paper_controller", "CONTROLLER_NAMES",
-    "LoopAnalysis", "analyze_loop", "loop_response", "stable_gain_intervals", "stable_inertia_ratios",
-    "NormCertificate", "hinf_norm",
-    "MixedSensitivityProblem", "mixed_sensitivity_problem", "paper_problem",
-    "SynthesisResult", "certify", "youla_synthesis", "lmi_synthesis", "riccati_synthesis",
-    "InertiaRange", "robustness_analysis", "worst_case_weighted_sensitivity", "robust_youla_design",
-    "structured_design",
-    "JointDesignError", "InvalidArgumentError", "InfeasibleDesignError", "SolverError",
-]
+_EXPORTS = {
+    "LoopAnalysis": "hinfdesign.analysis",
+    "analyze_loop": "hinfdesign.analysis",
+    "loop_response": "hinfdesign.analysis",
+    "stable_gain_intervals": "hinfdesign.analysis",
+    "stable_inertia_ratios": "hinfdesign.analysis",
+    "AnalyticDesign": "hinfdesign.paper.analytic",
+    "analytic_hinf_design": "hinfdesign.paper.analytic",
+    "lead_controller": "hinfdesign.paper.analytic",
+    "optimal_sensitivity": "hinfdesign.paper.analytic",
+    "CONTROLLER_NAMES": "hinfdesign.paper.controllers",
+    "JointController": "hinfdesign.paper.controllers",
+    "paper_controller": "hinfdesign.paper.controllers",
+    "InfeasibleDesignError": "hinfdesign.errors",
+    "InvalidArgumentError": "hinfdesign.errors",
+    "JointDesignError": "hinfdesign.errors",
+    "SolverError": "hinfdesign.errors",
+    "NormCertificate": "hinfdesign.numerics.norms",
+    "hinf_norm": "hinfdesign.numerics.norms",
+    "PAPER_INERTIA_ESTIMATE": "hinfdesign.paper.plant",
+    "joint_plant": "hinfdesign.paper.plant",
+    "DEFAULT_PD_POLES": "hinfdesign.paper.servo",
+    "DEFAULT_PID_POLES": "hinfdesign.paper.servo",
+    "PDDesign": "hinfdesign.paper.servo",
+    "ServoPIDDesign": "hinfdesign.paper.servo",
+    "pd_design": "hinfdesign.paper.servo",
+    "servo_pid_design": "hinfdesign.paper.servo",
+    "PAPER_B_RATIO": "hinfdesign.paper.weights",
+    "PAPER_OMEGA_A": "hinfdesign.paper.weights",
+    "sensitivity_weight": "hinfdesign.paper.weights",
+    "MixedSensitivityProblem": "hinfdesign.synthesis.problem",
+    "mixed_sensitivity_problem": "hinfdesign.synthesis.problem",
+    "paper_problem": "hinfdesign.synthesis.problem",
+    "SynthesisResult": "hinfdesign.synthesis.result",
+    "certify": "hinfdesign.synthesis.result",
+    "synthesize": "hinfdesign.synthesis.registry",
+    "youla_synthesis": "hinfdesign.synthesis.youla.design",
+    "lmi_synthesis": "hinfdesign.synthesis.lmi.design",
+    "riccati_synthesis": "hinfdesign.synthesis.riccati",
+    "InertiaRange": "hinfdesign.robust.inertia_range",
+    "robustness_analysis": "hinfdesign.robust.robustness",
+    "worst_case_weighted_sensitivity": "hinfdesign.robust.robustness",
+    "robust_youla_design": "hinfdesign.robust.robust_youla",
+    "structured_design": "hinfdesign.robust.structured",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -26,11 +26,11 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from .controllers import JointController
-from .norms import hinf_norm
-from .polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts, scaled,
+from hinfdesign.paper.controllers import JointController
+from hinfdesign.numerics.norms import hinf_norm
+from hinfdesign.numerics.polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts, scaled,
                           tf_coefficients, trim)
-from .validation import require_finite_array, require_positive
+from hinfdesign.validation import require_finite_array, require_positive
 
 __all__ = [
     "LoopAnalysis",

@@ -12,7 +12,7 @@ from numbers import Real
 
 import numpy as np
 
-from .errors import InvalidArgumentError
+from hinfdesign.errors import InvalidArgumentError
 
 __all__ = [
     "require_finite",

@@ -10,7 +10,7 @@ of J. ``hard``: 25 % zero entries, positive-only boxes (cable robots) and
 boxes with one locked force, one-sided boxes, torques at a box vertex's torque (1 - 1e-9,
 1, 1 + 1e-9). Where Clarabel fails (common on ``hard``, at those vertices)
 the fast solvers must still answer within the limits and agree with each
-other. Comparison: :func:`allocation_cases.assert_agree`, extended by the
+other. Comparison: :func:`cases.assert_agree`, extended by the
 problem's order (allocation.problem): a fast answer with less torque error,
 or the same error and norm with a smaller 2-norm, is better than the
 reference, which skips the tie-break on saturated samples.
@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from allocation import allocate  # noqa: E402
 from allocation.problem import Preload  # noqa: E402
-from allocation_cases import (ERROR_ROUNDOFF, REFERENCE_TOL, assert_within_limits, norm_of,  # noqa: E402
+from tests.allocation.cases import (ERROR_ROUNDOFF, REFERENCE_TOL, assert_within_limits, norm_of,  # noqa: E402
                               random_instance)
 from hinfdesign.errors import InvalidArgumentError, SolverError  # noqa: E402
 

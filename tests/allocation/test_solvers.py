@@ -11,7 +11,7 @@ from hypothesis import given, settings, strategies as st
 from allocation import allocate
 from allocation.problem import Preload
 
-from allocation_cases import assert_agree, assert_within_limits, random_instance
+from tests.allocation.cases import assert_agree, assert_within_limits, random_instance
 
 seeds = st.integers(0, 2**32 - 1)
 norms = st.sampled_from(["2", "inf", "1"])
@@ -167,7 +167,7 @@ def test_nullspace_leaves_saturated_samples_finite_with_zero_entries(n):
     # Saturated samples with n >= 2 are left to DAQP (allocation.nullspace_solver docstring); their placeholder
     # forces were NaN where a zero entry or row of J made a nullspace component 0 (an empty interval times 0).
     from allocation import build_problem
-    from allocation.nullspace_solver import solve_nullspace
+    from allocation.solvers.nullspace import solve_nullspace
 
     rng = np.random.default_rng(5)
     J = rng.normal(size=(40, n + 1, n))

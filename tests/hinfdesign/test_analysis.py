@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from hinfdesign.analysis import analyze_loop, loop_response, phase_margin, stable_gain_intervals
-from hinfdesign.controllers import paper_controller
+from hinfdesign.paper.controllers import paper_controller
 from hinfdesign.errors import InvalidArgumentError
 
 

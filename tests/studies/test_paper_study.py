@@ -13,9 +13,9 @@ import re
 import matplotlib.image
 import pytest
 
-from studies.cli import main
-from studies.study_config import parse_study
-from studies.study_runner import run_study
+from studies.cli.main import main
+from studies.study.config import parse_study
+from studies.study.runner import run_study
 
 REQUIRED_CLAIMS = ("kinematics", "two_norm_no_internal_force", "inf_norm_equal_forces", "preload_nullspace",
                    "pid_margins", "hinf_margins", "figure4_ordering", "synthesis_matches_lead",

@@ -1,0 +1,162 @@
+"""``allocate``: one entry point over the solver ladder (issue 3).
+
+``method="auto"`` picks the fastest exact path that applies:
+
+1. ``"closed_form"`` -- no limits and no preload: Eq. 8 (weighted, any n),
+   Eq. 9 and the 1-norm form for ``n = 1`` (:mod:`allocation.closed_forms`);
+2. ``"nullspace"`` -- ``m = n + 1``: the exact vectorised solver
+   (:mod:`allocation.nullspace_solver`); samples it leaves (saturated with
+   ``n >= 2`` or with a minimum preload) go to DAQP, and ``method`` then reads
+   ``"nullspace+daqp"``;
+3. ``"daqp"`` -- anything else (:mod:`allocation.dense_solver`);
+4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.cvxpy_reference`),
+   only on request.
+
+The lexicographic problem every path solves is stated in
+:mod:`allocation.problem`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.validation import require_choice
+
+from allocation import closed_forms
+from allocation.problem import AllocationProblem, AllocationResult, build_problem
+
+__all__ = ["allocate", "METHODS", "SATURATION_TOL", "closed_form_applies"]
+
+METHODS = ("auto", "closed_form", "nullspace", "daqp", "cvxpy")
+# A torque error above SATURATION_TOL (1 + max|tau|), or a preload short by
+# SATURATION_TOL (1 + |F|), is reported as saturated. Every solver is accurate
+# to about 1e-10 relative, so this only flags real shortfalls.
+SATURATION_TOL = 1e-7
+# A force within this (relative to 1 + |bound|) of a bound is reported active.
+ACTIVE_TOL = 1e-9
+
+
+def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
+             previous=None, rate_limit=None, dt=None, method="auto") -> AllocationResult:
+    """Actuator forces producing the joint torques ``tau = J^T f`` (Eq. 6) under limits.
+
+    Parameters
+    ----------
+    J : array_like, shape (m,), (m, n), (N, m) or (N, m, n)
+        Jacobian(s) ``rho_dot = J gamma_dot`` (Eq. 5; Eq. 7 for the paper's joint).
+    tau : array_like, shape (), (n,), (N,) or (N, n)
+        Demanded joint torque(s).
+    norm : {"2", "inf", "1"}
+        Objective: least (weighted) 2-norm (Eq. 8), infinity-norm (Eq. 9) or 1-norm.
+    fmin, fmax : scalar or array_like (m,) or (N, m), optional
+        Force limits in N (the paper's actuators reach 510 N); ``+-inf`` allowed.
+    preload : float, array_like (N,) or :class:`~allocation.problem.Preload`, optional
+        Minimum internal force ``n^T f >= F`` along Eq. 10's ``n`` (``m = n + 1``),
+        or exact / along a given direction with ``Preload``.
+    weights : array_like (m,) or (m, m), optional
+        Positive weights of the norm (a positive definite ``W`` for the 2-norm).
+    priority : array_like (n,), optional
+        Positive weight of each torque axis in the error minimised when saturated.
+    previous, rate_limit, dt : optional
+        Previous forces, rate limits in N/s and time step in s: the box becomes
+        ``[max(fmin, previous - rate dt), min(fmax, previous + rate dt)]``.
+    method : {"auto", "closed_form", "nullspace", "daqp", "cvxpy"}
+
+    Returns
+    -------
+    AllocationResult
+        Forces, achieved torque and its error, ``saturated``, active bounds, the
+        achieved preload and the solver that answered.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Mismatched shapes, NaN, a rank-deficient ``J^T``, ``fmin > fmax``,
+        non-positive weights, or a method that does not apply.
+    SolverError
+        A numerical solver failed; carries its status.
+    """
+    method = require_choice("method", method, METHODS)
+    problem = build_problem(J, tau, norm=norm, fmin=fmin, fmax=fmax, preload=preload, weights=weights,
+                            priority=priority, previous=previous, rate_limit=rate_limit, dt=dt)
+    return solve_problem(problem, method=method)
+
+
+def closed_form_applies(problem: AllocationProblem) -> bool:
+    """No limits, no preload, and the norm has a closed form for this ``n`` and these weights."""
+    if problem.has_limits or problem.has_preload:
+        return False
+    return problem.norm == "2" or (problem.n == 1 and (problem.weights is None or problem.weights.ndim == 1))
+
+
+def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> AllocationResult:
+    """Solve a validated problem with ``method`` and assemble the result."""
+    if method == "auto":
+        method = ("closed_form" if closed_form_applies(problem)
+                  else "nullspace" if problem.m == problem.n + 1 else "daqp")
+    if method == "closed_form":
+        if not closed_form_applies(problem):
+            raise InvalidArgumentError("method", method, "used without limits or preload, and for the inf- or "
+                                                         "1-norm with n = 1 and diagonal weights")
+        return finish(problem, _closed_form(problem), "closed_form")
+    if method == "nullspace":
+        from allocation.solvers.nullspace import solve_nullspace
+
+        sol = solve_nullspace(problem)
+        forces, label = sol.forces, "nullspace"
+        if not np.all(sol.solved):
+            from allocation.solvers.dense import solve_dense
+
+            rest = ~sol.solved
+            forces = forces.copy()
+            forces[rest] = solve_dense(problem.subset(rest))
+            label = "nullspace+daqp"
+        return finish(problem, forces, label)
+    if method == "daqp":
+        from allocation.solvers.dense import solve_dense
+
+        return finish(problem, solve_dense(problem), "daqp")
+    from allocation.solvers.reference import solve_reference
+
+    forces, _ = solve_reference(problem)
+    return finish(problem, forces, "cvxpy/clarabel")
+
+
+def _closed_form(problem: AllocationProblem) -> np.ndarray:
+    J, tau, w = problem.J, problem.tau, problem.weights
+    if problem.norm == "2":
+        if problem.n == 1 and w is None:
+            return closed_forms.min_two_norm_forces(J[:, :, 0], tau[:, 0])
+        return closed_forms.weighted_two_norm_forces(J, tau, weights=w)
+    scale = np.ones(problem.m) if w is None else w
+    # weighted norms: g = w f turns them into the unweighted ones with J / w
+    form = closed_forms.min_inf_norm_forces if problem.norm == "inf" else closed_forms.min_one_norm_forces
+    return form(J[:, :, 0] / scale, tau[:, 0]) / scale
+
+
+def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal") -> AllocationResult:
+    """Achieved torque, error, saturation, active bounds and preload of ``forces`` (N, m)."""
+    torque = np.einsum("kij,ki->kj", problem.J, forces)
+    error = torque - problem.tau
+    scale = 1.0 + np.max(np.abs(problem.tau), axis=1)
+    saturated = np.max(np.abs(error), axis=1) > SATURATION_TOL * scale
+    active = np.zeros(forces.shape, dtype=np.int8)
+    with np.errstate(invalid="ignore"):  # -inf + inf where a bound is absent: NaN, never active
+        active[forces <= problem.fmin + ACTIVE_TOL * (1.0 + np.abs(problem.fmin))] = -1
+        active[forces >= problem.fmax - ACTIVE_TOL * (1.0 + np.abs(problem.fmax))] = 1
+    achieved = met = None
+    if problem.has_preload:
+        achieved = np.einsum("ki,ki->k", problem.preload_direction, forces)
+        want, slack = problem.preload_force, SATURATION_TOL * (1.0 + np.abs(problem.preload_force))
+        met = np.abs(achieved - want) <= slack if problem.preload_exact else achieved >= want - slack
+        saturated = saturated | ~met
+    if not problem.batched:
+        forces, active, saturated = forces[0], active[0], bool(saturated[0])
+        torque, error = torque.reshape(problem.tau_shape), error.reshape(problem.tau_shape)
+        if achieved is not None:
+            achieved, met = float(achieved[0]), bool(met[0])
+    else:
+        torque, error = torque.reshape(problem.tau_shape), error.reshape(problem.tau_shape)
+    return AllocationResult(forces=forces, torque=torque, torque_error=error, saturated=saturated, active=active,
+                            method=method, norm=problem.norm, preload=achieved, preload_met=met, status=status)

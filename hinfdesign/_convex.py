@@ -1,0 +1,40 @@
+"""One way to call Clarabel through cvxpy for every convex program of ``hinfdesign``.
+
+Tight tolerances (the designs are certified independently afterwards, but a
+loose interior point wastes the cutting planes), cvxpy's "Solution may be
+inaccurate" warning silenced (the status is returned and recorded instead),
+and a cvxpy solver exception turned into :class:`~hinfdesign.errors.SolverError`
+with status ``"exception"``.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+from hinfdesign.errors import SolverError
+
+__all__ = ["CLARABEL_TOLERANCE", "solve_with_clarabel"]
+
+#: Gap and feasibility tolerance used for every synthesis program.
+CLARABEL_TOLERANCE = 1e-9
+
+
+def solve_with_clarabel(problem, *, what: str, max_iter: int = 400) -> str:
+    """Solve the cvxpy ``problem`` with Clarabel and return its status string.
+
+    Raises
+    ------
+    SolverError
+        If Clarabel raises (status ``"exception"``); ``what`` names the program in the message.
+    """
+    import cvxpy as cp
+
+    settings = {"tol_gap_abs": CLARABEL_TOLERANCE, "tol_gap_rel": CLARABEL_TOLERANCE,
+                "tol_feas": CLARABEL_TOLERANCE, "max_iter": max_iter}
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
+            problem.solve(solver=cp.CLARABEL, **settings)
+    except cp.error.SolverError as exc:
+        raise SolverError(f"Clarabel failed on {what}: {exc}", solver="CLARABEL", status="exception") from None
+    return str(problem.status)

@@ -1,0 +1,272 @@
+r"""Coprime factorisation of a SISO plant over RH-infinity and a stabilising base controller.
+
+Reference: Zhou, Doyle and Glover, *Robust and Optimal Control* (1996), Sec. 5.4
+(doubly coprime factorisations, Youla parameterisation); Boyd and Barratt,
+*Linear Controller Design* (1991), Ch. 7 (the Q-parameterisation).
+
+All polynomials are held in a scaled frequency x = s / omega0 with the plant
+gain normalised by g0 (G(omega0 x) = g0 n(x)/d(x), d monic), because the
+paper's data span 1e-2 to 1e4. With n = deg d, a coprime pole a > 0 and
+
+    f(x) = (x + a)^n,   h(x) = (x + a)^(n-1),
+
+the factors are N = n/f and M = d/f (stable, proper, coprime in RH-inf since
+n and d are coprime) and the base controller C0 = y/x solves the Bezout
+(pole-placement) equation
+
+    x d + y n = f h,                deg x = deg y = n - 1,
+
+so X = x/h, Y = y/h satisfy X M + Y N = 1. Every stabilising controller of
+G is then (ZDG Thm 5.6, SISO form)
+
+    C = (Y + M Q) / (X - N Q),   Q in RH-inf,
+
+with S = M (X - N Q), T = N (Y + M Q) and C S = M (Y + M Q), all affine in Q.
+The plant may have stable, unstable and imaginary-axis poles: each appears in
+d, and only in M's numerator. A weight W whose imaginary-axis poles the plant
+shares (W = 1/s^2 against G = 1/(I s^2)) is cancelled exactly against M's
+numerator by :meth:`CoprimeFactorization.weight_times_m`, so W M is a stable
+proper rational function and nothing is regularised.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
+from hinfdesign.numerics.polynomials import tf_coefficients, trim
+from hinfdesign.validation import require_positive
+
+__all__ = ["CoprimeFactorization", "coprime_factorization", "scale_polynomial", "rational_response",
+           "realize_common_denominator", "split_imaginary_axis_factor"]
+
+# A root counts as on the imaginary axis when |Re| <= this times (1 + |root|), in scaled frequency.
+IMAGINARY_AXIS_TOL = 1e-8
+# Relative remainder accepted when dividing the plant denominator by a weight's imaginary-axis factor.
+_DIVISION_RTOL = 1e-9
+# Bezout residual accepted (relative to the coefficients of f h).
+_BEZOUT_RTOL = 1e-9
+
+
+def scale_polynomial(poly, omega0: float) -> np.ndarray:
+    """Coefficients of p(omega0 x) in x (highest power first), unnormalised."""
+    poly = trim(poly)
+    powers = np.arange(poly.size - 1, -1, -1, dtype=float)
+    return poly * omega0 ** powers
+
+
+def rational_response(num, den, omega) -> np.ndarray:
+    """Evaluate num(j omega)/den(j omega); omega = inf gives the limit (0 if strictly proper)."""
+    num, den = trim(num), trim(den)
+    omega = np.asarray(omega, dtype=float).ravel()
+    out = np.empty(omega.size, dtype=complex)
+    finite = np.isfinite(omega)
+    s = 1j * omega[finite]
+    out[finite] = np.polyval(num, s) / np.polyval(den, s)
+    if num.size > den.size:
+        out[~finite] = np.inf
+    else:
+        out[~finite] = num[0] / den[0] if num.size == den.size else 0.0
+    return out
+
+
+def realize_common_denominator(numerators, den) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Controllable canonical (A, B, C, D) of the column [num_i/den], den monic, deg num_i <= deg den."""
+    den = trim(den)
+    den = den / den[0]
+    n = den.size - 1
+    rows_c, rows_d = [], []
+    for num in numerators:
+        num = trim(num)
+        if num.size > den.size:
+            raise InvalidArgumentError("numerator", num.tolist(), "a polynomial of degree <= the denominator's")
+        padded = np.concatenate([np.zeros(den.size - num.size), num])
+        d = padded[0]
+        remainder = padded[1:] - d * den[1:]
+        rows_c.append(remainder[::-1])
+        rows_d.append(d)
+    a = np.zeros((n, n))
+    if n:
+        a[:-1, 1:] = np.eye(n - 1)
+        a[-1, :] = -den[1:][::-1]
+    b = np.zeros((n, 1))
+    if n:
+        b[-1, 0] = 1.0
+    return a, b, np.array(rows_c).reshape(len(rows_c), n), np.array(rows_d).reshape(len(rows_d), 1)
+
+
+def split_imaginary_axis_factor(den) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Split den = axis * rest, where ``axis`` (monic) collects the imaginary-axis roots.
+
+    Exact factors x^k are taken from trailing zero coefficients; other
+    imaginary-axis roots (+-j w pairs) are found by root finding. Returns
+    (axis, rest, roots_of_axis). Open right-half-plane roots stay in ``rest``.
+    """
+    den = trim(den)
+    k = 0
+    while den.size > 1 and den[-1] == 0.0:
+        den, k = den[:-1], k + 1
+    roots = np.roots(den) if den.size > 1 else np.zeros(0, dtype=complex)
+    on_axis = np.abs(roots.real) <= IMAGINARY_AXIS_TOL * (1.0 + np.abs(roots))
+    axis_roots = roots[on_axis]
+    axis_other = np.real(np.poly(1j * axis_roots.imag)) if axis_roots.size else np.array([1.0])
+    if axis_roots.size:
+        rest, remainder = np.polydiv(den, axis_other)
+    else:
+        rest = den.copy()
+    axis = np.polymul(axis_other, np.concatenate([[1.0], np.zeros(k)]))
+    all_roots = np.concatenate([np.zeros(k, dtype=complex), 1j * axis_roots.imag])
+    return axis, trim(rest), all_roots
+
+
+@dataclass(frozen=True)
+class CoprimeFactorization:
+    """Scaled coprime factors N = n/f, M = d/f and Bezout pair X = x/h, Y = y/h (module docstring).
+
+    Attributes
+    ----------
+    omega0, gain0 : float
+        Frequency and gain scales: G(omega0 x) = gain0 n(x)/d(x).
+    n, d : ndarray
+        Scaled plant numerator and monic denominator (highest power first).
+    f, h, x, y : ndarray
+        Polynomials of the factors and of the base controller C0 = y/x (scaled units).
+    coprime_pole : float
+        a, the (scaled) root -a of f and h; closed-loop poles of the base controller.
+    """
+
+    omega0: float
+    gain0: float
+    n: np.ndarray
+    d: np.ndarray
+    f: np.ndarray
+    h: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    coprime_pole: float
+
+    @property
+    def order(self) -> int:
+        return self.d.size - 1
+
+    @property
+    def strictly_proper(self) -> bool:
+        return trim(self.n).size < self.d.size
+
+    def responses(self, omega) -> dict[str, np.ndarray]:
+        """N, M, X, Y at j omega (scaled frequency; inf allowed)."""
+        return {"N": rational_response(self.n, self.f, omega), "M": rational_response(self.d, self.f, omega),
+                "X": rational_response(self.x, self.h, omega), "Y": rational_response(self.y, self.h, omega)}
+
+    def weight_times_m(self, weight_num, weight_den, *, name: str = "weight") -> tuple[np.ndarray, np.ndarray]:
+        """Return (num, den) of W M with W's imaginary-axis poles cancelled exactly against M's numerator.
+
+        ``weight_num``/``weight_den`` are in scaled frequency. Raises
+        InvalidArgumentError if W is improper, has open right-half-plane poles,
+        or has imaginary-axis poles that the plant does not share.
+        """
+        wn, wd = trim(weight_num), trim(weight_den)
+        _check_weight(wn, wd, name)
+        axis, rest, axis_roots = split_imaginary_axis_factor(wd)
+        d_rest, remainder = np.polydiv(self.d, axis)
+        if np.max(np.abs(remainder), initial=0.0) > _DIVISION_RTOL * np.max(np.abs(self.d)):
+            where = ", ".join(f"{r.imag * self.omega0:+.6g}j" for r in axis_roots)
+            raise InvalidArgumentError(
+                name, f"poles at {where} rad/s",
+                "a weight whose imaginary-axis poles are poles of the plant (they cancel against the "
+                "stabilising closed loop's zeros); move them into the left half-plane or drop them")
+        return trim(np.polymul(wn, trim(d_rest))), trim(np.polymul(rest, self.f))
+
+    def weight_times_n(self, weight_num, weight_den, *, name: str = "weight") -> tuple[np.ndarray, np.ndarray]:
+        """Return (num, den) of W N; W must be proper with no poles on the imaginary axis or in the RHP."""
+        wn, wd = trim(weight_num), trim(weight_den)
+        _check_weight(wn, wd, name)
+        axis, _, axis_roots = split_imaginary_axis_factor(wd)
+        if axis.size > 1:
+            where = ", ".join(f"{r.imag * self.omega0:+.6g}j" for r in axis_roots)
+            raise InvalidArgumentError(name, f"poles at {where} rad/s",
+                                       "a weight on T with no imaginary-axis poles (T need not vanish there)")
+        return trim(np.polymul(wn, self.n)), trim(np.polymul(wd, self.f))
+
+    def to_dict(self) -> dict:
+        return {"omega0": self.omega0, "gain0": self.gain0, "coprime_pole": self.coprime_pole * self.omega0,
+                "base_controller_num": self.y, "base_controller_den": self.x}
+
+
+def _check_weight(wn: np.ndarray, wd: np.ndarray, name: str) -> None:
+    if wn.size > wd.size:
+        raise InvalidArgumentError(name, f"degree {wn.size - 1}/{wd.size - 1}",
+                                   "a proper weight (numerator degree <= denominator degree); add high-frequency "
+                                   "poles, e.g. multiply by 1/(s/(10 omega)+1)")
+    roots = np.roots(trim(np.trim_zeros(wd, "b"))) if trim(np.trim_zeros(wd, "b")).size > 1 else np.zeros(0)
+    unstable = roots[roots.real > IMAGINARY_AXIS_TOL * (1.0 + np.abs(roots))]
+    if unstable.size:
+        raise InvalidArgumentError(name, f"poles at {', '.join(f'{r:.4g}' for r in unstable)} (scaled)",
+                                   "a weight with no open right-half-plane poles")
+
+
+def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | None = None) -> CoprimeFactorization:
+    """Factor a SISO plant G = N/M over RH-infinity and solve the Bezout equation (module docstring).
+
+    Parameters
+    ----------
+    plant : control.TransferFunction or control.StateSpace
+        A proper SISO plant; its numerator and denominator must be coprime.
+    omega0 : float
+        Frequency scale: everything is stored in x = s/omega0.
+    coprime_pole : float, optional
+        The root -a (rad/s) of f and h, hence the closed-loop poles of the base
+        controller; defaults to omega0.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an improper plant or a non-positive pole.
+    InfeasibleDesignError
+        If the plant has an unstable pole-zero cancellation (the Bezout equation has no solution).
+    """
+    omega0 = require_positive("omega0", omega0)
+    a = 1.0 if coprime_pole is None else require_positive("coprime_pole", coprime_pole) / omega0
+    num, den = tf_coefficients(plant)
+    if num.size > den.size:
+        raise InvalidArgumentError("plant", f"degree {num.size - 1}/{den.size - 1}", "a proper plant")
+    if not np.any(num):
+        raise InvalidArgumentError("plant", "0", "a nonzero plant")
+    num_s, den_s = scale_polynomial(num, omega0), scale_polynomial(den, omega0)
+    lead = den_s[0]
+    num_s, den_s = num_s / lead, den_s / lead
+    gain0 = float(np.max(np.abs(num_s)))
+    num_s = num_s / gain0
+    order = den_s.size - 1
+    if order == 0:
+        raise InvalidArgumentError("plant", "a static gain", "a dynamic plant (order >= 1)")
+    f = np.poly(np.full(order, -a))
+    h = np.poly(np.full(order - 1, -a))
+    target = np.polymul(f, h)
+    x, y = _solve_bezout(den_s, num_s, target)
+    return CoprimeFactorization(omega0=omega0, gain0=gain0, n=trim(num_s), d=den_s, f=f, h=h, x=x, y=y,
+                                coprime_pole=a)
+
+
+def _solve_bezout(d: np.ndarray, n: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Solve x d + y n = target with deg x, deg y <= deg d - 1 (Sylvester matrix)."""
+    order = d.size - 1
+    size = 2 * order
+    n_pad = np.concatenate([np.zeros(d.size - n.size), n])
+    sylvester = np.zeros((size, size))
+    for j in range(order):  # coefficient of x^(order-1-j) in x(s), times d
+        sylvester[j:j + d.size, j] = d
+        sylvester[j:j + n_pad.size, order + j] = n_pad
+    rhs = np.concatenate([np.zeros(size - target.size), target])
+    # rows: powers 2*order-1 .. 0 of the product; d*x has degree 2*order-1 at most
+    sylvester = sylvester[-size:]
+    solution, *_ = np.linalg.lstsq(sylvester, rhs, rcond=None)
+    x, y = solution[:order], solution[order:]
+    residual = np.polyadd(np.polymul(x, d), np.polymul(y, n_pad)) - np.concatenate(
+        [np.zeros(max(0, x.size + d.size - 1 - target.size)), target])
+    if np.max(np.abs(residual)) > _BEZOUT_RTOL * np.max(np.abs(target)) or not np.any(x):
+        raise InfeasibleDesignError("the plant's numerator and denominator share a root (a pole-zero cancellation): "
+                                    "no controller stabilises it; cancel the common factor if it is stable")
+    return trim(x), trim(y)

@@ -1,0 +1,113 @@
+"""Polynomial helpers for exact SISO loop analysis (coefficients highest power first).
+
+Roots are always found on a frequency-scaled copy (s = omega0 x, omega0 the
+geometric mean of the coefficient ratio), because the paper's loops mix
+coefficients from 1e-2 to 1e4.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from hinfdesign.errors import InvalidArgumentError
+
+__all__ = [
+    "tf_coefficients",
+    "trim",
+    "strip_common_origin_roots",
+    "frequency_scale",
+    "scaled",
+    "real_imag_parts",
+    "nonnegative_real_roots",
+    "is_hurwitz",
+]
+
+# Roots whose imaginary part is below this (relative) count as real.
+_REAL_ROOT_TOL = 1e-7
+
+
+def tf_coefficients(system) -> tuple[np.ndarray, np.ndarray]:
+    """Return (num, den) of a SISO transfer function, leading zeros removed."""
+    if isinstance(system, control.StateSpace):
+        system = control.tf(system)
+    if not isinstance(system, control.TransferFunction):
+        raise InvalidArgumentError("system", type(system).__name__, "a control.TransferFunction or StateSpace")
+    if system.ninputs != 1 or system.noutputs != 1:
+        raise InvalidArgumentError("system", f"{system.noutputs}x{system.ninputs}", "a SISO system (1x1)")
+    return trim(np.atleast_1d(np.squeeze(system.num[0][0]))), trim(np.atleast_1d(np.squeeze(system.den[0][0])))
+
+
+def trim(poly) -> np.ndarray:
+    """Drop exactly-zero leading coefficients (keep at least one)."""
+    poly = np.atleast_1d(np.asarray(poly, dtype=float))
+    nonzero = np.flatnonzero(poly)
+    return poly[nonzero[0]:] if nonzero.size else np.zeros(1)
+
+
+def strip_common_origin_roots(num, den) -> tuple[np.ndarray, np.ndarray]:
+    """Cancel the factors s that num and den share exactly (trailing zero coefficients).
+
+    This is exact: a weight's integrators (1/s^2) meet the sensitivity's double
+    zero at s = 0 as exact zeros in the coefficient arrays, so no tolerance is needed.
+    """
+    num, den = trim(num), trim(den)
+    while num.size > 1 and den.size > 1 and num[-1] == 0.0 and den[-1] == 0.0:
+        num, den = num[:-1], den[:-1]
+    return num, den
+
+
+def frequency_scale(*polys) -> float:
+    """A frequency omega0 that balances the coefficients: geometric mean of |c_0/c_n|^(1/n) over the polys."""
+    logs = []
+    for poly in polys:
+        poly = trim(poly)
+        nz = np.flatnonzero(poly)
+        if nz.size >= 2:
+            hi, lo = nz[0], nz[-1]
+            degree_span = lo - hi
+            logs.append((np.log(abs(poly[lo])) - np.log(abs(poly[hi]))) / degree_span)
+    return float(np.exp(np.mean(logs))) if logs else 1.0
+
+
+def scaled(poly, omega0: float) -> np.ndarray:
+    """Coefficients of p(omega0 x) in x, normalised to unit max-abs coefficient."""
+    poly = trim(poly)
+    powers = np.arange(poly.size - 1, -1, -1)
+    out = poly * omega0 ** powers.astype(float)
+    return out / np.max(np.abs(out))
+
+
+def real_imag_parts(poly) -> tuple[np.ndarray, np.ndarray]:
+    """Return real polynomials (R, I) in omega with p(j omega) = R(omega) + j I(omega)."""
+    poly = trim(poly)
+    degree = poly.size - 1
+    real = np.zeros(poly.size)
+    imag = np.zeros(poly.size)
+    for index, c in enumerate(poly):
+        k = degree - index
+        unit = (1j) ** k
+        real[index] = c * unit.real
+        imag[index] = c * unit.imag
+    return trim(real), trim(imag)
+
+
+def nonnegative_real_roots(poly) -> np.ndarray:
+    """Real roots >= 0 of a real polynomial (sorted), 0 included when it is a root."""
+    poly = trim(poly)
+    if poly.size <= 1:
+        return np.zeros(0)
+    roots = np.roots(poly)
+    real = roots[np.abs(roots.imag) <= _REAL_ROOT_TOL * (1.0 + np.abs(roots))].real
+    real = np.where(np.abs(real) <= _REAL_ROOT_TOL, 0.0, real)
+    return np.unique(real[real >= 0.0])
+
+
+def is_hurwitz(poly) -> bool:
+    """True iff every root of ``poly`` lies in the open left half-plane."""
+    poly = trim(poly)
+    if poly.size <= 1:
+        return bool(poly[0] != 0)
+    if poly[-1] == 0.0:
+        return False
+    return bool(np.all(np.roots(scaled(poly, frequency_scale(poly))).real < 0.0))

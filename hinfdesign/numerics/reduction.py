@@ -1,0 +1,149 @@
+r"""Controller order reduction: balanced truncation with the Glover/Enns error bound.
+
+Reference: Zhou, Doyle and Glover (1996), Ch. 7: for a stable G with Hankel
+singular values sigma_1 >= ... >= sigma_n, the balanced truncation G_r of
+order r satisfies ||G - G_r||_inf <= 2 (sigma_{r+1} + ... + sigma_n) (counting
+each distinct value once; summing all is a valid, slightly looser bound).
+
+Youla controllers are non-minimal: the base controller, the coprime factors and
+the Q-basis all contribute states, and at an exactly representable optimum
+many of them cancel. Non-minimal modes have zero Hankel singular values, so
+balanced truncation removes them (exact pole-zero cancellation, error bound 0)
+before any approximation. An unstable part (poles with Re >= -margin) is split
+off by an ordered Schur decomposition and a Sylvester equation and kept whole.
+
+The square-root method is used (Gramian factors from eigendecompositions,
+clipped at zero), so rank-deficient Gramians are handled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+import scipy.linalg
+
+from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.validation import require_positive
+
+__all__ = ["ReducedSystem", "reduce_controller", "balanced_realization", "stable_unstable_split"]
+
+# Poles with Re(p) >= -_STABILITY_MARGIN * (1 + |p|) are kept in the unstable part.
+_STABILITY_MARGIN = 1e-9
+
+
+@dataclass(frozen=True)
+class ReducedSystem:
+    """A reduced-order system with its a-priori error bound.
+
+    Attributes
+    ----------
+    system : control.StateSpace
+        The reduced system (balanced stable part plus the unreduced unstable part).
+    order, original_order : int
+    error_bound : float
+        Bound on ||original - reduced||_inf (2 x tail sum of Hankel singular values).
+    hankel_singular_values : ndarray
+        Of the stable part, in descending order.
+    """
+
+    system: control.StateSpace
+    order: int
+    original_order: int
+    error_bound: float
+    hankel_singular_values: np.ndarray
+
+    def __str__(self) -> str:
+        return f"reduced order {self.order} (from {self.original_order}), ||error||_inf <= {self.error_bound:.3g}"
+
+
+def stable_unstable_split(a, b, c, d):
+    """Return ((As, Bs, Cs, Ds), (Au, Bu, Cu)) with G = G_stable + G_unstable (D kept in the stable part)."""
+    a = np.asarray(a, dtype=float)
+    n = a.shape[0]
+    if n == 0:
+        return (a, b, c, d), (np.zeros((0, 0)), np.zeros((0, b.shape[1])), np.zeros((c.shape[0], 0)))
+    t, z, k = scipy.linalg.schur(a, output="real",
+                                 sort=lambda re, im: re < -_STABILITY_MARGIN * (1.0 + np.hypot(re, im)))
+    bt, ct = z.T @ b, c @ z
+    if k == n or k == 0:
+        if k == n:
+            return (t, bt, ct, d), (np.zeros((0, 0)), np.zeros((0, b.shape[1])), np.zeros((c.shape[0], 0)))
+        return (np.zeros((0, 0)), np.zeros((0, b.shape[1])), np.zeros((c.shape[0], 0)), d), (t, bt, ct)
+    a11, a12, a22 = t[:k, :k], t[:k, k:], t[k:, k:]
+    x = scipy.linalg.solve_sylvester(a11, -a22, -a12)  # a11 x - x a22 + a12 = 0 decouples the blocks
+    b1 = bt[:k] - x @ bt[k:]
+    c2 = ct[:, k:] + ct[:, :k] @ x
+    return (a11, b1, ct[:, :k], d), (a22, bt[k:], c2)
+
+
+def _sqrt_factor(gramian: np.ndarray) -> np.ndarray:
+    w, v = np.linalg.eigh(0.5 * (gramian + gramian.T))
+    return v * np.sqrt(np.clip(w, 0.0, None))[None, :]
+
+
+def _balanced_truncation(a, b, c, d, order: int | None, rtol: float, atol: float):
+    n = a.shape[0]
+    if n == 0:
+        return (a, b, c, d), np.zeros(0), 0.0
+    p = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
+    q = scipy.linalg.solve_continuous_lyapunov(a.T, -c.T @ c)
+    lp, lq = _sqrt_factor(p), _sqrt_factor(q)
+    u, hsv, vt = np.linalg.svd(lq.T @ lp)
+    if order is None:
+        tails = 2.0 * np.concatenate([np.cumsum(hsv[::-1])[::-1], [0.0]])
+        scale = max(hsv[0], abs(float(d.ravel()[0])) if d.size else 0.0, 1e-300)
+        allowed = max(rtol * scale, atol)
+        order = int(np.flatnonzero(tails <= allowed)[0])
+    order = min(order, int(np.count_nonzero(hsv > hsv[0] * 1e-14)) if hsv[0] > 0 else 0)
+    bound = float(2.0 * np.sum(hsv[order:]))
+    if order == 0:
+        return (np.zeros((0, 0)), np.zeros((0, b.shape[1])), np.zeros((c.shape[0], 0)), d), hsv, bound
+    s_inv = 1.0 / np.sqrt(hsv[:order])
+    t_r = lp @ vt[:order].T * s_inv[None, :]
+    t_l = lq @ u[:, :order] * s_inv[None, :]
+    return (t_l.T @ a @ t_r, t_l.T @ b, c @ t_r, d), hsv, bound
+
+
+def _ss_matrices(system):
+    if isinstance(system, control.TransferFunction):
+        system = control.ss(system)
+    if not isinstance(system, control.StateSpace):
+        raise InvalidArgumentError("system", type(system).__name__, "a control.StateSpace or TransferFunction")
+    return tuple(np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
+
+
+def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: int | None = None) -> ReducedSystem:
+    """Reduce ``system`` by balanced truncation of its stable part (module docstring).
+
+    Parameters
+    ----------
+    system : control.StateSpace or control.TransferFunction
+    rtol, atol : float
+        Keep the smallest order whose error bound is <= max(rtol * max(sigma_1, |D|), atol).
+    order : int, optional
+        Force the order of the stable part instead.
+    """
+    rtol = require_positive("rtol", rtol)
+    a, b, c, d = _ss_matrices(system)
+    (as_, bs, cs, ds), (au, bu, cu) = stable_unstable_split(a, b, c, d)
+    (ar, br, cr, dr), hsv, bound = _balanced_truncation(as_, bs, cs, ds, order, rtol, atol)
+    k, m = ar.shape[0], au.shape[0]
+    a_out = scipy.linalg.block_diag(ar, au) if k + m else np.zeros((0, 0))
+    b_out = np.vstack([br, bu])
+    c_out = np.hstack([cr, cu])
+    reduced = control.ss(a_out, b_out, c_out, dr)
+    return ReducedSystem(system=reduced, order=k + m, original_order=a.shape[0], error_bound=bound,
+                         hankel_singular_values=hsv)
+
+
+def balanced_realization(system) -> control.StateSpace:
+    """A balanced realisation of the stable part (unstable part appended unchanged), same order up to
+    exactly non-minimal modes, which are removed."""
+    a, b, c, d = _ss_matrices(system)
+    (as_, bs, cs, ds), (au, bu, cu) = stable_unstable_split(a, b, c, d)
+    (ar, br, cr, dr), _, _ = _balanced_truncation(as_, bs, cs, ds, as_.shape[0], 1.0, 0.0)
+    k, m = ar.shape[0], au.shape[0]
+    a_out = scipy.linalg.block_diag(ar, au) if k + m else np.zeros((0, 0))
+    return control.ss(a_out, np.vstack([br, bu]), np.hstack([cr, cu]), dr)

@@ -1,0 +1,276 @@
+r"""The Scherer-Gahinet-Chilali LMI of full-order H-infinity synthesis: scaling, solves, controller recovery.
+
+References: Scherer, Gahinet and Chilali, "Multiobjective output-feedback
+control via LMI optimization", IEEE TAC 42 (1997) 896-911, Sec. IV (the
+change of variables); Gahinet and Apkarian, Int. J. Robust Nonlinear Control
+4 (1994) 421-448, Sec. 4 (fixed-Lyapunov reconstruction); Moore (1981) and
+Laub et al. (1987) for the balancing of two Gramian-like matrices; Parlett
+and Reinsch (1969) for diagonal balancing (LAPACK gebal).
+
+The LMI itself is written out in :mod:`hinfdesign.lmi_synthesis`. This module
+solves it in three steps:
+
+1. *Diagonal balancing of the system matrix* [[A, B], [C, 0]] (not A alone)
+   and normalisation of z by its largest C1/D11 entry.
+2. *Stage 1, gamma minimisation, then re-balancing.* The stage-1 X, Y are
+   balanced (T^-1 X T^-T = T' Y T = Sigma, Sigma^2 = eig(X Y)) and stage 1 is
+   solved again in those coordinates (``_REBALANCE_PASSES`` times); each
+   pass's controller is a candidate.
+3. *Stage 2, conditioning.* gamma <= (1 + backoff) gamma_min, minimise
+   trace(X + Y); if Clarabel fails, the back-off is multiplied by
+   ``_BACKOFF_GROWTH`` (at most ``_BACKOFF_RETRIES`` times), and if every
+   attempt fails the stage-1 variables are used (each recorded in the notes).
+
+Every candidate controller (explicit SGC formulas and fixed-Lyapunov LMI, for
+each coordinate system) is returned; the caller certifies each on the exact
+problem and keeps the best.
+
+Why (measured on the mixed-sensitivity case of issue 4, W1 = Eq. 20, W2 effort
+and W3 roll-off weights, omega0 = 202 rad/s, generalized plant of order 8):
+with A alone balanced, the companion realisations of W2 and W3 left C1
+entries from 2e-5 to 4e3 and Clarabel stopped with NumericalError at every
+epsilon (primal cost diverging). With the system matrix balanced, stage 1
+solves ("optimal", gamma = 0.2025 at epsilon = 0.01) but X, Y have
+eigenvalues from 1e-3 to 7e3 and stage 2 fails for every back-off; after one
+re-balancing (Sigma from 1 to 3e3) stage 1 reaches 0.2006 and stage 2 solves
+at a back-off of 5e-2.
+"""
+
+from __future__ import annotations
+
+
+import numpy as np
+import scipy.linalg
+
+from hinfdesign.errors import SolverError
+from hinfdesign._convex import solve_with_clarabel
+
+__all__ = ["solve_sgc", "system_balancing", "lyapunov_balancing"]
+
+# Strictness margin of the LMIs (normalised problem).
+_MARGIN = 1e-8
+# Re-solves of stage 1 in coordinates where its X, Y are balanced: on the mixed case the first pass takes gamma
+# from 0.2025 to 0.2006 (epsilon = 0.01) and further passes change it by < 2e-4 relative, at ~0.15 s each.
+_REBALANCE_PASSES = 1
+# Stage 2 failed at back-off 1e-2 and solved at 5e-2 on the mixed case.
+_BACKOFF_GROWTH = 5.0
+_BACKOFF_RETRIES = 2
+
+
+def _status_ok(status: str) -> bool:
+    import cvxpy as cp
+    return status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
+
+
+def system_balancing(a, b, c) -> np.ndarray:
+    """Diagonal state scaling t (x = diag(t) x') balancing the system matrix [[A, B], [C, 0]].
+
+    Parlett-Reinsch balancing (scipy.linalg.matrix_balance) of the square
+    matrix [[A, |B|], [|C|, 0]], |B| the row norms of B and |C| the column norms
+    of C; only the state part of the scaling is used, relative to the extra
+    coordinate, so inputs and outputs are unchanged.
+    """
+    n = a.shape[0]
+    square = np.zeros((n + 1, n + 1))
+    square[:n, :n] = a
+    square[:n, n] = np.linalg.norm(b, axis=1)
+    square[n, :n] = np.linalg.norm(c, axis=0)
+    _, (scale, _) = scipy.linalg.matrix_balance(square, permute=False, separate=True)
+    return scale[:n] / scale[n]
+
+
+def lyapunov_balancing(xv: np.ndarray, yv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """T with T^-1 X T^-T = T' Y T = Sigma (diagonal); returns (T, Sigma). X, Y positive definite.
+
+    With X = R R' (Cholesky) and R' Y R = U Sigma^2 U', T = R U Sigma^-1/2
+    (the square-root balancing of Laub et al. 1987 applied to X and Y).
+    """
+    r = np.linalg.cholesky(0.5 * (xv + xv.T))
+    w, u = np.linalg.eigh(r.T @ (0.5 * (yv + yv.T)) @ r)
+    sigma = np.sqrt(np.maximum(w, 1e-300))
+    return r @ u / np.sqrt(sigma)[None, :], sigma
+
+
+def _transform(mats, t: np.ndarray):
+    """The plant matrices in coordinates x = T x'."""
+    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    t_inv = np.linalg.inv(t)
+    return (t_inv @ a @ t, t_inv @ b1, t_inv @ b2, c1 @ t, c2 @ t, d11, d12, d21)
+
+
+class _SgcProgram:
+    """The SGC LMI (module docstring of :mod:`hinfdesign.lmi_synthesis`) as cvxpy variables and constraints."""
+
+    def __init__(self, mats, variable_bound: float | None):
+        import cvxpy as cp
+        a, b1, b2, c1, c2, d11, d12, d21 = mats
+        n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
+        self.x = x = cp.Variable((n, n), symmetric=True)
+        self.y = y = cp.Variable((n, n), symmetric=True)
+        self.ah, self.bh = ah, bh = cp.Variable((n, n)), cp.Variable((n, b2.shape[1]))
+        self.ch, self.dh = ch, dh = cp.Variable((c2.shape[0], n)), cp.Variable((b2.shape[1], c2.shape[0]))
+        self.gamma = gamma = cp.Variable()
+        m11 = a @ x + x @ a.T + b2 @ ch + (b2 @ ch).T
+        m21 = ah + (a + b2 @ dh @ c2).T
+        m22 = a.T @ y + y @ a + bh @ c2 + (bh @ c2).T
+        m31 = (b1 + b2 @ dh @ d21).T
+        m32 = (y @ b1 + bh @ d21).T
+        m41 = c1 @ x + d12 @ ch
+        m42 = c1 + d12 @ dh @ c2
+        m43 = d11 + d12 @ dh @ d21
+        lmi = cp.bmat([[m11, m21.T, m31.T, m41.T],
+                       [m21, m22, m32.T, m42.T],
+                       [m31, m32, -gamma * np.eye(nw), m43.T],
+                       [m41, m42, m43, -gamma * np.eye(nz)]])
+        coupling = cp.bmat([[x, np.eye(n)], [np.eye(n), y]])
+        self.constraints = [0.5 * (lmi + lmi.T) << -_MARGIN * np.eye(2 * n + nw + nz),
+                            0.5 * (coupling + coupling.T) >> _MARGIN * np.eye(2 * n)]
+        if variable_bound is not None:
+            self.constraints += [x << variable_bound * np.eye(n), y << variable_bound * np.eye(n)]
+
+    def solve(self, objective, extra=()) -> str:
+        """Solve with Clarabel; return the status ("exception" if Clarabel raised)."""
+        import cvxpy as cp
+        problem = cp.Problem(cp.Minimize(objective), self.constraints + list(extra))
+        try:
+            return solve_with_clarabel(problem, what="the LMI", max_iter=500)
+        except SolverError:
+            return "exception"
+
+    def values(self):
+        xv, yv = self.x.value, self.y.value
+        return (0.5 * (xv + xv.T), 0.5 * (yv + yv.T), self.ah.value, self.bh.value, self.ch.value, self.dh.value)
+
+
+def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list):
+    """Conditioning solve (module docstring, step 3); returns (values, gamma, status) or None."""
+    import cvxpy as cp
+    for attempt in range(_BACKOFF_RETRIES + 1):
+        level = backoff * _BACKOFF_GROWTH ** attempt
+        status = program.solve(cp.trace(program.x) + cp.trace(program.y),
+                               [program.gamma <= gamma_min * (1 + level)])
+        if _status_ok(status):
+            if attempt:
+                notes.append(f"the back-off LMI failed at back-off {backoff:g}; solved at {level:g}")
+            return program.values(), float(program.gamma.value), status
+    notes.append(f"the back-off LMI failed up to back-off {level:g}; using the gamma-minimising variables")
+    return None
+
+
+def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = None):
+    """Solve the SGC LMI for the plant matrices ``mats`` = (A, B1, B2, C1, C2, D11, D12, D21) (D22 = 0).
+
+    Returns (candidates, solver_gamma, gamma_min, status, condition): candidate
+    controllers (A_K, B_K, C_K, D_K) in the plant's input/output units keyed by
+    name, the gamma of the returned variables, the smallest stage-1 gamma, the
+    solver status and the condition number of [[X, I], [I, Y]] (last pass).
+
+    Raises
+    ------
+    SolverError
+        If the first stage-1 solve fails.
+    """
+    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    tv = system_balancing(a, np.hstack([b1, b2]), np.vstack([c1, c2]))
+    mats = _transform(mats, np.diag(tv))
+    c1b = mats[3]
+    sigma = max(float(np.max(np.abs(d11))), float(np.max(np.abs(c1b))), 1e-300)
+    mats = mats[:3] + (c1b / sigma, mats[4], d11 / sigma, d12 / sigma, d21)
+    candidates, gamma_min, best = {}, np.inf, None
+    for rebalance in range(_REBALANCE_PASSES + 1):
+        program = _SgcProgram(mats, variable_bound)
+        status = program.solve(program.gamma)
+        if not _status_ok(status):
+            if rebalance == 0:
+                raise SolverError("the Gahinet-Apkarian LMI was not solved; increase epsilon or the back-off",
+                                  solver="CLARABEL", status=status)
+            notes.append(f"stage 1 failed after re-balancing pass {rebalance} ({status}); earlier passes kept")
+            break
+        gamma_min = min(gamma_min, float(program.gamma.value))
+        values, gamma_value = program.values(), float(program.gamma.value)
+        if backoff > 0:
+            stage2 = _stage2(program, float(program.gamma.value), backoff, notes)
+            if stage2 is not None:
+                values, gamma_value, status = stage2
+        if status != "optimal":
+            notes.append(f"CLARABEL reported {status} for the LMI (pass {rebalance}); every controller is "
+                         "certified independently")
+        xv, yv = values[:2]
+        n = xv.shape[0]
+        cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
+        suffix = "" if rebalance == 0 else f" (re-balanced {rebalance})"
+        candidates["explicit" + suffix] = _explicit_controller(mats, *values, notes)
+        try:
+            candidates["fixed-lyapunov" + suffix] = _fixed_lyapunov_controller(mats, xv, yv)
+        except SolverError as exc:
+            notes.append(f"the fixed-Lyapunov reconstruction failed{suffix} ({exc.status})")
+        best = (gamma_value * sigma, status, cond)
+        if rebalance < _REBALANCE_PASSES:
+            try:
+                t, _ = lyapunov_balancing(xv, yv)
+            except np.linalg.LinAlgError:
+                notes.append("X is not positive definite; no re-balancing")
+                break
+            mats = _transform(mats, t)
+    # the controller's input y and output u are untouched by the state transformations
+    return candidates, best[0], gamma_min * sigma, best[1], best[2]
+
+
+def _explicit_controller(mats, xv, yv, ahv, bhv, chv, dhv, notes):
+    """SGC 1997 inverse change of variables with M N' = I - X Y split by an SVD (balanced factors)."""
+    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    n = a.shape[0]
+    u, s, vt = np.linalg.svd(np.eye(n) - xv @ yv)
+    m_mat = u * np.sqrt(s)[None, :]
+    n_mat = vt.T * np.sqrt(s)[None, :]
+    if s.min() <= 1e-13 * s.max():
+        notes.append(f"I - X Y is nearly singular (condition {s.max() / max(s.min(), 1e-300):.2g}); "
+                     "increase the back-off")
+    dk = dhv
+    m_inv_t = np.linalg.inv(m_mat).T
+    ck = (chv - dk @ c2 @ xv) @ m_inv_t
+    bk = np.linalg.solve(n_mat, bhv - yv @ b2 @ dk)
+    ak = np.linalg.solve(n_mat, ahv - n_mat @ bk @ c2 @ xv - yv @ b2 @ ck @ m_mat.T
+                         - yv @ (a + b2 @ dk @ c2) @ xv) @ m_inv_t
+    return ak, bk, ck, dk
+
+
+def _fixed_lyapunov_controller(mats, xv, yv):
+    r"""Controller from the bounded-real LMI with the closed-loop Lyapunov matrix fixed (Gahinet-Apkarian 1994, Sec. 4).
+
+    X_cl = [[Y, Y - X^-1], [Y - X^-1, Y - X^-1]] has (X_cl^-1)_11 = X and is
+    positive definite iff [[X, I], [I, Y]] is. With X_cl fixed the closed-loop
+    bounded-real LMI is linear in Theta = [[A_K, B_K], [C_K, D_K]], solved
+    without inverting the ill-conditioned M, N of the explicit formulas.
+    """
+    import cvxpy as cp
+    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
+    x_inv = np.linalg.inv(xv)
+    e = yv - x_inv
+    e = 0.5 * (e + e.T)
+    p = np.block([[yv, e], [e, e]])
+    theta = cp.Variable((n + 1, n + 1))
+    gamma = cp.Variable()
+    zero = np.zeros((n, n))
+    a0 = np.block([[a, zero], [zero, zero]])
+    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, 1))]])
+    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((1, n))]])
+    b0 = np.vstack([b1, np.zeros((n, nw))])
+    d21t = np.vstack([np.zeros((n, nw)), d21])
+    c0 = np.hstack([c1, np.zeros((nz, n))])
+    d12t = np.hstack([np.zeros((nz, n)), d12])
+    acl = a0 + bt @ theta @ ct
+    bcl = b0 + bt @ theta @ d21t
+    ccl = c0 + d12t @ theta @ ct
+    dcl = d11 + d12t @ theta @ d21t
+    lmi = cp.bmat([[acl.T @ p + p @ acl, p @ bcl, ccl.T],
+                   [bcl.T @ p, -gamma * np.eye(nw), dcl.T],
+                   [ccl, dcl, -gamma * np.eye(nz)]])
+    lmi = 0.5 * (lmi + lmi.T)
+    prob = cp.Problem(cp.Minimize(gamma), [lmi << 0])
+    solve_with_clarabel(prob, what="the fixed-Lyapunov LMI", max_iter=500)
+    if not _status_ok(prob.status):
+        raise SolverError("the fixed-Lyapunov LMI was not solved", solver="CLARABEL", status=str(prob.status))
+    t = theta.value
+    return t[:n, :n], t[:n, n:], t[n:, :n], t[n:, n:]

@@ -1,0 +1,224 @@
+r"""The weighted (mixed-sensitivity) H-infinity problem: minimise ||[W1 S; W2 C S; W3 T]||_inf.
+
+Reference: Skogestad and Postlethwaite, *Multivariable Feedback Control*
+(2005), Sec. 3.8 and 9.3 (the S/KS/T stack); Zhou, Doyle and Glover (1996),
+Sec. 17.1 (weights with imaginary-axis poles). For a SISO loop with
+S = 1/(1 + G C), C S maps an output disturbance to the control (torque) and
+T = 1 - S to the output, so
+
+- W1 on S is the performance weight (Eq. 20 of the paper),
+- W2 on C S penalises control effort (the 510 N actuators; with a high-pass
+  W2 it keeps the torque bandwidth below the actuators' 50-100 Hz force loops),
+- W3 on T is a robustness / roll-off weight (unmodelled actuator dynamics).
+
+The stacked map is a column, so its H-infinity norm is
+sup_w sqrt(|W1 S|^2 + |W2 C S|^2 + |W3 T|^2). A problem holds the plant and
+weights in physical units and a frequency scale omega0 (the geometric mean of
+the nonzero pole and zero magnitudes), which every solver uses to scale.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from hinfdesign.numerics.coprime import CoprimeFactorization, coprime_factorization, rational_response, scale_polynomial
+from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.paper.plant import PAPER_INERTIA_ESTIMATE, joint_plant
+from hinfdesign.numerics.polynomials import tf_coefficients, trim
+from hinfdesign.validation import require_positive
+from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
+
+__all__ = ["MixedSensitivityProblem", "PaperParameters", "mixed_sensitivity_problem", "paper_problem", "OBJECTIVES",
+           "stacked_response"]
+
+#: Names of the three weighted closed-loop maps, in stacking order.
+OBJECTIVES = ("w1_s", "w2_cs", "w3_t")
+
+
+@dataclass(frozen=True)
+class PaperParameters:
+    """Parameters of the paper's problem, Eqs. 19-20: weight corner, weight pole and inertia estimate."""
+
+    omega_a: float
+    b: float
+    inertia_est: float
+
+
+@dataclass(frozen=True)
+class MixedSensitivityProblem:
+    """A SISO mixed-sensitivity problem in physical units (weights may be ``None``).
+
+    Attributes
+    ----------
+    plant : control.TransferFunction
+        G(s), proper.
+    w1, w2, w3 : control.TransferFunction or None
+        Weights on S, C S and T.
+    omega0 : float
+        Frequency scale (rad/s) used to scale every computation.
+    label : str
+        Short description for reports.
+    """
+
+    plant: control.TransferFunction
+    w1: control.TransferFunction | None
+    w2: control.TransferFunction | None
+    w3: control.TransferFunction | None
+    omega0: float
+    label: str = ""
+    #: The Eq. 20 parameters when the problem is the paper's (W1 = W(s) alone), else None; lets
+    #: :func:`hinfdesign.synthesize` offer the closed form (Eqs. 21-22) as a method.
+    paper: "PaperParameters | None" = None
+
+    def weights(self) -> dict[str, control.TransferFunction]:
+        """The weights that are present, keyed by objective name."""
+        return {name: w for name, w in zip(OBJECTIVES, (self.w1, self.w2, self.w3)) if w is not None}
+
+    def factorization(self, *, coprime_pole: float | None = None) -> CoprimeFactorization:
+        """Coprime factors of the plant in this problem's frequency scale."""
+        return coprime_factorization(self.plant, omega0=self.omega0, coprime_pole=coprime_pole)
+
+    def scaled_weights(self, factorization: CoprimeFactorization) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Weights as (num, den) in x = s/omega0; W2 absorbs 1/gain0 because C = C_scaled/gain0."""
+        out = {}
+        for name, weight in self.weights().items():
+            num, den = tf_coefficients(weight)
+            num, den = scale_polynomial(num, self.omega0), scale_polynomial(den, self.omega0)
+            lead = den[0]
+            num, den = num / lead, den / lead
+            if name == "w2_cs":
+                num = num / factorization.gain0
+            out[name] = (num, den)
+        return out
+
+    def lower_bound(self) -> tuple[float, str]:
+        """A controller-independent lower bound on the optimal level, and where it comes from.
+
+        Interpolation constraints that every internally stabilising proper
+        controller satisfies (Zames and Francis 1983; Skogestad and
+        Postlethwaite 2005, Sec. 5.6):
+
+        - strictly proper plant: S(inf) = 1, so gamma >= |W1(inf)|
+          (see :mod:`hinfdesign.analytic`, item 3);
+        - at an imaginary-axis pole j w_p of the plant (the double integrator:
+          w_p = 0), S(j w_p) = 0 and T(j w_p) = 1, so gamma >= |W3(j w_p)|.
+
+        The larger one is returned (0 and "none" if neither applies).
+        """
+        from hinfdesign.numerics.coprime import split_imaginary_axis_factor
+        num, den = tf_coefficients(self.plant)
+        candidates = [(0.0, "none")]
+        if self.w1 is not None and trim(num).size < den.size:
+            value = abs(complex(rational_response(*tf_coefficients(self.w1), [math.inf])[0]))
+            candidates.append((value, "|W1(inf)| (S(inf) = 1 for a strictly proper plant)"))
+        if self.w3 is not None:
+            _, _, axis_roots = split_imaginary_axis_factor(den)
+            for w_p in sorted(set(np.round(np.abs(axis_roots.imag), 12))):
+                value = abs(complex(rational_response(*tf_coefficients(self.w3), [w_p])[0]))
+                candidates.append((value, f"|W3(j{w_p:g})| (T = 1 at the plant's imaginary-axis pole)"))
+        return max(candidates, key=lambda item: item[0])
+
+    def to_dict(self) -> dict:
+        out = {"label": self.label, "omega0": self.omega0}
+        for name, system in (("plant", self.plant), *self.weights().items()):
+            num, den = tf_coefficients(system)
+            out[name] = {"num": num, "den": den}
+        return out
+
+    def __str__(self) -> str:
+        names = ", ".join(self.weights())
+        return f"mixed-sensitivity problem {self.label or ''} (objectives {names}; omega0 = {self.omega0:.4g} rad/s)"
+
+
+def _as_siso_tf(name: str, system) -> control.TransferFunction:
+    if isinstance(system, str):
+        from hinfdesign.synthesis.tf_expression import parse_tf
+        system = parse_tf(system)
+    if isinstance(system, (int, float)) and not isinstance(system, bool):
+        system = control.tf([float(system)], [1.0])
+    try:
+        num, den = tf_coefficients(system)
+    except InvalidArgumentError:
+        raise InvalidArgumentError(name, system, "a SISO control.TransferFunction, StateSpace or expression in s") \
+            from None
+    if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))):
+        raise InvalidArgumentError(name, system, "a transfer function with finite coefficients")
+    if num.size > den.size:
+        raise InvalidArgumentError(name, f"degree {num.size - 1}/{den.size - 1}",
+                                   "a proper transfer function (numerator degree <= denominator degree); "
+                                   "add high-frequency poles")
+    return control.tf(num, den)
+
+
+def _frequency_scale(*systems) -> float:
+    mags = []
+    for system in systems:
+        num, den = tf_coefficients(system)
+        for poly in (num, den):
+            poly = trim(poly)
+            while poly.size > 1 and poly[-1] == 0.0:
+                poly = poly[:-1]
+            if poly.size > 1:
+                mags.extend(np.abs(np.roots(poly)))
+    mags = [m for m in mags if m > 0 and math.isfinite(m)]
+    return float(np.exp(np.mean(np.log(mags)))) if mags else 1.0
+
+
+def mixed_sensitivity_problem(plant, *, w1=None, w2=None, w3=None, omega0: float | None = None,
+                              label: str = "") -> MixedSensitivityProblem:
+    """Validate and build a problem; weights may be transfer functions or expressions in s.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For a non-SISO or improper plant or weight, or when no weight is given.
+        Imaginary-axis weight poles are checked by the synthesis (they must be plant poles).
+    """
+    plant = _as_siso_tf("plant", plant)
+    weights = [None if w is None else _as_siso_tf(name, w) for name, w in (("w1", w1), ("w2", w2), ("w3", w3))]
+    if all(w is None for w in weights):
+        raise InvalidArgumentError("weights", None, "at least one of w1 (on S), w2 (on C S), w3 (on T)")
+    if omega0 is None:
+        omega0 = _frequency_scale(*[w for w in weights if w is not None])
+    omega0 = require_positive("omega0", omega0)
+    return MixedSensitivityProblem(plant=plant, w1=weights[0], w2=weights[1], w3=weights[2], omega0=omega0,
+                                   label=label)
+
+
+def paper_problem(*, omega_a: float = PAPER_OMEGA_A, b: float | None = None,
+                  inertia_est: float = PAPER_INERTIA_ESTIMATE, w2=None, w3=None) -> MixedSensitivityProblem:
+    """The paper's problem, Eq. (19)-(20): G = 1/(I_hat s^2), W1 = W of Eq. (20); optional W2, W3."""
+    omega_a = require_positive("omega_a", omega_a)
+    b = 3.0 * omega_a if b is None else require_positive("b", b)
+    label = f"Eq. 20, omega_a={omega_a:g}, b={b:g}, I_hat={inertia_est:g}"
+    problem = mixed_sensitivity_problem(joint_plant(inertia_est), w1=sensitivity_weight(omega_a, b), w2=w2, w3=w3,
+                                        label=label)
+    if w2 is not None or w3 is not None:
+        return problem
+    return dataclasses.replace(problem, paper=PaperParameters(omega_a=omega_a, b=b, inertia_est=float(inertia_est)))
+
+
+def stacked_response(problem: MixedSensitivityProblem, controller, omega) -> np.ndarray:
+    """Pointwise W1 S, W2 C S, W3 T at j omega (rad/s), shape (len(omega), 3); absent weights give 0.
+
+    Evaluated directly from G(j w), C(j w) and W(j w), independently of any
+    factorisation; omega must avoid the plant's and weights' imaginary-axis poles
+    (use omega > 0).
+    """
+    from hinfdesign.numerics.norms import frequency_response
+    omega = np.asarray(omega, dtype=float).ravel()
+    g = rational_response(*tf_coefficients(problem.plant), omega)
+    c = frequency_response(controller, omega)[:, 0, 0]
+    s = 1.0 / (1.0 + g * c)
+    maps = {"w1_s": s, "w2_cs": c * s, "w3_t": g * c * s}
+    out = np.zeros((omega.size, 3), dtype=complex)
+    for j, name in enumerate(OBJECTIVES):
+        weight = getattr(problem, name[:2])
+        if weight is not None:
+            out[:, j] = rational_response(*tf_coefficients(weight), omega) * maps[name]
+    return out

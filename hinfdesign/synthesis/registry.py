@@ -1,0 +1,114 @@
+"""``synthesize(problem, method=...)``: the one dispatch from a method name to a synthesis.
+
+Every caller that lets a user choose the method (the command line, study
+files, benchmarks, report sections) goes through :func:`synthesize`; the
+methods themselves stay importable for their own options. Each returns a
+:class:`~hinfdesign.synthesis.result.SynthesisResult` whose gamma is certified
+on the exact problem, independently of the solver.
+
+- ``"analytic"``: the closed-form lead controller, Eq. 22 (only for
+  :func:`~hinfdesign.synthesis.problem.paper_problem` without W2, W3);
+- ``"youla"``: convex synthesis over the Youla parameter (SOCP or KYP LMI);
+- ``"lmi"``: full-order LMI synthesis (Gahinet and Apkarian 1994);
+- ``"riccati"``: python-control's ``hinfsyn`` on the regularised problem;
+- ``"auto"``: the closed form where it applies, else Youla.
+"""
+
+from __future__ import annotations
+
+import time
+
+from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.validation import require_choice
+
+__all__ = ["synthesize", "METHODS"]
+
+METHODS = ("auto", "analytic", "youla", "lmi", "riccati")
+
+
+def _analytic(problem, **options):
+    from hinfdesign.paper.analytic import analytic_hinf_design
+    from hinfdesign.synthesis.result import finish_result
+
+    if problem.paper is None:
+        raise InvalidArgumentError("method", "analytic", "used on the paper's problem with the Eq. 20 weight only "
+                                   "(paper_problem without w2/w3); use method='youla' for other problems")
+    if options:
+        raise InvalidArgumentError("options", sorted(options), "none for method='analytic'")
+    params = problem.paper
+    started = time.perf_counter()
+    design = analytic_hinf_design(omega_a=params.omega_a, b=params.b, inertia_est=params.inertia_est)
+    return finish_result(method="analytic", problem=problem, controller=design.controller, solver="closed form",
+                         solver_status="exact", solver_gamma=design.gamma_star,
+                         solve_seconds=time.perf_counter() - started,
+                         options={"omega_a": params.omega_a, "b": design.b})
+
+
+def _youla(problem, **options):
+    from hinfdesign.synthesis.youla.design import youla_synthesis
+    return youla_synthesis(problem, **options)
+
+
+def _lmi(problem, **options):
+    from hinfdesign.synthesis.lmi.design import lmi_synthesis
+    return lmi_synthesis(problem, **options)
+
+
+def _riccati(problem, **options):
+    from hinfdesign.synthesis.riccati import riccati_synthesis
+    return riccati_synthesis(problem, **options)
+
+
+def _auto(problem, **options):
+    if problem.paper is not None and not options and abs(problem.paper.b / problem.paper.omega_a - 3.0) <= 1e-12:
+        return _analytic(problem)
+    return _youla(problem, **options)
+
+
+_METHODS = {"auto": _auto, "analytic": _analytic, "youla": _youla, "lmi": _lmi, "riccati": _riccati}
+
+
+def synthesize(problem, *, method: str = "auto", **options):
+    """Synthesise a controller for ``problem`` by ``method`` and certify it.
+
+    Parameters
+    ----------
+    problem : MixedSensitivityProblem
+        The weighted-sensitivity problem min ||[W1 S; W2 C S; W3 T]||_inf.
+    method : {"auto", "analytic", "youla", "lmi", "riccati"}
+        See the module docstring.
+    **options
+        Keyword options of the chosen method (e.g. ``basis_size`` for Youla,
+        ``epsilon`` for LMI and Riccati); options set to ``None`` take the
+        method's default.
+
+    Returns
+    -------
+    SynthesisResult
+        The controller, its certified gamma on the exact problem, its reduction
+        and the solver's report.
+    """
+    method = require_choice("method", method, METHODS)
+    options = {key: value for key, value in options.items() if value is not None}
+    allowed = _allowed_options(method)
+    unknown = sorted(set(options) - allowed)
+    if unknown:
+        raise InvalidArgumentError("options", unknown, f"options of method {method!r}: "
+                                   + (", ".join(sorted(allowed)) or "none"))
+    return _METHODS[method](problem, **options)
+
+
+def _allowed_options(method: str) -> set[str]:
+    """Keyword options the method accepts (read from the method's own signature)."""
+    if method == "analytic":
+        return set()
+    import inspect
+    if method == "auto":
+        method = "youla"
+    function = {"youla": "hinfdesign.synthesis.youla.design:youla_synthesis",
+                "lmi": "hinfdesign.synthesis.lmi.design:lmi_synthesis",
+                "riccati": "hinfdesign.synthesis.riccati:riccati_synthesis"}[method]
+    module_name, name = function.split(":")
+    import importlib
+    target = getattr(importlib.import_module(module_name), name)
+    return {p.name for p in inspect.signature(target).parameters.values() if p.kind is p.KEYWORD_ONLY}

@@ -1,0 +1,105 @@
+r"""Riccati peer: ``control.hinfsyn`` (SLICOT SB10AD) on the regularised problem, for comparison only.
+
+Reference: Glover and Doyle (1988); Zhou, Doyle and Glover (1996), Ch. 16
+(the two-Riccati solution, which needs D12 full column rank, D21 full row
+rank and no imaginary-axis zeros of [A - jwI, B1; C2, D21]).
+
+The paper's problem violates all of these (D12 = 0, the plant's double
+integrator is not driven by w, the weight's integrators are not stabilisable),
+so it is regularised: the imaginary-axis poles of the plant *and* the weights
+move to -epsilon omega0, and z = rho u is appended. The controller is
+certified on the exact problem. hinfsyn starts its gamma iteration at 1e100
+and can hang or abort the interpreter, so it runs in a child process under a
+time limit; a timeout, crash or exception becomes a :class:`SolverError`.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import time
+
+import control
+import numpy as np
+
+from hinfdesign.errors import InvalidArgumentError, SolverError
+from hinfdesign.synthesis.assumptions import require_hinf_assumptions
+from hinfdesign.synthesis.lmi.design import generalized_plant
+from hinfdesign.synthesis.problem import MixedSensitivityProblem
+from hinfdesign.synthesis.result import SynthesisResult, finish_result
+from hinfdesign.validation import require_positive
+
+__all__ = ["riccati_synthesis", "DEFAULT_EPSILON", "DEFAULT_RHO"]
+
+DEFAULT_EPSILON = 1e-3
+DEFAULT_RHO = 1e-3
+
+
+def _child(matrices, queue) -> None:  # runs in the subprocess
+    try:
+        import control as ctl
+        system = ctl.ss(*matrices)
+        k, _, gamma, _ = ctl.hinfsyn(system, 1, 1)
+        queue.put(("ok", [np.asarray(m, dtype=float) for m in (k.A, k.B, k.C, k.D)], float(gamma)))
+    except Exception as exc:  # reported to the parent as a SolverError
+        queue.put(("error", f"{type(exc).__name__}: {exc}", None))
+
+
+def _hinfsyn_with_time_limit(system: control.StateSpace, timeout: float):
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    matrices = [np.asarray(m, dtype=float) for m in (system.A, system.B, system.C, system.D)]
+    process = context.Process(target=_child, args=(matrices, queue), daemon=True)
+    process.start()
+    try:
+        status, payload, gamma = queue.get(timeout=timeout)
+    except Exception:
+        process.terminate()
+        process.join(1.0)
+        if process.exitcode not in (None, 0) and process.exitcode > 0:
+            raise SolverError(f"control.hinfsyn crashed (exit code {process.exitcode}); change epsilon or rho",
+                              solver="control.hinfsyn", status="crashed") from None
+        raise SolverError(f"control.hinfsyn did not answer within {timeout:g} s; increase epsilon or rho, "
+                          "or the timeout", solver="control.hinfsyn", status="timeout") from None
+    process.join(1.0)
+    if status != "ok":
+        raise SolverError(f"control.hinfsyn failed on the regularised problem: {payload}; increase epsilon or rho",
+                          solver="control.hinfsyn", status="error")
+    return payload, gamma
+
+
+def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON, rho: float = DEFAULT_RHO,
+                      timeout: float = 30.0, reduction_rtol: float = 1e-4) -> SynthesisResult:
+    """control.hinfsyn on the regularised problem (module docstring), certified on the exact one.
+
+    Parameters
+    ----------
+    epsilon : float
+        Shift of every imaginary-axis pole (plant and weights), relative to omega0.
+    rho : float
+        Control penalty z = rho u on the scaled control (D12 full rank).
+    timeout : float
+        Seconds allowed for hinfsyn in its subprocess.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the regularised problem still violates an assumption of
+        :mod:`hinfdesign.hinf_assumptions` (named, with the fix).
+    SolverError
+        On timeout, crash or an exception of hinfsyn.
+    """
+    rho = require_positive("rho", rho)
+    timeout = require_positive("timeout", timeout)
+    if not np.isfinite(timeout):
+        raise InvalidArgumentError("timeout", timeout, "a finite number of seconds")
+    plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True, rho=rho)
+    require_hinf_assumptions(plant.state_space())
+    t0 = time.perf_counter()
+    (ak, bk, ck, dk), gamma = _hinfsyn_with_time_limit(plant.state_space(), timeout)
+    solve_seconds = time.perf_counter() - t0
+    w0, g0 = plant.omega0, plant.gain0
+    controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
+    return finish_result(method="riccati", problem=problem, controller=controller, solver="control.hinfsyn",
+                         solver_status="ok", solver_gamma=gamma, solve_seconds=solve_seconds,
+                         options={"epsilon": epsilon, "rho": rho, "timeout": timeout, "omega0": w0},
+                         reduction_rtol=reduction_rtol)

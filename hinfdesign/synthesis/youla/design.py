@@ -1,0 +1,344 @@
+r"""H-infinity synthesis over the Youla parameter: exact problem, finite Laguerre basis, convex program.
+
+References: Boyd and Barratt, *Linear Controller Design: Limits of
+Performance* (1991), Ch. 7 and 15 (Q-parameterisation, Ritz approximation);
+Zhou, Doyle and Glover (1996), Sec. 5.4 and Thm 21.1 (bounded-real lemma).
+
+With the coprime factors of :mod:`hinfdesign.coprime`, every stabilising
+controller is C = (Y + M Q)/(X - N Q) and the weighted maps are affine in Q:
+
+    W1 S   = (W1 M)(X - N Q),
+    W2 C S = (W2 M)(Y + M Q),
+    W3 T   = (W3 N)(Y + M Q),
+
+where W1 M and W2 M are computed with the weights' imaginary-axis poles
+cancelled exactly against M (the plant's poles), so nothing is regularised.
+Q = c_0 + sum_k c_{k+1} L_k(s) in the orthonormal Laguerre basis
+(:mod:`hinfdesign.laguerre`). Two convex programs give c (cvxpy + Clarabel):
+
+- ``formulation="socp"``: minimise t subject to ||z(j w_k; c)||_2 <= t on a
+  frequency grid spanning the problem's corner frequencies, with cutting
+  planes at every peak of the certified design
+  (:mod:`hinfdesign.youla_socp`);
+- ``formulation="kyp"``: the bounded-real LMI for a realisation with (A, B)
+  fixed and C(c), D(c) affine, projected on its controllable subspace in
+  input-normal coordinates (:mod:`hinfdesign.youla_kyp`).
+
+Both optimise over the same finite basis, so they agree to solver accuracy
+with each other; the basis optimum is above the true optimum by a basis
+truncation error that shrinks with the basis size and depends on the pole
+(on the mixed-sensitivity test case, a pole near omega_a does far better
+than the geometric-mean omega0, hence :func:`default_basis_pole`).
+
+Everything is solved in scaled frequency x = s/omega0, objective normalised by
+its value at c = 0 and coefficients by their column norms. The achieved gamma
+is always the certified norm of the reconstructed controller
+(:func:`hinfdesign.synthesis_result.certify`), never the solver's t.
+
+Paper's problem (G = 1/(I s^2), W of Eq. 20): for b = 3 omega_a the optimum
+gamma* = 3/omega_a^2 is attained (Eq. 22). For b > 3 omega_a it is also
+attained: with k = b/omega_a^3, S0 = k s^2 (s/b+1)/(s/omega_a+1)^3 (Eq. 21)
+and c = b - 3 omega_a > 0, S = S0 (s+beta)/(s+beta+c) is admissible
+(S = 1 + O(s^-2)) for every beta > 0 and |S W| = k |(jw+beta)/(jw+beta+c)| <= k,
+so gamma = k = |W(inf)| exactly, with a second-order controller. For
+b < 3 omega_a the same construction needs beta + c > 0 with |S W| peaking at
+k beta/(beta+c) > k, so k is approached only as beta -> inf (a controller
+pole escaping to infinity): an infimum that no finite-order controller attains.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass
+
+import control
+import numpy as np
+import scipy.linalg
+
+from hinfdesign.numerics.coprime import CoprimeFactorization, rational_response, realize_common_denominator
+from hinfdesign.errors import InvalidArgumentError, SolverError
+from hinfdesign.numerics.laguerre import LaguerreBasis, laguerre_basis
+from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
+from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
+from hinfdesign.validation import require_choice
+from hinfdesign.synthesis.youla.kyp import solve_kyp
+from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
+
+__all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_synthesis", "default_basis_pole",
+           "FORMULATIONS"]
+
+FORMULATIONS = ("socp", "kyp")
+DEFAULT_BASIS_SIZE = 16
+_MAX_CUTS = 12
+# Decades beyond the corner frequencies of the dense grid that locates the design's local maxima.
+_DENSE_EXTRA_DECADES = 4.0
+# Points per decade of that dense grid.
+_DENSE_PER_DECADE = 150
+# An inaccurate solve is only warned about when the certified gamma and the solver's value differ by more than this.
+_INACCURATE_GAP = 1e-6
+
+
+@dataclass(frozen=True)
+class YoulaAffineMaps:
+    """Closed-loop maps on a frequency grid, affine in the basis coefficients c.
+
+    For each map ``F`` in ("S", "T", "CS") and each weighted objective in
+    ``weighted``, ``F(j omega_k) = a[k] + b[k] @ c`` exactly. Physical units:
+    ``omega`` in rad/s, CS in (controller output)/(error). This is the
+    building block for robust-performance constraints such as
+    |W S0| + gamma r |T0| <= gamma (S0 = S, T0 = T here).
+
+    Attributes
+    ----------
+    omega : ndarray
+        Frequencies (rad/s); inf allowed.
+    maps : dict
+        "S", "T", "CS" -> (a, b) with a of shape (K,), b of shape (K, dimension).
+    weighted : dict
+        Objective name ("w1_s", "w2_cs", "w3_t") -> (a, b) for the weights present.
+    basis : LaguerreBasis
+        In scaled frequency (pole / omega0).
+    factorization : CoprimeFactorization
+    """
+
+    omega: np.ndarray
+    maps: dict
+    weighted: dict
+    basis: LaguerreBasis
+    factorization: CoprimeFactorization
+
+    def controller(self, coefficients) -> control.StateSpace:
+        """The controller C = (Y + M Q)/(X - N Q) for these coefficients (physical units)."""
+        return youla_controller(self.factorization, self.basis, coefficients)
+
+
+def weighted_factors(problem: MixedSensitivityProblem, fact: CoprimeFactorization) -> dict:
+    """Objective -> ((num_a, den_a), (num_b, den_b)) with objective = a + b Q (scaled)."""
+    out = {}
+    for name, (wn, wd) in problem.scaled_weights(fact).items():
+        if name == "w3_t":
+            num, den = fact.weight_times_n(wn, wd, name="w3")
+        else:
+            num, den = fact.weight_times_m(wn, wd, name=name[:2])
+        if name == "w1_s":  # (W1 M)(X - N Q)
+            part_a = (np.polymul(num, fact.x), np.polymul(den, fact.h))
+            part_b = (-np.polymul(num, fact.n), np.polymul(den, fact.f))
+        else:  # (W M)(Y + M Q) or (W3 N)(Y + M Q)
+            part_a = (np.polymul(num, fact.y), np.polymul(den, fact.h))
+            part_b = (np.polymul(num, fact.d), np.polymul(den, fact.f))
+        out[name] = (part_a, part_b)
+    return out
+
+
+class _Evaluator:
+    """Stacked weighted objectives a(x) + b(x) c at scaled frequencies x, factors computed once."""
+
+    def __init__(self, problem, fact, basis):
+        self.parts = weighted_factors(problem, fact)
+        self.omega0 = problem.omega0
+        self.names = [n for n in OBJECTIVES if n in self.parts]
+        self.basis = basis
+
+    def __call__(self, x) -> tuple[np.ndarray, np.ndarray]:
+        x = np.asarray(x, dtype=float).ravel()
+        phi = self.basis.evaluate(x)
+        a = np.stack([rational_response(*self.parts[n][0], x) for n in self.names], axis=1)
+        b = np.stack([rational_response(*self.parts[n][1], x)[:, None] * phi for n in self.names], axis=1)
+        return a, b
+
+    def norm_at(self, x: float, coefficients) -> float:
+        a, b = self(np.array([x]))
+        return float(np.linalg.norm(a[0] + b[0] @ coefficients))
+
+
+def default_basis_pole(problem: MixedSensitivityProblem) -> float:
+    """The Laguerre pole used when none is given: the frequency scale of W1 alone (rad/s).
+
+    The geometric mean of W1's nonzero pole and zero magnitudes (with
+    multiplicity), i.e. the performance weight's band, where the closed-loop
+    bandwidth is set; the problem's omega0 when there is no W1. On the paper's
+    problem (W1 only) this is omega0 itself (19.7 rad/s for omega_a = 15). On
+    the mixed-sensitivity case of issue 4, omega0 (202 rad/s) is pulled up by the
+    300-3000 rad/s corners of W2 and W3; measured at N = 16 (certified gamma,
+    lower bound 0.2): pole 10: 0.2113, 15: 0.2135, 19.7 (this rule): 0.2163,
+    26: 0.2205, 40: 0.2313, omega0 = 202: 0.5428.
+    """
+    from hinfdesign.synthesis.problem import _frequency_scale
+    return problem.omega0 if problem.w1 is None else _frequency_scale(problem.w1)
+
+
+def _scaled_basis(problem: MixedSensitivityProblem, size: int, pole: float | None) -> LaguerreBasis:
+    pole = default_basis_pole(problem) if pole is None else pole
+    basis = laguerre_basis(size, pole)  # validates size and pole in physical units
+    return LaguerreBasis(pole=basis.pole / problem.omega0, size=basis.size, constant=True)
+
+
+def youla_affine_maps(problem: MixedSensitivityProblem, omega, *, basis_size: int = DEFAULT_BASIS_SIZE,
+                      basis_pole: float | None = None, coprime_pole: float | None = None) -> YoulaAffineMaps:
+    """Return S, T, C S and the weighted objectives on ``omega`` (rad/s) as affine maps of c.
+
+    Parameters
+    ----------
+    problem : MixedSensitivityProblem
+    omega : array_like
+        Frequencies in rad/s (>= 0; inf allowed).
+    basis_size, basis_pole : int, float
+        Laguerre functions (plus a constant) and their pole (rad/s, default
+        :func:`default_basis_pole`).
+    coprime_pole : float, optional
+        Pole of the coprime factors and the base controller (rad/s, default omega0).
+
+    Raises
+    ------
+    InvalidArgumentError
+        For a basis pole <= 0, an improper weight, or a weight with imaginary-axis
+        poles that the plant does not share.
+    """
+    omega = np.asarray(omega, dtype=float).ravel()
+    if np.any(omega < 0) or np.any(np.isnan(omega)):
+        raise InvalidArgumentError("omega", omega.tolist()[:4], "frequencies >= 0 (inf allowed)")
+    fact = problem.factorization(coprime_pole=coprime_pole)
+    basis = _scaled_basis(problem, basis_size, basis_pole)
+    x = omega / problem.omega0
+    phi = basis.evaluate(x)
+    r = fact.responses(x)
+    g0 = fact.gain0
+    maps = {"S": (r["M"] * r["X"], -(r["M"] * r["N"])[:, None] * phi),
+            "T": (r["N"] * r["Y"], (r["N"] * r["M"])[:, None] * phi),
+            "CS": (r["M"] * r["Y"] / g0, (r["M"] ** 2 / g0)[:, None] * phi)}
+    weighted = {}
+    for name, ((na, da), (nb, db)) in weighted_factors(problem, fact).items():
+        weighted[name] = (rational_response(na, da, x), rational_response(nb, db, x)[:, None] * phi)
+    return YoulaAffineMaps(omega=omega, maps=maps, weighted=weighted, basis=basis, factorization=fact)
+
+
+def youla_controller(factorization: CoprimeFactorization, basis: LaguerreBasis, coefficients) -> control.StateSpace:
+    """C = (Y + M Q)/(X - N Q) in state space, physical units (``basis`` in scaled frequency).
+
+    Realisation: [U; V] = [Y; X] + [M; -N] Q, then C = U V^-1 (V(inf) = X(inf) - N(inf) Q(inf) != 0).
+    Order: (n - 1) + n + basis.size for a plant of order n.
+    """
+    fact = factorization
+    aq, bq, cq, dq = basis.parameter(coefficients)
+    ah, bh, ch, dh = realize_common_denominator([fact.y, fact.x], fact.h)
+    af, bf, cf, df = realize_common_denominator([fact.d, -fact.n], fact.f)
+    nh, nq = ah.shape[0], aq.shape[0]
+    a = scipy.linalg.block_diag(ah, aq, af)
+    a[nh + nq:, nh:nh + nq] = bf @ cq
+    b = np.vstack([bh, bq, bf @ dq])
+    c = np.hstack([ch, df @ cq, cf])
+    d = dh + df @ dq
+    d_v = float(d[1, 0])
+    if abs(d_v) <= 1e-12 * max(1.0, float(np.max(np.abs(d)))):
+        raise SolverError("the Youla controller is not well posed: X(inf) - N(inf) Q(inf) = 0; "
+                          "change the basis or the coprime pole", solver="youla", status="ill-posed")
+    a_c = a - b @ c[1:2] / d_v
+    b_c = b / d_v
+    c_c = c[0:1] - d[0:1] @ c[1:2] / d_v
+    d_c = d[0:1] / d_v
+    w0, g0 = fact.omega0, fact.gain0
+    return control.ss(a_c * w0, b_c * w0, c_c / g0, d_c / g0)
+
+
+def _status_check(problem_status: str, solver: str, notes: list) -> None:
+    """Raise on failure; record an inaccurate solve (the caller warns if it matters for the certified gamma)."""
+    import cvxpy as cp
+    if problem_status == cp.OPTIMAL:
+        return
+    if problem_status == cp.OPTIMAL_INACCURATE:
+        note = (f"{solver} reported an inaccurate solution (reduced accuracy reached); the design is certified "
+                "independently; if the certified gamma is far from the solver's, try a smaller basis or a "
+                "basis pole nearer the closed-loop bandwidth")
+        if note not in notes:
+            notes.append(note)
+        return
+    raise SolverError("the convex program was not solved; try a smaller basis, a basis pole nearer the "
+                      "closed-loop bandwidth, or the other formulation", solver=solver, status=str(problem_status))
+
+
+def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "socp",
+                    basis_size: int = DEFAULT_BASIS_SIZE, basis_pole: float | None = None,
+                    coprime_pole: float | None = None, grid_points: int = 200, max_cuts: int = _MAX_CUTS,
+                    backoff: float = 0.0, reduction_rtol: float = 1e-4) -> SynthesisResult:
+    """Minimise ||[W1 S; W2 C S; W3 T]||_inf over Q in a Laguerre basis (module docstring).
+
+    Parameters
+    ----------
+    problem : MixedSensitivityProblem
+    formulation : {"socp", "kyp"}
+        Frequency-grid SOCP with cutting planes, or the bounded-real LMI.
+    basis_size : int
+        Number of Laguerre functions (a constant is always added).
+    basis_pole : float, optional
+        Laguerre pole (rad/s, > 0); default :func:`default_basis_pole` (W1's frequency scale).
+    coprime_pole : float, optional
+        Pole of the coprime factors / base controller (rad/s); default omega0.
+    grid_points : int
+        Initial log grid (plus 0 and inf) for the SOCP.
+    max_cuts : int
+        Maximum cutting-plane rounds.
+    backoff : float
+        Relative gamma back-off of the KYP formulation before minimising trace(P).
+    reduction_rtol : float
+        Balanced-truncation tolerance of the reduced controller.
+
+    Returns
+    -------
+    SynthesisResult
+        With the certified gamma of the reconstructed controller.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Bad options or weights (see :func:`youla_affine_maps`).
+    SolverError
+        If Clarabel fails.
+    """
+    formulation = require_choice("formulation", formulation, FORMULATIONS)
+    if isinstance(grid_points, bool) or not isinstance(grid_points, int) or grid_points < 10:
+        raise InvalidArgumentError("grid_points", grid_points, "an integer >= 10")
+    if isinstance(max_cuts, bool) or not isinstance(max_cuts, int) or max_cuts < 0:
+        raise InvalidArgumentError("max_cuts", max_cuts, "an integer >= 0")
+    backoff = float(backoff)
+    if not 0 <= backoff < 1:
+        raise InvalidArgumentError("backoff", backoff, "a number in [0, 1)")
+    omega0 = problem.omega0
+    fact = problem.factorization(coprime_pole=coprime_pole)
+    basis = _scaled_basis(problem, basis_size, basis_pole)
+    evaluator = _Evaluator(problem, fact, basis)
+    notes: list[str] = []
+
+    def certify_controller(controller):
+        return certify(problem, controller, coprime_pole=coprime_pole)
+
+    if formulation == "socp":
+        corners_x = corner_frequencies(problem, (basis.pole * omega0, fact.coprime_pole * omega0)) / omega0
+        grid_x = frequency_grid(corners_x, grid_points)
+        decades = math.log10(corners_x.max() / corners_x.min()) + 2 * _DENSE_EXTRA_DECADES
+        x_dense = frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES)
+        coefficients, solver_gamma, status, history, solve_seconds = cutting_plane_socp(
+            grid_x=grid_x, evaluator=evaluator, x_dense=x_dense,
+            controller_of=lambda c: youla_controller(fact, basis, c), certify_controller=certify_controller,
+            max_cuts=max_cuts, notes=notes, status_check=_status_check)
+        lmi_states = None
+    else:
+        t0 = time.perf_counter()
+        coefficients, solver_gamma, status, lmi_states = solve_kyp(evaluator.parts, basis, backoff, notes,
+                                                                   _status_check)
+        solve_seconds = time.perf_counter() - t0
+        history = [{"round": 0, "solver_gamma": solver_gamma, "lmi_states": lmi_states}]
+    controller = youla_controller(fact, basis, coefficients)
+    result = finish_result(method=f"youla-{formulation}", problem=problem, controller=controller, solver="CLARABEL",
+                           solver_status=status, solver_gamma=solver_gamma, solve_seconds=solve_seconds, options={
+                               "formulation": formulation, "basis_size": basis.size,
+                               "basis_pole": basis.pole * omega0, "coprime_pole": fact.coprime_pole * omega0,
+                               "omega0": omega0, "grid_points": grid_points,
+                               "backoff": backoff if formulation == "kyp" else None, "lmi_states": lmi_states,
+                               "coefficients": coefficients},
+                           history=history, notes=notes, reduction_rtol=reduction_rtol)
+    if notes and solver_gamma > 0 and abs(result.gamma / solver_gamma - 1) > _INACCURATE_GAP:
+        warnings.warn(notes[0] + f" (solver gamma {solver_gamma:.8g}, certified {result.gamma:.8g})",
+                      RuntimeWarning, stacklevel=2)
+    return result

@@ -1,0 +1,125 @@
+"""H-infinity synthesis methods on the paper's problem: time and gamma/gamma* - 1, side by side.
+
+``jointdesign bench synth`` times the closed form (Eq. 22), the Youla SOCP and
+KYP formulations, the full-order LMI and the control.hinfsyn peer in one run
+(interleaved repetitions, medians), each certified on the exact problem, and
+with ``--table`` adds the convergence table of issue 4 (basis size and
+Laguerre pole for Youla; epsilon and back-off for the LMI; epsilon and rho
+for Riccati).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+
+
+__all__ = ["run", "convergence_table"]
+
+
+
+
+def _methods(problem, omega_a: float, inertia: float):
+    from hinfdesign.paper.analytic import lead_controller
+    from hinfdesign.synthesis.registry import synthesize
+    from hinfdesign.synthesis.result import certify
+
+    return {
+        "analytic (Eq. 22, certified)": lambda: certify(problem, lead_controller(omega_a, inertia)).gamma,
+        "youla-socp N=16": lambda: synthesize(problem, method="youla", basis_size=16).gamma,
+        "youla-kyp N=8": lambda: synthesize(problem, method="youla", basis_size=8, formulation="kyp").gamma,
+        "lmi eps=0.1": lambda: synthesize(problem, method="lmi", epsilon=0.1).gamma,
+        "riccati eps=1e-3 rho=1e-3": lambda: synthesize(problem, method="riccati", epsilon=1e-3, rho=1e-3).gamma,
+    }
+
+
+def convergence_table(problem, gamma_star: float, omega_a: float) -> list[dict]:
+    """Rows of (method, setting, gamma/gamma* - 1, order, reduced order, seconds); failures are rows too."""
+    from hinfdesign.synthesis.registry import synthesize
+
+    runs = []
+    for size in (2, 4, 8, 16, 32):
+        for pole in (omega_a, 40.0 * omega_a / 15.0, 10 * omega_a):
+            runs.append(("youla-socp", f"N={size} pole={pole:.4g}",
+                         lambda s=size, q=pole: synthesize(problem, method="youla", basis_size=s, basis_pole=q)))
+    for size in (4, 8, 16):
+        runs.append(("youla-kyp", f"N={size} pole=omega0", lambda s=size: synthesize(
+            problem, method="youla", basis_size=s, formulation="kyp")))
+    for eps in (1e-1, 1e-2, 1e-3):
+        for backoff in (1e-2, 1e-3):
+            runs.append(("lmi", f"eps={eps:g} backoff={backoff:g}",
+                         lambda e=eps, b=backoff: synthesize(problem, method="lmi", epsilon=e, backoff=b)))
+    for eps in (1e-1, 1e-2, 1e-3):
+        for rho in (1e-1, 1e-2, 1e-3):
+            runs.append(("riccati", f"eps={eps:g} rho={rho:g}",
+                         lambda e=eps, r=rho: synthesize(problem, method="riccati", epsilon=e, rho=r, timeout=20.0)))
+    return _table_rows(runs, lambda r: {
+        "excess": r.gamma / gamma_star - 1, "reduced_excess": r.certificate_reduced.gamma / gamma_star - 1,
+        "solver_excess": r.solver_gamma / gamma_star - 1, "order": r.order, "order_reduced": r.reduced.order,
+        "stable": r.closed_loop_stable}, failed={"excess": math.nan})
+
+
+def _table_rows(runs, record, *, failed: dict) -> list[dict]:
+    """One row per (method, setting, design function); a design that fails is a row with its error."""
+    from hinfdesign.errors import JointDesignError
+
+    rows = []
+    for method, setting, fn in runs:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                started = time.perf_counter()
+                result = fn()
+                seconds = time.perf_counter() - started
+                rows.append({"method": method, "setting": setting, **record(result), "seconds": seconds})
+            except JointDesignError as exc:
+                rows.append({"method": method, "setting": setting, **failed, "error": str(exc)})
+    return rows
+
+
+MIXED_W2 = "0.01/25.5*(s/300+1)/(s/3000+1)"  # effort normalised by 510 N x 0.05 m
+MIXED_W3 = "0.2*(s/300+1)^2/(s/3000+1)^2"  # actuator roll-off (force loops at 314-628 rad/s)
+
+
+def mixed_table(omega_a: float, inertia: float) -> list[dict]:
+    """Certified gamma of each method on the mixed-sensitivity case, relative to the best lower bound."""
+    from hinfdesign.synthesis.problem import paper_problem
+    from hinfdesign.synthesis.registry import synthesize
+
+    problem = paper_problem(omega_a=omega_a, inertia_est=inertia, w2=MIXED_W2, w3=MIXED_W3)
+    bound, _ = problem.lower_bound()
+    runs = [(f"youla-{form}", f"N={n} pole={omega_a:g}", lambda f=form, n=n: synthesize(
+        problem, method="youla", basis_size=n, basis_pole=omega_a, formulation=f)) for n in (8, 16) for form in ("socp", "kyp")]
+    runs += [("lmi", f"eps={eps:g}", lambda e=eps: synthesize(problem, method="lmi", epsilon=e)) for eps in (1e-1, 1e-2, 1e-3)]
+    return _table_rows(runs, lambda r: {
+        "gamma": r.gamma, "lower_bound": bound, "over_bound": r.gamma / bound - 1, "solver_gamma": r.solver_gamma,
+        "gamma_reduced": r.certificate_reduced.gamma}, failed={"gamma": math.nan})
+
+
+def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False) -> dict:
+    from hinfdesign.synthesis.problem import paper_problem
+
+    from studies.bench.timing import time_side_by_side
+
+    problem = paper_problem(omega_a=omega_a, inertia_est=inertia_est)
+    gamma_star = 3.0 / omega_a**2
+    methods = _methods(problem, omega_a, inertia_est)
+    gammas = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, fn in methods.items():
+            gammas[name] = fn()
+        timings = time_side_by_side(methods, repeats=repeats)
+    reference = timings["youla-socp N=16"].median_s
+    rows = [{"method": name, "median_s": timings[name].median_s, "min_s": timings[name].min_s,
+             "time_ratio_to_youla": timings[name].median_s / reference,
+             "gamma": gammas[name], "gamma_over_gamma_star_minus_1": gammas[name] / gamma_star - 1}
+            for name in methods]
+    payload = {"benchmark": "synth", "omega_a": omega_a, "inertia_est": inertia_est,
+               "gamma_star": gamma_star, "repeats": repeats, "results": rows,
+               "note": "wall-clock medians on a shared machine; each call includes certification"}
+    if table:
+        payload["convergence_table"] = convergence_table(problem, gamma_star, omega_a)
+        payload["mixed_sensitivity_table"] = mixed_table(omega_a, inertia_est)
+    return payload

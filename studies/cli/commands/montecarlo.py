@@ -1,0 +1,108 @@
+"""``jointdesign montecarlo``: distributions of the tracking metrics over uncertain joints.
+
+Example: ``jointdesign montecarlo --samples 2000 --executor process --json``;
+``--executor dask --scheduler tcp://HOST:8786`` runs on a Dask cluster (extra ``jointdesign[dask]``).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from studies.cli.arguments import add_json_flag, finite_float, positive_float, positive_int
+from studies.cli.simulation_options import add_simulation_arguments, simulation_options
+
+__all__ = ["register", "run"]
+
+# Below this many samples the process pool's start-up costs more than it saves.
+_PROCESS_DEFAULT_FROM = 200
+
+
+def _controllers(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names or any(n not in ("hinf", "pid", "pd") for n in names):
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a comma-separated list of hinf, pid, pd")
+    return names
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("montecarlo", help="Monte Carlo over inertia, actuator bandwidth, friction, noise")
+    parser.add_argument("--samples", type=positive_int, required=True, help="number of random joints")
+    parser.add_argument("--controllers", type=_controllers, default=["hinf", "pid"])
+    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
+    parser.add_argument("--ratio-min", type=positive_float, default=0.5, help="least I / I_hat (log-uniform)")
+    parser.add_argument("--ratio-max", type=positive_float, default=2.0, help="largest I / I_hat")
+    parser.add_argument("--bandwidth-spread", type=finite_float, default=0.2,
+                        help="actuator bandwidth factor uniform in 1 +- this")
+    parser.add_argument("--coulomb-max", type=finite_float, default=1.0, metavar="NM")
+    parser.add_argument("--viscous-max", type=finite_float, default=0.5, metavar="NMS")
+    parser.add_argument("--noise-max", type=finite_float, default=1e-5, metavar="M")
+    parser.add_argument("--executor", choices=("serial", "process", "dask"), default=None,
+                        help=f"default: process from {_PROCESS_DEFAULT_FROM} samples, else serial")
+    parser.add_argument("--workers", type=positive_int, default=None, help="processes (process, local dask)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address")
+    parser.add_argument("--chunk-size", type=positive_int, default=50, help="joints per task (results depend on it)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_simulation_arguments(parser, single=False)
+    parser.add_argument("--out", default=None, metavar="DIR", help="write samples.csv and montecarlo.png")
+    add_json_flag(parser)
+    parser.set_defaults(handler=run)
+
+
+def run(args) -> dict:
+    from pathlib import Path
+
+    from studies.montecarlo.executors import make_executor
+    from studies.montecarlo.campaign import Uncertainty, monte_carlo
+
+    name = args.executor or ("process" if args.samples >= _PROCESS_DEFAULT_FROM else "serial")
+    executor = make_executor(name, workers=args.workers, scheduler=args.scheduler)
+    uncertainty = Uncertainty(ratio_min=args.ratio_min, ratio_max=args.ratio_max,
+                              bandwidth_spread=args.bandwidth_spread, coulomb_max=args.coulomb_max,
+                              viscous_max=args.viscous_max, noise_max=args.noise_max)
+    options = simulation_options(args)
+    result = monte_carlo(tuple(args.controllers), samples=args.samples, uncertainty=uncertainty,
+                         inertia_est=args.inertia_est, seed=args.seed, executor=executor, chunk_size=args.chunk_size,
+                         progress=False if args.no_progress else None, **options)
+    payload = {"samples": result.samples, "seed": result.seed, "executor": result.executor,
+               "uncertainty": uncertainty, "trajectory": str(options["trajectory"]),
+               "duration_s": options["duration"], "summary": result.summary()}
+    if args.out is not None:
+        payload["files"] = _write(result, Path(args.out))
+    return payload
+
+
+def _write(result, out) -> list[str]:
+    import csv
+
+    import numpy as np
+
+    from studies.simulation.plots import _pyplot
+
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "samples.csv"
+    keys = list(result.parameters)
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["sample", *keys, *(f"{n}_{m}" for n in result.metrics for m in
+                                             ("rms_error_rad", "max_error_rad", "verdict"))])
+        for i in range(result.samples):
+            row = [i, *(result.parameters[k][i] for k in keys)]
+            for m in result.metrics.values():
+                row += [m["rms_error_rad"][i], m["max_error_rad"][i], m["verdict"][i]]
+            writer.writerow(row)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, m in result.metrics.items():
+        rms = np.asarray(m["rms_error_rad"], dtype=float)[np.asarray(m["stable"], dtype=bool)]
+        if rms.size:
+            ax.hist(rms, bins=np.logspace(np.log10(rms.min()), np.log10(rms.max()) + 1e-9, 30), alpha=0.6,
+                    label=f"{name} ({rms.size} stable of {result.samples})")
+    ax.set_xscale("log")
+    ax.set_xlabel("RMS tracking error (rad)")
+    ax.set_ylabel("runs (-)")
+    ax.legend(loc="best")
+    fig.tight_layout()
+    png = out / "montecarlo.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return [str(path), str(png)]

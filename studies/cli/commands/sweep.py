@@ -1,0 +1,101 @@
+"""``jointdesign sweep``: robustness over the inertia ratio I / I_hat, linear and (``--simulate``) nonlinear.
+
+Example: ``jointdesign sweep --controllers hinf,pid,pd --points 2001 --simulate --out sweep/ --json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from studies.cli.arguments import add_json_flag, positive_float, positive_int
+from studies.cli.simulation_options import add_simulation_arguments, simulation_options
+
+__all__ = ["register", "run"]
+
+
+def _controller_list(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    bad = [n for n in names if n not in ("hinf", "pid", "pd")]
+    if not names or bad:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a comma-separated list of hinf, pid, pd")
+    return names
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("sweep", help="stability, margins and tracking over I / I_hat")
+    parser.add_argument("--controllers", type=_controller_list, default=["hinf", "pid", "pd"],
+                        help="comma-separated: hinf,pid,pd")
+    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
+    parser.add_argument("--ratio-min", type=positive_float, default=0.01)
+    parser.add_argument("--ratio-max", type=positive_float, default=100.0)
+    parser.add_argument("--points", type=positive_int, default=2001, help="ratios of the linear sweep")
+    parser.add_argument("--frequencies", type=positive_int, default=1000, help="frequency grid points")
+    parser.add_argument("--simulate", action="store_true", help="also simulate the nonlinear joint")
+    parser.add_argument("--sim-points", type=positive_int, default=25, help="ratios of the simulated sweep")
+    add_simulation_arguments(parser, single=False)
+    parser.add_argument("--out", default=None, metavar="DIR", help="write sweep.csv, sweep.png (and simulated.csv)")
+    add_json_flag(parser)
+    parser.set_defaults(handler=run)
+
+
+def run(args) -> dict:
+    from pathlib import Path
+
+    import numpy as np
+
+    from hinfdesign.paper.controllers import paper_controller
+    from hinfdesign.errors import InvalidArgumentError
+
+    from studies.sweeps.linear import default_frequencies, default_ratios, linear_sweep
+
+    if not args.ratio_min < args.ratio_max:
+        raise InvalidArgumentError("ratio-max", args.ratio_max, f"a ratio above --ratio-min={args.ratio_min:g}")
+    if args.points < 2:
+        raise InvalidArgumentError("points", args.points, "at least 2 ratios")
+    ratios = default_ratios(args.points, args.ratio_min, args.ratio_max)
+    omega = default_frequencies(args.frequencies)
+    payload: dict = {"inertia_est": args.inertia_est, "controllers": {}}
+    sweeps, simulated = {}, {}
+    for name in args.controllers:
+        controller = paper_controller(name, inertia_est=args.inertia_est)
+        sweep = linear_sweep(controller, ratios, omega=omega)
+        sweeps[name] = sweep
+        payload["controllers"][name] = sweep.to_dict()
+    if args.simulate:
+        from studies.sweeps.nonlinear import simulated_sweep
+
+        options = simulation_options(args)
+        sim_ratios = default_ratios(args.sim_points, args.ratio_min, args.ratio_max)
+        for name in args.controllers:
+            controller = paper_controller(name, inertia_est=args.inertia_est)
+            sim = simulated_sweep(controller, sim_ratios, seed=args.seed, **options)
+            simulated[name] = sim.to_dict()
+            entry = payload["controllers"][name]
+            entry["simulated_ratios"] = sim_ratios
+            entry["rms_error_rad"] = sim.metrics.rms_error_rad
+            entry["simulated_stable"] = sim.metrics.stable
+            entry["simulated_verdict"] = [str(v) for v in sim.metrics.verdict]
+        payload["simulation"] = {"duration_s": options["duration"], "rate_hz": args.rate,
+                                 "actuator": args.actuator, "trajectory": str(options["trajectory"])}
+    if args.out is not None:
+        from studies.simulation.plots import plot_sweep, write_sweep_csv
+
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        files = [str(write_sweep_csv(sweeps, out / "sweep.csv")),
+                 str(plot_sweep(sweeps, out / "sweep.png", simulated=simulated or None))]
+        if simulated:
+            import csv
+
+            path = out / "simulated.csv"
+            with path.open("w", newline="") as handle:
+                writer = csv.writer(handle)
+                writer.writerow(["controller", "inertia_ratio", "rms_error_rad", "max_error_rad", "stable", "verdict",
+                                 "saturated_fraction"])
+                for name, sim in simulated.items():
+                    for i, ratio in enumerate(np.asarray(sim["ratios"])):
+                        writer.writerow([name, ratio, sim["rms_error_rad"][i], sim["max_error_rad"][i],
+                                         bool(sim["stable"][i]), sim["verdict"][i], sim["saturated_fraction"][i]])
+            files.append(str(path))
+        payload["files"] = files
+    return payload

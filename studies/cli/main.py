@@ -1,0 +1,110 @@
+"""The ``jointdesign`` command line.
+
+Each subcommand lives in its own module of :mod:`studies.cli.commands` that exposes ``register(subparsers)``;
+the subparser it adds sets ``handler``, a function ``args -> dict`` returning
+the JSON payload, or a result object with ``to_dict()`` (JSON) and ``__str__`` (text).
+
+Exit status: 0 on success, 1 when a design or a solve fails, 2 on bad input,
+always with one line on stderr and never a traceback (``--traceback`` shows it
+for debugging).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from importlib import metadata
+
+from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, JointDesignError, SolverError
+
+from studies.cli.commands import (allocate, bench, compare, design, montecarlo, robust, simulate, study, sweep,
+                                  synth)
+from studies.jsonio import dumps, to_jsonable
+
+__all__ = ["main", "build_parser", "CommandLineError", "COMMANDS"]
+
+# The subcommands, in the order of --help; each module's ``register`` adds its parser.
+COMMANDS = (design, allocate, bench, study, compare, simulate, sweep, montecarlo, synth, robust)
+
+
+class CommandLineError(InvalidArgumentError):
+    """Bad command-line usage (unknown option, unparsable value)."""
+
+    def __init__(self, message: str):
+        JointDesignError.__init__(self, message)
+        self.name, self.value, self.allowed = "", None, ""
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser that raises instead of printing usage and exiting."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        raise CommandLineError(f"{self.prog}: {message}")
+
+
+def _version() -> str:
+    try:
+        return metadata.version("jointdesign")
+    except metadata.PackageNotFoundError:  # running from a source tree
+        return "0+unknown"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the top-level parser with every registered subcommand."""
+    parser = _Parser(prog="jointdesign",
+                     description="Robust control and force allocation for a redundantly actuated joint "
+                                 "(Boulet and Hayward).")
+    parser.add_argument("--version", action="version", version=f"jointdesign {_version()}")
+    parser.add_argument("--traceback", action="store_true", help="show Python tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for command in COMMANDS:
+        command.register(sub)
+    return parser
+
+
+def _print_text(payload: dict, stream) -> None:
+    for key, value in to_jsonable(payload).items():
+        print(f"{key}: {value}", file=stream)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    show_traceback = "--traceback" in (sys.argv[1:] if argv is None else argv)
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help(sys.stderr)
+            return 2
+        payload = args.handler(args)
+        if getattr(args, "json", False):
+            print(dumps(payload))
+        elif isinstance(payload, dict):
+            _print_text(payload, sys.stdout)
+        else:  # a result object: its own readable form
+            print(str(payload))
+        return 0
+    except SystemExit as exc:  # --help and --version
+        return int(exc.code or 0)
+    except InvalidArgumentError as exc:
+        return _fail(exc, 2, show_traceback)
+    except (InfeasibleDesignError, SolverError, JointDesignError) as exc:
+        return _fail(exc, 1, show_traceback)
+    except BrokenPipeError:  # e.g. piped into head: the reader left, nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except KeyboardInterrupt:
+        print("jointdesign: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # an internal error: still one line, exit 1
+        return _fail(exc, 1, show_traceback, prefix="internal error: ")
+
+
+def _fail(exc: BaseException, status: int, show_traceback: bool, prefix: str = "") -> int:
+    if show_traceback:
+        import traceback
+        traceback.print_exception(exc)
+    message = " ".join(str(exc).split()) or type(exc).__name__
+    print(f"jointdesign: error: {prefix}{message}", file=sys.stderr)
+    return status

@@ -1,0 +1,58 @@
+"""Options shared by ``simulate``, ``sweep --simulate`` and ``montecarlo``: motion, actuators, allocation, timing."""
+
+from __future__ import annotations
+
+from studies.cli.arguments import finite_float, positive_float
+
+__all__ = ["add_simulation_arguments", "simulation_options"]
+
+
+def add_simulation_arguments(parser, *, single: bool = True) -> None:
+    """Options shared by simulate, sweep --simulate and montecarlo."""
+    parser.add_argument("--trajectory", choices=("step", "quintic", "sine", "experiment", "csv"),
+                        default="experiment", help="reference motion (default: the experiment-like motion)")
+    parser.add_argument("--amplitude", type=finite_float, default=None, metavar="RAD",
+                        help="step size, sine amplitude or move size in rad")
+    parser.add_argument("--frequency", type=positive_float, default=0.5, metavar="HZ", help="sine frequency")
+    parser.add_argument("--move-time", type=positive_float, default=1.0, metavar="S",
+                        help="duration of each quintic move (quintic, experiment)")
+    parser.add_argument("--csv", default=None, metavar="PATH", help="CSV with columns time,angle (--trajectory csv)")
+    parser.add_argument("--allocation", choices=("two-norm", "inf-norm", "preload", "qp"), default="two-norm",
+                        help="torque-to-force allocation (default two-norm, as in Section 5)")
+    parser.add_argument("--preload", type=finite_float, default=0.0, metavar="N", help="internal preload force")
+    parser.add_argument("--actuator", choices=("hydraulic", "ideal"), default="hydraulic",
+                        help="hydraulic: 100-50 Hz force loops with 510 N saturation; ideal: forces as commanded")
+    parser.add_argument("--rate-limit", type=positive_float, default=None, metavar="N_PER_S",
+                        help="actuator force rate limit")
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
+                        help="simulated time (default: the trajectory's)")
+    parser.add_argument("--rate", type=positive_float, default=1000.0, metavar="HZ", help="controller sample rate")
+    parser.add_argument("--velocity-filter", type=positive_float, default=None, metavar="HZ",
+                        help="bandwidth of the filtered differentiator (default min(100, rate/10))")
+    if single:
+        parser.add_argument("--noise", type=finite_float, default=0.0, metavar="M",
+                            help="standard deviation of each length sensor's noise")
+        parser.add_argument("--coulomb", type=finite_float, default=0.0, metavar="NM", help="Coulomb friction")
+        parser.add_argument("--viscous", type=finite_float, default=0.0, metavar="NMS", help="viscous friction")
+        parser.add_argument("--disturbance", type=finite_float, default=0.0, metavar="NM",
+                            help="constant disturbance torque")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (and samples)")
+
+
+def simulation_options(args) -> dict:
+    """Build trajectory, actuator and allocator from parsed arguments; checks the duration."""
+    from hinfdesign.errors import InvalidArgumentError
+
+    from studies.simulation.actuators import make_actuator
+    from studies.simulation.allocators import make_allocator
+    from studies.simulation.trajectories import make_trajectory
+
+    trajectory = make_trajectory(args.trajectory, amplitude=args.amplitude, frequency=args.frequency,
+                                 move_time=args.move_time, csv_path=args.csv)
+    duration = trajectory.default_duration if args.duration is None else args.duration
+    if not duration > 0:
+        raise InvalidArgumentError("duration", args.duration, "a finite number of seconds > 0")
+    return {"trajectory": trajectory, "duration": duration, "rate_hz": args.rate,
+            "actuator": make_actuator(args.actuator, rate_limit=args.rate_limit),
+            "allocator": make_allocator(args.allocation, preload=args.preload),
+            "velocity_filter_hz": args.velocity_filter}

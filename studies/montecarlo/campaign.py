@@ -1,0 +1,144 @@
+"""Monte Carlo over the joint's uncertain parameters: distributions of the tracking metrics.
+
+Uncertain parameters (:class:`Uncertainty`): the true inertia (I / I_hat
+log-uniform in a range), the actuators' bandwidth (a uniform factor around 1),
+Coulomb and viscous friction and the length-sensor noise (uniform from 0 to a
+maximum). Every controller sees the same draws (common random numbers), so the
+comparison between controllers is paired.
+
+Determinism: the parameters come from ``SeedSequence(seed)``'s first child and
+the sensor noise of chunk ``i`` from its ``i``-th spawned grandchild; chunks
+have a fixed size, so the results depend on ``seed`` and ``chunk_size`` only,
+never on the executor or the number of workers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hinfdesign.validation import require_in_range, require_positive
+
+__all__ = ["Uncertainty", "MonteCarloResult", "monte_carlo", "summarise"]
+
+_QUANTILES = (0.05, 0.5, 0.95)
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """Ranges of the uncertain parameters (module docstring)."""
+
+    ratio_min: float = 0.5
+    ratio_max: float = 2.0
+    bandwidth_spread: float = 0.2
+    coulomb_max: float = 1.0
+    viscous_max: float = 0.5
+    noise_max: float = 1e-5
+
+    def __post_init__(self):
+        require_positive("ratio_min", self.ratio_min)
+        require_in_range("ratio_max", self.ratio_max, self.ratio_min, math.inf)
+        require_in_range("bandwidth_spread", self.bandwidth_spread, 0.0, 1.0, high_open=True)
+        for name in ("coulomb_max", "viscous_max", "noise_max"):
+            require_in_range(name, getattr(self, name), 0.0, math.inf)
+
+    def draw(self, rng: np.random.Generator, samples: int, inertia_est: float) -> dict:
+        """Parameter arrays for ``samples`` joints (keywords of :meth:`JointParameters.batch`)."""
+        log_ratio = rng.uniform(math.log(self.ratio_min), math.log(self.ratio_max), samples)
+        return {"inertia": inertia_est * np.exp(log_ratio),
+                "bandwidth_scale": rng.uniform(1 - self.bandwidth_spread, 1 + self.bandwidth_spread, samples),
+                "coulomb_friction": rng.uniform(0, self.coulomb_max, samples),
+                "viscous_friction": rng.uniform(0, self.viscous_max, samples),
+                "length_noise": rng.uniform(0, self.noise_max, samples)}
+
+
+def _run_chunk(task: dict) -> dict:
+    """Simulate one chunk (module-level so that process and Dask workers can unpickle it)."""
+    from hinfdesign.paper.controllers import paper_controller
+
+    from studies.simulation.joint import JointParameters, simulate
+
+    controller = paper_controller(task["controller"], inertia_est=task["inertia_est"])
+    params = JointParameters.batch(**task["parameters"])
+    result = simulate(controller, params, task["trajectory"], seed=task["seed"], record=False, **task["options"])
+    return result.metrics.to_dict() | {"peak_forces_N": result.metrics.peak_forces_N}
+
+
+@dataclass(frozen=True, eq=False)
+class MonteCarloResult:
+    """Per-sample parameters and, per controller, per-sample metrics and their summary."""
+
+    samples: int
+    seed: int
+    parameters: dict = field(repr=False)
+    metrics: dict = field(repr=False)
+    executor: str = ""
+
+    def summary(self) -> dict:
+        return {name: summarise(m) for name, m in self.metrics.items()}
+
+    def to_dict(self) -> dict:
+        return {"samples": self.samples, "seed": self.seed, "executor": self.executor, "summary": self.summary(),
+                "parameters": self.parameters,
+                "metrics": {n: {k: v for k, v in m.items()} for n, m in self.metrics.items()}}
+
+    def __str__(self) -> str:
+        lines = [f"Monte Carlo, {self.samples} samples (seed {self.seed}, {self.executor}):"]
+        for name, s in self.summary().items():
+            q = s["rms_error_rad_quantiles"]
+            lines.append(f"  {name}: {100 * s['stable_fraction']:.1f} % stable; RMS error (stable runs) "
+                         f"5/50/95 % = {q[0]:.3g} / {q[1]:.3g} / {q[2]:.3g} rad")
+        return "\n".join(lines)
+
+
+def summarise(metrics: dict) -> dict:
+    """Stable fraction and quantiles (5, 50, 95 %) of the metrics over the stable runs."""
+    stable = np.asarray(metrics["stable"], dtype=bool)
+    rms = np.asarray(metrics["rms_error_rad"], dtype=float)[stable]
+    mx = np.asarray(metrics["max_error_rad"], dtype=float)[stable]
+    peak = np.max(np.asarray(metrics["peak_forces_N"], dtype=float), axis=1)[stable]
+    sat = np.asarray(metrics["saturated_fraction"], dtype=float)[stable]
+
+    def q(x):
+        return [float(v) for v in np.quantile(x, _QUANTILES)] if x.size else [math.inf] * len(_QUANTILES)
+
+    verdicts, counts = np.unique(np.asarray(metrics["verdict"]), return_counts=True)
+    return {"stable_fraction": float(stable.mean()) if stable.size else 0.0,
+            "verdicts": {str(v): int(c) for v, c in zip(verdicts, counts)},
+            "quantiles": list(_QUANTILES), "rms_error_rad_quantiles": q(rms), "max_error_rad_quantiles": q(mx),
+            "peak_force_N_quantiles": q(peak), "saturated_fraction_mean": float(sat.mean()) if sat.size else 0.0}
+
+
+def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, duration: float,
+                uncertainty: Uncertainty = Uncertainty(), inertia_est: float = 0.71, seed: int = 0,
+                executor=None, chunk_size: int = 50, progress: bool | None = None, **options) -> MonteCarloResult:
+    """Simulate every controller on ``samples`` random joints (module docstring); ``options`` go to ``simulate``."""
+    from hinfdesign.errors import InvalidArgumentError
+
+    from studies.montecarlo.executors import SerialExecutor, progress_bar
+
+    if not isinstance(samples, int) or samples < 1:
+        raise InvalidArgumentError("samples", samples, "an integer >= 1")
+    if not isinstance(chunk_size, int) or chunk_size < 1:
+        raise InvalidArgumentError("chunk_size", chunk_size, "an integer >= 1")
+    executor = SerialExecutor() if executor is None else executor
+    root = np.random.SeedSequence(seed)
+    param_seq, noise_seq = root.spawn(2)
+    params = uncertainty.draw(np.random.default_rng(param_seq), samples, inertia_est)
+    starts = list(range(0, samples, chunk_size))
+    noise_seeds = noise_seq.spawn(len(starts))
+    options = dict(options, duration=duration)
+    tasks = [{"controller": name, "inertia_est": inertia_est, "trajectory": trajectory, "options": options,
+              "seed": noise_seeds[i], "parameters": {k: v[s:s + chunk_size] for k, v in params.items()}}
+             for name in controllers for i, s in enumerate(starts)]
+    with progress_bar(len(tasks) * chunk_size, description="montecarlo", enabled=progress) as bar:
+        sizes = [len(t["parameters"]["inertia"]) for t in tasks]
+        done = iter(sizes)
+        outputs = executor.map(_run_chunk, tasks, progress=lambda n: bar.update(next(done, chunk_size)))
+    metrics = {}
+    for c, name in enumerate(controllers):
+        parts = outputs[c * len(starts):(c + 1) * len(starts)]
+        metrics[name] = {key: np.concatenate([np.asarray(p[key]) for p in parts]) for key in parts[0]}
+    return MonteCarloResult(samples=samples, seed=seed, parameters=params, metrics=metrics, executor=str(executor))

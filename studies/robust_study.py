@@ -1,0 +1,142 @@
+"""A controller designed for a range of inertias, beside the paper's baselines (``jointdesign robust``).
+
+The study (:func:`robust_study`) designs for I in [I_min, I_max] by the convex
+Youla method (:mod:`hinfdesign.robust_youla`) or by fixed-structure tuning
+(:mod:`hinfdesign.structured`), then reports for the design and for the
+paper's lead (Eq. 22) and servo PID (Eqs. 12-17), both designed for the
+geometric-mean inertia sqrt(I_min I_max): the nominal ||W S||_inf at the
+controller's own I_hat, the exact worst case over the range with the inertia
+where it occurs (:mod:`hinfdesign.robustness`), the exact set of stable
+inertia ratios, and, unless ``--no-simulate``, the RMS tracking error of the
+simulated joint (:mod:`studies.nonlinear_sweep`, experiment-like trajectory)
+at a few inertias across the range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+__all__ = ["RobustStudy", "robust_study", "controller_record", "METHODS"]
+
+METHODS = ("youla", "structured")
+
+
+@dataclass(frozen=True)
+class RobustStudy:
+    """The design and the two baselines, each as a plain record (see :func:`controller_record`)."""
+
+    method: str
+    structure: str | None
+    inertia_range: tuple[float, float]
+    design: dict
+    baselines: dict
+    details: dict = field(default_factory=dict)
+    #: The controller objects by label ("design", "lead", "pid"), for plots; not part of the JSON.
+    controllers: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def to_dict(self) -> dict:
+        out = {"method": self.method, "structure": self.structure, "inertia_range": list(self.inertia_range)}
+        out.update(self.design)
+        out["baselines"] = self.baselines
+        out["design_details"] = self.details
+        return out
+
+    def __str__(self) -> str:
+        lines = [f"robust design ({self.method}{'/' + self.structure if self.structure else ''}) for I in "
+                 f"[{self.inertia_range[0]:g}, {self.inertia_range[1]:g}]: worst case "
+                 f"{self.design['worst_case_gamma']:.6g} at I = {self.design['worst_case_inertia']:.4g}"]
+        for name, record in self.baselines.items():
+            lines.append(f"  baseline {name}: worst case {record['worst_case_gamma']:.6g} at I = "
+                         f"{record['worst_case_inertia']:.4g}")
+        return "\n".join(lines)
+
+
+def controller_record(controller, inertia_range, *, weight=None, simulate_points: int = 0) -> dict:
+    """Figures of one controller over the range: coefficients, realisation, nominal and worst-case gamma."""
+    import control
+
+    from hinfdesign.numerics.polynomials import tf_coefficients
+    from hinfdesign.robust.robustness import robustness_analysis
+
+    analysis = robustness_analysis(controller, inertia_range, weight=weight)
+    feedback = controller.feedback
+    num, den = tf_coefficients(feedback)
+    record = {"name": controller.name, "inertia_est": controller.inertia_est, "num": num, "den": den}
+    if num.size <= den.size:
+        ss = feedback if isinstance(feedback, control.StateSpace) else control.ss(feedback)
+        record.update({"A": np.asarray(ss.A), "B": np.asarray(ss.B), "C": np.asarray(ss.C), "D": np.asarray(ss.D),
+                       "order": int(ss.nstates)})
+    else:  # the paper's ideal PID has no state-space realisation
+        record.update({"A": None, "B": None, "C": None, "D": None, "order": None,
+                       "note": "improper (ideal PID): no state-space realisation"})
+    worst = analysis.worst_case
+    record.update({"gamma_nominal": analysis.gamma_nominal, "worst_case_gamma": worst.value,
+                   "worst_case_inertia": worst.inertia, "worst_case_frequency_rad_s": worst.frequency,
+                   "worst_case_piece": worst.piece, "robustly_stable": analysis.robustly_stable,
+                   "stable_inertia_ratios": [list(iv) for iv in analysis.stable_inertia_ratios],
+                   "stable_inertia_intervals": [list(iv) for iv in analysis.stable_inertia_intervals]})
+    if simulate_points:
+        record["tracking"] = _tracking(controller, inertia_range, simulate_points)
+    return record
+
+
+def _tracking(controller, inertia_range, points: int) -> dict:
+    from hinfdesign.robust.robustness import InertiaRange
+
+    from studies.sweeps.nonlinear import simulated_sweep
+    from studies.simulation.trajectories import experiment_trajectory
+
+    rng = InertiaRange.of(inertia_range)
+    inertias = np.geomspace(rng.minimum, rng.maximum, points) if points > 1 else np.array([rng.geometric_mean])
+    trajectory = experiment_trajectory()
+    sweep = simulated_sweep(controller, inertias / controller.inertia_est, trajectory,
+                            duration=trajectory.default_duration)
+    rms = sweep.metrics.rms_error_rad
+    stable = sweep.metrics.stable
+    return {"trajectory": str(trajectory), "inertias": inertias, "rms_error_rad": rms,
+            "max_error_rad": sweep.metrics.max_error_rad, "verdict": [str(v) for v in sweep.metrics.verdict],
+            "worst_rms_error_rad": float(np.max(rms)) if np.all(stable) else math.inf}
+
+
+def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead", omega_a: float = 15.0,
+                 max_control_sensitivity: float | None = None, starts: int = 4, basis_size: int = 16,
+                 simulate_points: int = 5) -> RobustStudy:
+    """Design for the range by ``method`` and compare with the paper's lead and PID (module docstring)."""
+    from hinfdesign.paper.controllers import paper_controller
+    from hinfdesign.robust.robust_youla import robust_youla_design
+    from hinfdesign.robust.robustness import InertiaRange
+    from hinfdesign.robust.structured import structured_design
+    from hinfdesign.validation import require_choice
+    from hinfdesign.paper.weights import sensitivity_weight
+
+    rng = InertiaRange.of(inertia_range)
+    method = require_choice("method", method, METHODS)
+    weight = sensitivity_weight(omega_a)
+    if method == "youla":
+        result = robust_youla_design(rng, omega_a=omega_a, max_control_sensitivity=max_control_sensitivity,
+                                     basis_size=basis_size)
+        details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
+        structure = None
+    else:
+        result = structured_design(rng, structure=structure, omega_a=omega_a, starts=starts,
+                                   max_control_sensitivity=max_control_sensitivity)
+        details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
+    design = {"controller": controller_record(result.controller, rng, weight=weight,
+                                              simulate_points=simulate_points)}
+    design.update({k: design["controller"][k] for k in ("gamma_nominal", "worst_case_gamma", "worst_case_inertia",
+                                                         "stable_inertia_ratios", "robustly_stable")})
+    i_hat = rng.geometric_mean
+    baselines = {}
+    controllers = {"design": result.controller}
+    for name, label in (("hinf", "lead"), ("pid", "pid")):
+        baseline = paper_controller(name, inertia_est=i_hat, omega_a=omega_a)
+        controllers[label] = baseline
+        record = controller_record(baseline, rng, weight=weight, simulate_points=simulate_points)
+        record["designed_for"] = f"I_hat = sqrt({rng.minimum:g} * {rng.maximum:g}) = {i_hat:.6g}"
+        baselines[label] = record
+    return RobustStudy(method=method, structure=structure, inertia_range=(rng.minimum, rng.maximum),
+                       design=design, baselines=baselines, details=details, controllers=controllers)

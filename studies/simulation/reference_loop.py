@@ -1,0 +1,69 @@
+r"""The simulated closed loop in continuous time, integrated by scipy's solve_ivp (benchmark reference).
+
+Same joint (Eqs. 1-7 kinematics), same Section 2 force loops (amplitude-dependent
+first-order lag with saturation), same minimum 2-norm allocation (Eq. 8) and the
+same realised controller as :mod:`studies.simulation`, but continuous: C_p by its
+continuous state space, the velocity estimate by z' = omega_f (gamma - z),
+v = z', no sampling and no sensor noise. States: gamma, gamma_dot, f_1, f_2,
+the controller's states, z. The difference from the sampled loop is the
+discretisation (Tustin at the sample rate and the zero-order hold).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from allocation.kinematics import DEFAULT_GEOMETRY
+
+__all__ = ["reference_simulation"]
+
+
+def reference_simulation(controller, inertia: float, trajectory, *, duration: float, rate_hz: float = 1000.0,
+                         velocity_filter_hz: float | None = None, force_limit: float = 510.0,
+                         rtol: float = 1e-6, atol: float = 1e-9):
+    """Integrate the continuous loop; return (time at rate_hz, gamma) as arrays."""
+    from scipy.integrate import solve_ivp
+    from scipy.signal import tf2ss
+
+    from studies.simulation.actuators import HydraulicActuator
+    from studies.simulation.discretize import discretize_controller
+
+    dc = discretize_controller(controller, rate_hz=rate_hz, velocity_filter_hz=velocity_filter_hz)
+    a, b, c, d = tf2ss(dc.proper_num, dc.proper_den)
+    n = a.shape[0] if dc.proper_den.size > 1 else 0
+    d = float(np.squeeze(d)) if n else float(dc.proper_num[-1] / dc.proper_den[0])
+    wf = 2.0 * math.pi * dc.velocity_filter_hz
+    geom = DEFAULT_GEOMETRY
+    lam_r, a_sq, b_cos, psi = geom.lam * geom.crank, geom.lam**2 + geom.crank**2, 2 * geom.lam * geom.crank, geom.psi
+    iff = dc.inertia_est if dc.feedforward else 0.0
+
+    def rhs(t, y):
+        gamma, omega, f1, f2, z = y[0], y[1], y[2], y[3], y[4]
+        xc = y[5:]
+        ref = trajectory.sample(np.array([t]))
+        rho1 = math.sqrt(a_sq - b_cos * math.cos(gamma))
+        rho2 = math.sqrt(a_sq - b_cos * math.cos(psi - gamma))
+        j1, j2 = lam_r * math.sin(gamma) / rho1, -lam_r * math.sin(psi - gamma) / rho2
+        e = ref.position[0] - gamma
+        v_est = wf * (gamma - z)
+        u = d * e + dc.derivative_gain * (ref.velocity[0] - v_est) + (float((c @ xc)[0]) if n else 0.0)
+        tau = iff * ref.acceleration[0] + u
+        scale = tau / (j1 * j1 + j2 * j2)  # Eq. 8
+        dy = np.empty_like(y)
+        for i, (f, cmd) in enumerate(((f1, j1 * scale), (f2, j2 * scale))):
+            target = min(max(cmd, -force_limit), force_limit)
+            w = 2 * math.pi * float(HydraulicActuator.bandwidth_hz(target))
+            dy[2 + i] = w * (target - f)
+        dy[0], dy[1], dy[4] = omega, (j1 * f1 + j2 * f2) / inertia, v_est
+        if n:
+            dy[5:] = a @ xc + b[:, 0] * e
+        return dy
+
+    ref0 = trajectory.sample(np.zeros(1))
+    y0 = np.zeros(5 + n)
+    y0[0], y0[1], y0[4] = ref0.position[0], ref0.velocity[0], ref0.position[0]
+    t_eval = np.arange(int(round(duration * rate_hz))) / rate_hz
+    sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, rtol=rtol, atol=atol, max_step=1.0 / rate_hz)
+    return sol.t, sol.y[0]

@@ -1,0 +1,292 @@
+"""Study files: TOML mapped one to one onto frozen dataclasses.
+
+A study file has one table per part of the study; every key is a field of
+the dataclass of that table, with its default when absent. ``[quick]`` holds
+overrides (same layout) applied by ``--quick``. Unknown keys, wrong types and
+out-of-range values raise :class:`StudyFileError` naming the key and its line.
+
+The paper study is shipped as ``studies/paper.toml``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, get_args, get_origin, get_type_hints
+
+from hinfdesign.errors import InvalidArgumentError
+
+__all__ = [
+    "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "ControllerConfig",
+    "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
+    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory",
+    "PAPER_STUDY_PATH",
+]
+
+PAPER_STUDY_PATH = Path(__file__).resolve().parents[1] / "paper.toml"
+SECTION_NAMES = ("kinematics", "allocation", "loops", "synthesis", "sweep", "simulation", "montecarlo", "robust")
+
+
+class StudyFileError(InvalidArgumentError):
+    """A study file that cannot be used; the message names the key and line."""
+
+    def __init__(self, message: str):
+        ValueError.__init__(self, message)
+        self.name, self.value, self.allowed = "study", None, message
+
+
+@dataclass(frozen=True)
+class StudyMeta:
+    title: str = "Design study"
+    seed: int = 1
+    sections: tuple[str, ...] = SECTION_NAMES
+
+
+@dataclass(frozen=True)
+class GeometryConfig:
+    """Joint geometry (Section 3, Figure 2); the paper gives none, defaults in allocation.kinematics."""
+    psi_deg: float = 90.0
+    crank_m: float = 0.05
+    min_length_m: float = 0.20
+
+
+@dataclass(frozen=True)
+class InertiaConfig:
+    estimate: float = 0.71
+    nominal: float = 0.71
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """One design: kind "analytic" (Eq. 22), "pid", "pd", or "synthesis" (numerical, with method and weight)."""
+    name: str = ""
+    kind: str = "analytic"
+    omega_a: float = 15.0
+    pole_scale_rad_s: float = 10.0
+    zeta: float = 0.9
+    method: str = "youla"
+    weight: str = ""
+    basis: int = 32
+
+
+@dataclass(frozen=True)
+class AllocationConfig:
+    torque_Nm: float = 20.0
+    force_limit_N: float = 510.0
+    preload_N: float = 50.0
+    blend: float = 0.5
+    angles: int = 181
+
+
+@dataclass(frozen=True)
+class SynthesisConfig:
+    omega_a: float = 15.0
+    b_ratio: float = 3.0
+    basis_sizes: tuple[int, ...] = (2, 4, 8, 16, 32)
+    laguerre_pole: float = 0.0
+    epsilons: tuple[float, ...] = (1e-1, 1e-2, 1e-3)
+    riccati: bool = True
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    ratio_min: float = 0.01
+    ratio_max: float = 100.0
+    points: int = 2000
+    frequencies: int = 1000
+    simulate_points: int = 25
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    """The Section 5 experiments and the effects tried on them.
+
+    The reference is the experiment-like motion of :func:`studies.trajectories.experiment_trajectory`
+    (centre, +amplitude, -amplitude, centre; quintic moves of ``move_time_s``); it is also the motion
+    of the sweep's and the Monte Carlo's simulations. The effects table uses that function's defaults.
+    """
+    amplitude_rad: float = 0.5
+    move_time_s: float = 1.0
+    rate_hz: float = 1000.0
+    actuator: str = "hydraulic"
+    allocation: str = "two-norm"
+    scenarios: tuple[str, ...] = ("overestimated", "overestimated-swapped", "underestimated")
+    effects: tuple[str, ...] = ("ideal", "hydraulic", "noise", "friction", "sampling", "fast", "all")
+
+
+@dataclass(frozen=True)
+class MonteCarloConfig:
+    samples: int = 200
+    executor: str = "process"
+    ratio_min: float = 0.5
+    ratio_max: float = 2.0
+
+
+@dataclass(frozen=True)
+class RobustConfig:
+    inertia_min: float = 0.2
+    inertia_max: float = 1.5
+    methods: tuple[str, ...] = ("youla", "structured")
+    structure: str = "lead"
+    simulate_points: int = 5
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    study: StudyMeta = StudyMeta()
+    geometry: GeometryConfig = GeometryConfig()
+    inertia: InertiaConfig = InertiaConfig()
+    controllers: tuple[ControllerConfig, ...] = (
+        ControllerConfig(name="hinf", kind="analytic"), ControllerConfig(name="pid", kind="pid"),
+        ControllerConfig(name="pd", kind="pd"))
+    allocation: AllocationConfig = AllocationConfig()
+    synthesis: SynthesisConfig = SynthesisConfig()
+    sweep: SweepConfig = SweepConfig()
+    simulation: SimulationConfig = SimulationConfig()
+    montecarlo: MonteCarloConfig = MonteCarloConfig()
+    robust: RobustConfig = RobustConfig()
+    source: str = field(default="", compare=False)
+    source_text: str = field(default="", compare=False, repr=False)
+
+
+_CHOICES = {
+    ("controllers", "kind"): ("analytic", "pid", "pd", "synthesis"),
+    ("controllers", "method"): ("youla", "lmi"),
+    ("simulation", "actuator"): ("hydraulic", "ideal"),
+    ("simulation", "allocation"): ("two-norm", "inf-norm", "qp", "preload"),
+    ("simulation", "scenarios"): ("nominal", "overestimated", "overestimated-swapped", "underestimated"),
+    ("simulation", "effects"): ("ideal", "hydraulic", "noise", "friction", "sampling", "fast", "all"),
+    ("montecarlo", "executor"): ("serial", "process", "dask"),
+    ("study", "sections"): SECTION_NAMES,
+    ("robust", "methods"): ("youla", "structured"),
+    ("robust", "structure"): ("lead", "pid"),
+}
+_POSITIVE = {"psi_deg", "crank_m", "min_length_m", "estimate", "nominal", "omega_a", "pole_scale_rad_s", "zeta",
+             "basis", "force_limit_N", "angles", "b_ratio", "basis_sizes", "epsilons", "ratio_min", "ratio_max",
+             "points", "frequencies", "simulate_points", "rate_hz", "samples", "inertia_min",
+             "inertia_max", "torque_Nm", "ratio_min", "ratio_max", "amplitude_rad", "move_time_s"}
+
+
+def load_study(path: str | Path, *, quick: bool = False, source: str | None = None) -> StudyConfig:
+    """Read and validate a study file (see module docstring); ``source`` names it in messages and reports."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc.strerror}") from None
+    return parse_study(text, source=str(path) if source is None else source, quick=quick)
+
+
+def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> StudyConfig:
+    """Parse study-file text into a :class:`StudyConfig`, applying ``[quick]`` overrides if asked."""
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise StudyFileError(f"{source}: invalid TOML: {exc}") from None
+    overrides = raw.pop("quick", {})
+    if not isinstance(overrides, dict):
+        raise StudyFileError(f"{source}, line {_line_of(text, 'quick')}: [quick] must be a table")
+    if quick:
+        raw = _merge(raw, overrides)
+    hints = get_type_hints(StudyConfig)
+    values: dict[str, Any] = {}
+    for key, value in raw.items():
+        if key not in hints or key in ("source", "source_text"):
+            raise StudyFileError(f"{source}, line {_line_of(text, key)}: unknown table [{key}] "
+                                 f"(allowed: {', '.join(k for k in hints if k not in ('source', 'source_text'))})")
+        if key == "controllers":
+            if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+                raise StudyFileError(f"{source}, line {_line_of(text, key)}: controllers must be [[controllers]] tables")
+            values[key] = tuple(_build(ControllerConfig, v, "controllers", source, text) for v in value)
+            names = [c.name for c in values[key]]
+            if len(set(names)) != len(names) or "" in names:
+                raise StudyFileError(f"{source}, line {_line_of(text, 'controllers')}: every [[controllers]] "
+                                     f"needs a distinct non-empty name, got {names}")
+        else:
+            if not isinstance(value, dict):
+                raise StudyFileError(f"{source}, line {_line_of(text, key)}: [{key}] must be a table")
+            values[key] = _build(hints[key], value, key, source, text)
+    return StudyConfig(**values, source=source, source_text=text)
+
+
+def _build(cls, table: dict, table_name: str, source: str, text: str):
+    hints = get_type_hints(cls)
+    kwargs = {}
+    for key, value in table.items():
+        where = f"{source}, line {_line_of(text, key, table_name)}"
+        if key not in hints:
+            raise StudyFileError(f"{where}: unknown key {table_name}.{key} (allowed: {', '.join(hints)})")
+        kwargs[key] = _coerce(value, hints[key], f"{where}: {table_name}.{key}")
+        _check_range(table_name, key, kwargs[key], where)
+    return cls(**kwargs)
+
+
+def _coerce(value, hint, label: str):
+    if get_origin(hint) is tuple:
+        (item_type, _ellipsis) = get_args(hint)
+        if not isinstance(value, list):
+            raise StudyFileError(f"{label} must be a list of {item_type.__name__}, got {value!r}")
+        return tuple(_coerce(v, item_type, label) for v in value)
+    if hint is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if hint is int and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    if hint in (str, bool) and isinstance(value, hint):
+        return value
+    raise StudyFileError(f"{label} must be {hint.__name__}, got {value!r}")
+
+
+def _check_range(table: str, key: str, value, where: str) -> None:
+    choices = _CHOICES.get(("controllers" if table == "controllers" else table, key))
+    items = value if isinstance(value, tuple) else (value,)
+    if choices is not None:
+        bad = [v for v in items if v not in choices]
+        if bad:
+            raise StudyFileError(f"{where}: {table}.{key}={bad[0]!r} is invalid: must be one of {', '.join(choices)}")
+    if key in _POSITIVE:
+        bad = [v for v in items if not (v > 0 and v == v and v != float("inf"))]
+        if bad:
+            raise StudyFileError(f"{where}: {table}.{key}={bad[0]!r} is invalid: must be a finite number > 0")
+
+
+def _merge(base: dict, overrides: dict) -> dict:
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = {**out[key], **value}
+        else:
+            out[key] = value
+    return out
+
+
+def _line_of(text: str, key: str, table: str | None = None) -> int:
+    """Line (1-based) where ``key`` is set, searching inside ``[table]`` first; 1 if not found."""
+    lines = text.splitlines()
+    start = 0
+    if table is not None:
+        header = re.compile(rf"^\s*\[\[?\s*{re.escape(table)}\s*\]\]?\s*(#.*)?$")
+        for i, line in enumerate(lines):
+            if header.match(line):
+                start = i
+                break
+    pattern = re.compile(rf"^\s*(\[\[?\s*)?{re.escape(key)}\b")
+    for i in range(start, len(lines)):
+        if pattern.match(lines[i]):
+            return i + 1
+    return 1
+
+
+def study_trajectory(config: StudyConfig):
+    """The study's reference motion (see :class:`SimulationConfig`)."""
+    from studies.simulation.trajectories import experiment_trajectory
+    return experiment_trajectory(amplitude=config.simulation.amplitude_rad, move_time=config.simulation.move_time_s)
+
+
+def config_to_dict(config: StudyConfig) -> dict:
+    """The study as plain data (for results.json)."""
+    data = dataclasses.asdict(config)
+    data.pop("source_text", None)
+    return data

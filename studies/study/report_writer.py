@@ -1,0 +1,123 @@
+"""Render a study as ``report.md``, self-contained ``report.html`` and ``results.json``.
+
+The same :class:`~studies.report_model.SectionResult` blocks give both
+documents; the HTML embeds each PNG as base64 so it opens with no server.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import math
+from pathlib import Path
+
+from studies.jsonio import dumps, to_jsonable
+from studies.study.report_model import FigureRef, Paragraph, SectionResult, Table
+
+__all__ = ["write_report", "format_value"]
+
+_CSS = """body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1150px;margin:2em auto;
+padding:0 1em;line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.92em}
+th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:break-word}
+td:last-child{overflow-wrap:anywhere;min-width:14em}td:first-child{min-width:9em}th{background:#eee}
+.holds{color:#176f2c;font-weight:bold}.fails{color:#b00020;font-weight:bold}figure{margin:1.5em 0}
+img{max-width:100%}figcaption{font-size:0.9em;color:#444}code{background:#f4f4f4;padding:0 3px}"""
+
+
+def format_value(value) -> str:
+    """Short human-readable rendering of a number or a small structure."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(format_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return ", ".join(f"{k} = {{{format_value(v)}}}" if isinstance(v, dict) else f"{k} = {format_value(v)}"
+                         for k, v in value.items())
+    return str(value)
+
+
+def write_report(out_dir: Path, *, title: str, preamble: list[Paragraph | Table], sections: list[SectionResult],
+                 results: dict) -> dict[str, Path]:
+    """Write the three files into ``out_dir`` and return their paths."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    claims = [c for s in sections for c in s.claims]
+    claims_table = Table(headers=("claim", "paper", "the paper says", "holds", "why, in numbers", "measured"),
+                         rows=tuple((c.id, c.source, c.statement, c.holds, c.reason, format_value(c.measured))
+                                    for c in claims),
+                         caption="Every claim of the paper, judged on the numbers computed in this run.")
+    body = [("Claims", [claims_table])] + [(s.title, list(s.blocks)) for s in sections]
+    paths = {"md": out_dir / "report.md", "html": out_dir / "report.html", "json": out_dir / "results.json"}
+    paths["md"].write_text(_markdown(title, preamble, body), encoding="utf-8")
+    paths["html"].write_text(_html(title, preamble, body, out_dir), encoding="utf-8")
+    paths["json"].write_text(dumps(to_jsonable(results)) + "\n", encoding="utf-8")
+    return paths
+
+
+def _markdown(title: str, preamble, body) -> str:
+    lines = [f"# {title}", ""]
+    for block in preamble:
+        lines += _md_block(block)
+    for heading, blocks in body:
+        lines += [f"## {heading}", ""]
+        for block in blocks:
+            lines += _md_block(block)
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def _md_block(block) -> list[str]:
+    if isinstance(block, Paragraph):
+        return [block.text, ""]
+    if isinstance(block, Table):
+        out = [f"*{block.caption}*", ""] if block.caption else []
+        out.append("| " + " | ".join(block.headers) + " |")
+        out.append("|" + "---|" * len(block.headers))
+        for row in block.rows:
+            out.append("| " + " | ".join(format_value(v).replace("|", "\\|") for v in row) + " |")
+        return out + [""]
+    if isinstance(block, FigureRef):
+        return [f"![{block.caption}]({block.png})", "", f"*{block.caption}* (data: `{block.csv}`)", ""]
+    raise TypeError(type(block).__name__)
+
+
+def _html(title: str, preamble, body, out_dir: Path) -> str:
+    parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+             f"<style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>"]
+    for block in preamble:
+        parts.append(_html_block(block, out_dir))
+    for heading, blocks in body:
+        parts.append(f"<h2>{html.escape(heading)}</h2>")
+        parts.extend(_html_block(b, out_dir) for b in blocks)
+    parts.append("</body></html>")
+    return "\n".join(parts) + "\n"
+
+
+def _html_block(block, out_dir: Path) -> str:
+    if isinstance(block, Paragraph):
+        return f"<p>{_inline(block.text)}</p>"
+    if isinstance(block, Table):
+        head = "".join(f"<th>{html.escape(h)}</th>" for h in block.headers)
+        rows = "".join("<tr>" + "".join(_html_cell(v) for v in row) + "</tr>" for row in block.rows)
+        caption = f"<caption>{html.escape(block.caption)}</caption>" if block.caption else ""
+        return f"<table>{caption}<tr>{head}</tr>{rows}</table>"
+    if isinstance(block, FigureRef):
+        data = base64.b64encode((out_dir / block.png).read_bytes()).decode("ascii")
+        return (f"<figure><img alt='{html.escape(block.caption)}' src='data:image/png;base64,{data}'>"
+                f"<figcaption>{html.escape(block.caption)} (data: <code>{html.escape(block.csv)}</code>)"
+                f"</figcaption></figure>")
+    raise TypeError(type(block).__name__)
+
+
+def _html_cell(value) -> str:
+    if isinstance(value, bool):
+        return f"<td class='{'holds' if value else 'fails'}'>{'holds' if value else 'does not hold'}</td>"
+    return f"<td>{html.escape(format_value(value))}</td>"
+
+
+def _inline(text: str) -> str:
+    escaped = html.escape(text)
+    pieces = escaped.split("`")
+    return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(pieces))

@@ -1,0 +1,48 @@
+"""Nonlinear robustness sweep: tracking metrics of the simulated joint over I / I_hat.
+
+One batched simulation (:func:`studies.simulation.simulate`) with the true inertia
+I = rho I_hat for every ratio rho, the controller designed for I_hat.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hinfdesign.paper.controllers import JointController
+from hinfdesign.validation import require_finite_array
+
+from studies.simulation.joint import JointParameters, TrackingMetrics, simulate
+
+__all__ = ["SimulatedSweep", "simulated_sweep"]
+
+
+@dataclass(frozen=True, eq=False)
+class SimulatedSweep:
+    """Tracking metrics per ratio (see :class:`~studies.simulation.TrackingMetrics`)."""
+
+    controller: str
+    ratios: np.ndarray
+    metrics: TrackingMetrics = field(repr=False)
+    description: str = ""
+
+    def to_dict(self) -> dict:
+        out = {"controller": self.controller, "ratios": self.ratios}
+        out.update(self.metrics.to_dict())
+        return out
+
+    def __str__(self) -> str:
+        stable = self.metrics.stable
+        return (f"{self.controller}: simulated {self.ratios.size} ratios, {int(stable.sum())} stable; "
+                f"RMS error on the stable ones {np.min(self.metrics.rms_error_rad[stable], initial=np.inf):.3g}.."
+                f"{np.max(self.metrics.rms_error_rad[stable], initial=0):.3g} rad")
+
+
+def simulated_sweep(controller: JointController, ratios, trajectory, *, duration: float, **options) -> SimulatedSweep:
+    """Simulate ``controller`` at I = ratio * I_hat for each ratio (``options`` go to ``simulate``)."""
+    ratios = require_finite_array("ratios", ratios, ndim=(1,))
+    params = JointParameters.batch(inertia=controller.inertia_est * ratios)
+    result = simulate(controller, params, trajectory, duration=duration, record=False, **options)
+    return SimulatedSweep(controller=controller.name, ratios=ratios, metrics=result.metrics,
+                          description=result.description)
