@@ -11,7 +11,8 @@ Wings (sub-packages), imports running downwards only:
 - :mod:`hinfdesign.synthesis`: mixed-sensitivity problems, Youla / LMI / Riccati synthesis, certification,
   and :func:`synthesize`, the one dispatch on a method name;
 - :mod:`hinfdesign.robust`: analysis and design over a range of inertias;
-- ``hinfdesign._convex``: one Clarabel call and one status table for every convex program.
+- ``hinfdesign._convex``: one Clarabel call for every convex program; :mod:`hinfdesign.solver_status`: the one
+  table that judges every solver status (Clarabel, cvxpy, DAQP).
 
 Public names are exported lazily: ``import hinfdesign`` is cheap, and each name loads its module on first use.
 """

@@ -4,7 +4,8 @@ Tight tolerances (the designs are certified independently afterwards, but a
 loose interior point wastes the cutting planes), cvxpy's "Solution may be
 inaccurate" warning silenced (the status is returned and recorded instead),
 and a cvxpy solver exception turned into :class:`~hinfdesign.errors.SolverError`
-with status ``"exception"``.
+with status ``"exception"``. The status returned is judged by the callers through
+:mod:`hinfdesign.solver_status`.
 """
 
 from __future__ import annotations

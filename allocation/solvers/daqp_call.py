@@ -1,11 +1,11 @@
 """One call of DAQP (Arnstrom, Bemporad and Axehill, IEEE TAC 2022): settings, exit flags, failure.
 
-Every stage of :mod:`allocation.dense_solver` calls DAQP through
-:func:`call_daqp`, which asks the accuracy of ``DAQP_SETTINGS`` and maps
-DAQP's exit flags (``daqp/include/constants.h``) to the package's errors:
-only "optimal" is accepted, except the flags of ``STEP1_DEFERRED`` where
+Every stage of :mod:`allocation.solvers.dense` calls DAQP through
+:func:`call_daqp`, which asks the accuracy of ``DAQP_SETTINGS`` and judges
+DAQP's exit flags by :mod:`hinfdesign.solver_status` strictly: only an
+accepted flag (optimal) passes, except the flags of ``STEP1_DEFERRED`` where
 the caller allows them (step 1, which step 2 settles). Anything else raises
-:class:`~hinfdesign.errors.SolverError` carrying the flag.
+:class:`~hinfdesign.errors.SolverError` carrying the flag's name.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from hinfdesign.errors import SolverError
+from hinfdesign.solver_status import DAQP_FLAGS, daqp_status, is_accepted
 
 __all__ = ["call_daqp", "DAQP_SETTINGS", "DAQP_STATUS", "STEP1_DEFERRED", "NO_BOUND"]
 
@@ -23,10 +24,8 @@ NO_BOUND = 1e30  # DAQP's "no bound"
 # 1e-6 stopped the least-error stage early, torque errors of 1e-5 were seen).
 DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000, "eta_prox": 1e-12}
 
-# DAQP's exit flags (daqp/include/constants.h): only 1 is accepted.
-DAQP_STATUS = {1: "optimal", 2: "soft optimal", 3: "no freedom", 4: "optimal inexact", -1: "infeasible",
-               -2: "cycling", -3: "unbounded", -4: "iteration limit", -5: "nonconvex",
-               -6: "overdetermined initial active set", -7: "time limit", -8: "unsupported"}
+#: DAQP's exit flags by name (the one table is :data:`hinfdesign.solver_status.DAQP_FLAGS`).
+DAQP_STATUS = DAQP_FLAGS
 
 # Exit flags of step 1 that hand the sample to step 2 rather than raise: infeasible (the torque is out
 # of reach), overdetermined (more equalities than forces), and unbounded, cycling or the iteration limit,
@@ -36,17 +35,37 @@ STEP1_DEFERRED = (-1, -6, -3, -2, -4)
 
 
 def call_daqp(solve, H, c, A, upper, lower, sense, *, allow_infeasible=False, stage="least norm"):
-    """``(x, flag, lam)`` of ``solve = daqp.solve`` on one problem; ``lam`` is None unless optimal.
+    """Solve one QP with DAQP and judge its exit flag.
+
+    Parameters
+    ----------
+    solve : callable
+        ``daqp.solve``.
+    H, c, A, upper, lower, sense
+        The QP ``min 1/2 x^T H x + c^T x`` s.t. ``lower <= A x <= upper`` in DAQP's dense form
+        (the first rows of ``upper``/``lower`` bound ``x`` itself).
+    allow_infeasible : bool, optional
+        Return instead of raising on a flag of ``STEP1_DEFERRED``.
+    stage : str, optional
+        The allocation stage, named in the error message.
+
+    Returns
+    -------
+    x : numpy.ndarray
+        The solution (meaningless unless ``flag`` is 1).
+    flag : int
+        DAQP's exit flag.
+    lam : numpy.ndarray or None
+        The constraints' multipliers if the flag is accepted, else None.
 
     Raises
     ------
     SolverError
-        On any flag but optimal, or but those of ``STEP1_DEFERRED`` with ``allow_infeasible``.
+        On any flag but an accepted one, or but those of ``STEP1_DEFERRED`` with ``allow_infeasible``.
     """
     x, _, flag, info = solve(H, c, A, upper, lower, sense, **DAQP_SETTINGS)
-    if flag == 1:
+    if is_accepted(daqp_status(flag), strict=True):
         return np.asarray(x), flag, np.asarray(info["lam"])
     if flag in STEP1_DEFERRED and allow_infeasible:
         return np.asarray(x), flag, None
-    raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp",
-                      status=DAQP_STATUS.get(flag, f"exit flag {flag}"))
+    raise SolverError(f"DAQP did not solve an allocation ({stage})", solver="daqp", status=daqp_status(flag))

@@ -31,7 +31,10 @@ Stages (the problem of :mod:`allocation.problem`):
 
 Nothing here uses the fast solvers' answers, and there is no polishing: the
 numbers are Clarabel's, at tolerances ``CLARABEL_SETTINGS`` close to round-off
-(the scaled problems make them attainable). Any status but optimal raises
+(the scaled problems make them attainable). Statuses are judged by
+:mod:`hinfdesign.solver_status`: accepted passes; accepted with a note
+(``optimal_inaccurate``) passes only where its point's constraints are checked
+directly; infeasible is stage 2's verdict; anything else raises
 :class:`~hinfdesign.errors.SolverError` with that status.
 """
 
@@ -40,6 +43,7 @@ from __future__ import annotations
 import numpy as np
 
 from hinfdesign.errors import SolverError
+from hinfdesign.solver_status import is_accepted, is_infeasible
 
 from allocation.problem import AllocationProblem, reachable_preload
 
@@ -271,11 +275,11 @@ class _Stages:
         except self.cp.error.SolverError as exc:
             raise SolverError(f"Clarabel failed on an allocation ({stage}): {exc}", solver="clarabel",
                               status="solver_error") from None
-        if prob.status == self.cp.OPTIMAL:
+        if is_accepted(prob.status, strict=True):
             return True
-        if verify is not None and prob.status == self.cp.OPTIMAL_INACCURATE and verify():
+        if verify is not None and is_accepted(prob.status) and verify():
             return True
-        if allow_infeasible and prob.status == self.cp.INFEASIBLE:
+        if allow_infeasible and is_infeasible(prob.status):
             return False
         raise SolverError(f"Clarabel did not solve an allocation ({stage})", solver="clarabel",
                               status=str(prob.status))

@@ -66,6 +66,7 @@ import numpy as np
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, SolverError
 from hinfdesign._convex import solve_with_clarabel
+from hinfdesign.solver_status import is_accepted, is_infeasible
 from hinfdesign.synthesis.problem import paper_problem
 from hinfdesign.numerics.reduction import reduce_controller
 from hinfdesign.robust.robust_youla_refine import RobustRefinement, refine_robust_youla
@@ -88,8 +89,6 @@ _PEAKS_PER_ROUND = 8
 # |delta| <= r/(1 - 0.05) (phase as well as magnitude), so the bound stays finite. On [0.2, 1.5] it costs
 # 5 % of the exact worst case (0.01668 against 0.01592 without it, basis 12).
 _COMPLEX_MARGIN = 0.05
-_OK = {cp.OPTIMAL}
-_INACCURATE = {cp.OPTIMAL_INACCURATE}
 
 
 @dataclass(frozen=True)
@@ -200,9 +199,9 @@ class _Problem:
         solve_with_clarabel(self.problem, what=f"the robust Youla SOCP at gamma = {gamma_units:.6g} |W(inf)|",
                             max_iter=300)
         status = self.problem.status
-        if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+        if is_infeasible(status):
             return math.inf, None  # the gain budget alone cannot be met
-        if status not in _OK | _INACCURATE:
+        if not is_accepted(status):
             raise SolverError("robust Youla SOCP did not solve", solver="CLARABEL", status=str(status))
         return float(self.t.value), np.asarray(self.c.value) / self.scale
 

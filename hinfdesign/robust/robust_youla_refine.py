@@ -55,6 +55,7 @@ import numpy as np
 
 from hinfdesign.errors import SolverError
 from hinfdesign._convex import solve_with_clarabel
+from hinfdesign.solver_status import is_accepted
 from hinfdesign.synthesis.youla.design import youla_affine_maps
 
 __all__ = ["RefinementStep", "RobustRefinement", "refine_robust_youla", "real_delta_envelope"]
@@ -192,7 +193,7 @@ def _step_problem(samples: _Samples, z_k, gamma_k, radius, floor, c_max, trust, 
         solve_with_clarabel(problem, what="a refinement step", max_iter=300)
     except SolverError:
         return None, rows.size
-    if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+    if not is_accepted(problem.status):
         return None, rows.size
     return np.asarray(z.value), rows.size
 

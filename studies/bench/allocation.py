@@ -94,6 +94,8 @@ def cvxpy_resolve(m: int, n: int, fmax: float):
     import cvxpy as cp
     import numpy as np
 
+    from hinfdesign.solver_status import is_accepted
+
     f = cp.Variable(m)
     Jp, taup = cp.Parameter((m, n)), cp.Parameter(n)
     prob = cp.Problem(cp.Minimize(cp.sum_squares(f)), [Jp.T @ f == taup, cp.abs(f) <= fmax])
@@ -104,7 +106,7 @@ def cvxpy_resolve(m: int, n: int, fmax: float):
         for k in range(len(J)):
             Jp.value, taup.value = J[k], tau[k]
             prob.solve(solver=cp.CLARABEL)
-            if prob.status == cp.OPTIMAL:
+            if is_accepted(prob.status, strict=True):
                 out[k] = f.value
         return out
 

@@ -44,6 +44,7 @@ import scipy.linalg
 
 from hinfdesign.errors import SolverError
 from hinfdesign._convex import solve_with_clarabel
+from hinfdesign.solver_status import NOTED, is_accepted, verdict
 
 __all__ = ["solve_sgc", "system_balancing", "lyapunov_balancing"]
 
@@ -55,11 +56,6 @@ _REBALANCE_PASSES = 1
 # Stage 2 failed at back-off 1e-2 and solved at 5e-2 on the mixed case.
 _BACKOFF_GROWTH = 5.0
 _BACKOFF_RETRIES = 2
-
-
-def _status_ok(status: str) -> bool:
-    import cvxpy as cp
-    return status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
 def system_balancing(a, b, c) -> np.ndarray:
@@ -149,7 +145,7 @@ def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list)
         level = backoff * _BACKOFF_GROWTH ** attempt
         status = program.solve(cp.trace(program.x) + cp.trace(program.y),
                                [program.gamma <= gamma_min * (1 + level)])
-        if _status_ok(status):
+        if is_accepted(status):
             if attempt:
                 notes.append(f"the back-off LMI failed at back-off {backoff:g}; solved at {level:g}")
             return program.values(), float(program.gamma.value), status
@@ -180,7 +176,7 @@ def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = 
     for rebalance in range(_REBALANCE_PASSES + 1):
         program = _SgcProgram(mats, variable_bound)
         status = program.solve(program.gamma)
-        if not _status_ok(status):
+        if not is_accepted(status):
             if rebalance == 0:
                 raise SolverError("the Gahinet-Apkarian LMI was not solved; increase epsilon or the back-off",
                                   solver="CLARABEL", status=status)
@@ -192,7 +188,7 @@ def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = 
             stage2 = _stage2(program, float(program.gamma.value), backoff, notes)
             if stage2 is not None:
                 values, gamma_value, status = stage2
-        if status != "optimal":
+        if verdict(status) == NOTED:
             notes.append(f"CLARABEL reported {status} for the LMI (pass {rebalance}); every controller is "
                          "certified independently")
         xv, yv = values[:2]
@@ -270,7 +266,7 @@ def _fixed_lyapunov_controller(mats, xv, yv):
     lmi = 0.5 * (lmi + lmi.T)
     prob = cp.Problem(cp.Minimize(gamma), [lmi << 0])
     solve_with_clarabel(prob, what="the fixed-Lyapunov LMI", max_iter=500)
-    if not _status_ok(prob.status):
+    if not is_accepted(prob.status):
         raise SolverError("the fixed-Lyapunov LMI was not solved", solver="CLARABEL", status=str(prob.status))
     t = theta.value
     return t[:n, :n], t[:n, n:], t[n:, :n], t[n:, n:]

@@ -59,6 +59,7 @@ import scipy.linalg
 
 from hinfdesign.numerics.coprime import CoprimeFactorization, rational_response, realize_common_denominator
 from hinfdesign.errors import InvalidArgumentError, SolverError
+from hinfdesign.solver_status import ACCEPTED, NOTED, verdict
 from hinfdesign.numerics.laguerre import LaguerreBasis, laguerre_basis
 from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
 from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
@@ -244,10 +245,9 @@ def youla_controller(factorization: CoprimeFactorization, basis: LaguerreBasis, 
 
 def _status_check(problem_status: str, solver: str, notes: list) -> None:
     """Raise on failure; record an inaccurate solve (the caller warns if it matters for the certified gamma)."""
-    import cvxpy as cp
-    if problem_status == cp.OPTIMAL:
+    if verdict(problem_status) == ACCEPTED:
         return
-    if problem_status == cp.OPTIMAL_INACCURATE:
+    if verdict(problem_status) == NOTED:
         note = (f"{solver} reported an inaccurate solution (reduced accuracy reached); the design is certified "
                 "independently; if the certified gamma is far from the solver's, try a smaller basis or a "
                 "basis pole nearer the closed-loop bandwidth")
