@@ -28,14 +28,15 @@ import numpy as np
 
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.numerics.norms import hinf_norm
-from hinfdesign.numerics.polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts, scaled,
-                          tf_coefficients, trim)
+from hinfdesign.numerics.polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts,
+                                             scale_polynomial, scaled, tf_coefficients, trim)
 from hinfdesign.validation import require_finite_array, require_positive
 
 __all__ = [
     "LoopAnalysis",
     "LoopResponse",
     "stable_gain_intervals",
+    "stable_inertia_intervals",
     "stable_inertia_ratios",
     "phase_margin",
     "closed_loop_polynomial",
@@ -119,8 +120,7 @@ def stable_gain_intervals(p, q) -> tuple[tuple[float, float], ...]:
     p, q = trim(p), trim(q)
     omega0 = frequency_scale(p, q)
     p_s, q_s = scaled(p, omega0), scaled(q, omega0)
-    gain_unit = np.max(np.abs(trim(p) * omega0 ** np.arange(p.size - 1, -1, -1.0))) / \
-        np.max(np.abs(trim(q) * omega0 ** np.arange(q.size - 1, -1, -1.0)))
+    gain_unit = np.max(np.abs(scale_polynomial(p, omega0))) / np.max(np.abs(scale_polynomial(q, omega0)))
     pr, pi = real_imag_parts(p_s)
     qr, qi = real_imag_parts(q_s)
     crossing = np.polysub(np.polymul(pi, qr), np.polymul(pr, qi))
@@ -156,16 +156,45 @@ def closed_loop_polynomial(controller, inertia: float) -> tuple[np.ndarray, np.n
     return trim(np.polyadd(p, num_c)), p, num_c
 
 
+def stable_inertia_intervals(feedback, inertia_unit: float = 1.0) -> tuple[tuple[float, float], ...]:
+    """Exact intervals of I / ``inertia_unit`` in (0, inf) for which the loop C/(I s^2) is stable.
+
+    With I = rho I_u (I_u = ``inertia_unit``) the characteristic polynomial is
+    rho I_u s^2 d_C + n_C, i.e. the gain factor g = 1/rho on the loop C/(I_u s^2), so
+    the rho-intervals are the images of the g-intervals of :func:`stable_gain_intervals`
+    (p = I_u s^2 d_C, q = n_C) under g -> 1/g.
+
+    Parameters
+    ----------
+    feedback : JointController or control.TransferFunction or control.StateSpace
+        The controller C (a :class:`JointController`'s feedback part).
+    inertia_unit : float, optional
+        The unit of the intervals: 1.0 gives inertias, I_hat gives ratios I / I_hat.
+
+    Returns
+    -------
+    tuple of (float, float)
+        Disjoint open intervals (lo, hi), sorted; hi may be inf.
+    """
+    _, p, q = closed_loop_polynomial(feedback, inertia_unit)
+    gains = stable_gain_intervals(p, q)
+    return tuple(sorted((1.0 / hi if hi else math.inf, 1.0 / lo if lo else math.inf) for lo, hi in gains))
+
+
 def stable_inertia_ratios(controller: JointController) -> tuple[tuple[float, float], ...]:
     """Exact intervals of I/I_hat in (0, inf) for which the loop C/(I s^2) is stable.
 
-    A ratio rho gives the characteristic polynomial rho I_hat s^2 d_C + n_C, i.e. the
-    gain factor g = 1/rho on the nominal loop, so the rho-intervals are the images of the
-    g-intervals of :func:`stable_gain_intervals` under g -> 1/g.
+    Parameters
+    ----------
+    controller : JointController
+        The controller, with its design inertia I_hat.
+
+    Returns
+    -------
+    tuple of (float, float)
+        :func:`stable_inertia_intervals` in units of I_hat.
     """
-    _, p, q = closed_loop_polynomial(controller, controller.inertia_est)
-    gains = stable_gain_intervals(p, q)
-    return tuple(sorted((1.0 / hi if hi else math.inf, 1.0 / lo if lo else math.inf) for lo, hi in gains))
+    return stable_inertia_intervals(controller, controller.inertia_est)
 
 
 def phase_margin(num_l, den_l) -> tuple[float, float]:
@@ -176,9 +205,7 @@ def phase_margin(num_l, den_l) -> tuple[float, float]:
     """
     num_l, den_l = trim(num_l), trim(den_l)
     omega0 = frequency_scale(num_l, den_l)
-    powers_n = omega0 ** np.arange(num_l.size - 1, -1, -1.0)
-    powers_d = omega0 ** np.arange(den_l.size - 1, -1, -1.0)
-    n_s, d_s = num_l * powers_n, den_l * powers_d
+    n_s, d_s = scale_polynomial(num_l, omega0), scale_polynomial(den_l, omega0)
     unit = np.max(np.abs(d_s))
     n_s, d_s = n_s / unit, d_s / unit
     nr, ni = real_imag_parts(n_s)

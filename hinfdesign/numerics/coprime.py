@@ -36,10 +36,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
-from hinfdesign.numerics.polynomials import tf_coefficients, trim
+from hinfdesign.numerics.polynomials import scale_polynomial, tf_coefficients, trim
 from hinfdesign.validation import require_positive
 
-__all__ = ["CoprimeFactorization", "coprime_factorization", "scale_polynomial", "rational_response",
+__all__ = ["CoprimeFactorization", "coprime_factorization", "rational_response",
            "realize_common_denominator", "split_imaginary_axis_factor"]
 
 # A root counts as on the imaginary axis when |Re| <= this times (1 + |root|), in scaled frequency.
@@ -49,12 +49,6 @@ _DIVISION_RTOL = 1e-9
 # Bezout residual accepted (relative to the coefficients of f h).
 _BEZOUT_RTOL = 1e-9
 
-
-def scale_polynomial(poly, omega0: float) -> np.ndarray:
-    """Coefficients of p(omega0 x) in x (highest power first), unnormalised."""
-    poly = trim(poly)
-    powers = np.arange(poly.size - 1, -1, -1, dtype=float)
-    return poly * omega0 ** powers
 
 
 def rational_response(num, den, omega) -> np.ndarray:

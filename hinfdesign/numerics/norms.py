@@ -35,6 +35,7 @@ import scipy.linalg
 import scipy.optimize
 
 from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.numerics.polynomials import geometric_mean_magnitude
 
 __all__ = ["NormCertificate", "hinf_norm", "frequency_response", "grid_peak"]
 
@@ -199,7 +200,8 @@ def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0
     if n == 0:
         return d_gain, d_gain, math.inf
     poles = np.linalg.eigvals(a)
-    omega0 = float(np.exp(np.mean(np.log(np.abs(poles))))) if np.all(np.abs(poles) > 0) else 1.0
+    # the scale of the poles' magnitudes; a realisation with a pole at s = 0 keeps unit scale
+    omega0 = geometric_mean_magnitude(poles) if np.all(np.abs(poles) > 0) else 1.0
     a_s, t = scipy.linalg.matrix_balance(a / omega0, permute=False, separate=False)
     scale = np.diag(t)
     b_s = (b / omega0) / scale[:, None]

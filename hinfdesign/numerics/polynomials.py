@@ -1,8 +1,9 @@
 """Polynomial helpers for exact SISO loop analysis (coefficients highest power first).
 
-Roots are always found on a frequency-scaled copy (s = omega0 x, omega0 the
-geometric mean of the coefficient ratio), because the paper's loops mix
-coefficients from 1e-2 to 1e4.
+Roots are always found on a frequency-scaled copy (s = omega0 x), because the
+paper's loops mix coefficients from 1e-2 to 1e4. This module is the one home of
+the frequency scale (:func:`frequency_scale`, :func:`geometric_mean_magnitude`)
+and of polynomial scaling (:func:`scale_polynomial`, :func:`scaled`).
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ __all__ = [
     "trim",
     "strip_common_origin_roots",
     "frequency_scale",
+    "geometric_mean_magnitude",
+    "scale_polynomial",
     "scaled",
     "real_imag_parts",
     "nonnegative_real_roots",
@@ -57,8 +60,42 @@ def strip_common_origin_roots(num, den) -> tuple[np.ndarray, np.ndarray]:
     return num, den
 
 
-def frequency_scale(*polys) -> float:
-    """A frequency omega0 that balances the coefficients: geometric mean of |c_0/c_n|^(1/n) over the polys."""
+def frequency_scale(*polys, each: str = "polynomial") -> float:
+    """A frequency omega0 that balances the coefficients: a geometric mean of nonzero root magnitudes.
+
+    Both weightings average the magnitudes of the nonzero roots on a log scale;
+    they differ in what counts once:
+
+    - ``each="polynomial"``: every polynomial's own geometric mean
+      ``|c_lo / c_hi|^(1 / (lo - hi))`` (Vieta: the product of its nonzero roots' magnitudes
+      is the ratio of its last and first nonzero coefficients), averaged over the
+      polynomials. No roots are computed, so it is the scale used *before* root finding
+      (exact loop analysis, :mod:`hinfdesign.analysis`).
+    - ``each="root"``: the geometric mean over all nonzero roots of all the polynomials,
+      found by ``numpy.roots`` (so a high-degree weight counts more than a low-degree
+      one); the scale of the synthesis problems (:mod:`hinfdesign.synthesis.problem`) and
+      of the robust envelope (:mod:`hinfdesign.robust.envelope`).
+
+    The two agree for a single polynomial (up to round-off); the recorded designs
+    use each where stated, so neither replaces the other.
+
+    Parameters
+    ----------
+    *polys : array_like
+        Polynomial coefficients, highest power first.
+    each : {"polynomial", "root"}, optional
+        The weighting (above).
+
+    Returns
+    -------
+    float
+        omega0 > 0; 1.0 if no polynomial has a nonzero root.
+    """
+    if each == "root":
+        roots = [np.abs(np.roots(trim(p))) for p in polys if trim(p).size > 1]
+        return geometric_mean_magnitude(np.concatenate(roots)) if roots else 1.0
+    if each != "polynomial":
+        raise InvalidArgumentError("each", each, "'polynomial' or 'root'")
     logs = []
     for poly in polys:
         poly = trim(poly)
@@ -70,11 +107,53 @@ def frequency_scale(*polys) -> float:
     return float(np.exp(np.mean(logs))) if logs else 1.0
 
 
-def scaled(poly, omega0: float) -> np.ndarray:
-    """Coefficients of p(omega0 x) in x, normalised to unit max-abs coefficient."""
+def geometric_mean_magnitude(values) -> float:
+    """The geometric mean of the nonzero, finite magnitudes ``|values|`` (1.0 if there are none).
+
+    Parameters
+    ----------
+    values : array_like
+        Real or complex numbers (roots, eigenvalues).
+
+    Returns
+    -------
+    float
+        ``exp(mean(log |v|))`` over the nonzero finite ``v``.
+    """
+    mags = np.abs(np.asarray(values).ravel())
+    mags = mags[(mags > 0) & np.isfinite(mags)]
+    return float(np.exp(np.mean(np.log(mags)))) if mags.size else 1.0
+
+
+def scale_polynomial(poly, omega0: float) -> np.ndarray:
+    """Coefficients of p(omega0 x) in x (highest power first), unnormalised.
+
+    Parameters
+    ----------
+    poly : array_like
+        Coefficients of p(s), highest power first.
+    omega0 : float
+        The frequency scale, s = omega0 x.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``c_k omega0^k`` for the coefficient ``c_k`` of s^k.
+    """
     poly = trim(poly)
-    powers = np.arange(poly.size - 1, -1, -1)
-    out = poly * omega0 ** powers.astype(float)
+    powers = np.arange(poly.size - 1, -1, -1, dtype=float)
+    return poly * omega0 ** powers
+
+
+def scaled(poly, omega0: float) -> np.ndarray:
+    """:func:`scale_polynomial` (same parameters) divided by its largest magnitude.
+
+    Returns
+    -------
+    numpy.ndarray
+        Coefficients of p(omega0 x) in x with unit max-abs coefficient.
+    """
+    out = scale_polynomial(poly, omega0)
     return out / np.max(np.abs(out))
 
 

@@ -59,7 +59,6 @@ __all__ = [
     "AnalyticDesign",
     "optimal_sensitivity",
     "lead_controller",
-    "analytic_gamma",
     "lead_phase_margin_deg",
     "analytic_hinf_design",
 ]
@@ -119,11 +118,6 @@ def lead_controller(omega_a: float = PAPER_OMEGA_A, inertia_est: float = PAPER_I
     inertia_est = require_positive("inertia_est", inertia_est)
     gain = inertia_est * omega_a**2 / 3.0
     return control.tf(gain * np.array([3.0 / omega_a, 1.0]), [1.0 / (3.0 * omega_a), 1.0])
-
-
-def analytic_gamma(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -> float:
-    """Return the lower bound |W(inf)| = b/omega_a^3 on ||S W||_inf (attained iff b = 3 omega_a)."""
-    return weight_at_infinity(omega_a, b)
 
 
 def lead_phase_margin_deg() -> float:

@@ -4,7 +4,7 @@ W has the plant's double pole at s = 0 (so that S W stays bounded only if S
 has the double zero that internal stability forces, Section 4.2), three zeros
 at -omega_a (which become closed-loop poles) and a pole at -b. Its value at
 infinity, |W(inf)| = b / omega_a^3, is a lower bound on ||S W||_inf for any
-proper controller (see :mod:`hinfdesign.analytic`).
+proper controller (see :mod:`hinfdesign.paper.analytic`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 from hinfdesign.validation import require_positive
 
-__all__ = ["PAPER_OMEGA_A", "PAPER_B_RATIO", "sensitivity_weight", "weight_at_infinity"]
+__all__ = ["PAPER_OMEGA_A", "PAPER_B_RATIO", "sensitivity_weight", "weight_at_infinity", "high_frequency_gain"]
 
 #: omega_a = 15 rad/s, Section 4.2.
 PAPER_OMEGA_A = 15.0
@@ -38,7 +38,63 @@ def sensitivity_weight(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -
 
 
 def weight_at_infinity(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -> float:
-    """Return |W(inf)| = b / omega_a^3, the leading-coefficient ratio of Eq. (20)."""
+    """|W(inf)| = b / omega_a^3 of Eq. (20), the lower bound gamma* on ||S W||_inf (Eq. 21).
+
+    The bound holds for every proper controller; the lead controller of Eq. (22)
+    attains it when b = 3 omega_a (:mod:`hinfdesign.paper.analytic`).
+
+    Parameters
+    ----------
+    omega_a : float, optional
+        The weight's triple zero (rad/s), default 15.
+    b : float, optional
+        The weight's pole (rad/s), default 3 omega_a.
+
+    Returns
+    -------
+    float
+        b / omega_a^3 (3 / omega_a^2 = 0.013333 for the paper's values).
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``omega_a`` or ``b`` is not a finite number > 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eqs. (20)-(21).
+    """
     omega_a = require_positive("omega_a", omega_a)
     b = PAPER_B_RATIO * omega_a if b is None else require_positive("b", b)
     return b / omega_a**3
+
+
+def high_frequency_gain(weight) -> float:
+    """|W(inf)| of any proper SISO weight: the ratio of the leading coefficients (0 if strictly proper).
+
+    The same lower bound on ||S W||_inf as :func:`weight_at_infinity` for a weight
+    that is not Eq. (20)'s (S(inf) = 1 for every proper controller on a strictly
+    proper plant).
+
+    Parameters
+    ----------
+    weight : control.TransferFunction or control.StateSpace
+        A proper SISO weight W(s).
+
+    Returns
+    -------
+    float
+        |lim_{s -> inf} W(s)|.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``weight`` is not SISO or is improper.
+    """
+    from hinfdesign.errors import InvalidArgumentError
+    from hinfdesign.numerics.polynomials import tf_coefficients
+
+    num, den = tf_coefficients(weight)
+    if num.size > den.size:
+        raise InvalidArgumentError("weight", "improper", "a proper weight W(s)")
+    return abs(num[0] / den[0]) if num.size == den.size else 0.0

@@ -43,7 +43,7 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.robust.inertia_range import InertiaRange
-from hinfdesign.numerics.polynomials import real_imag_parts, scaled, strip_common_origin_roots, tf_coefficients, trim
+from hinfdesign.numerics.polynomials import frequency_scale, real_imag_parts, scaled, strip_common_origin_roots, tf_coefficients, trim
 from hinfdesign.paper.weights import sensitivity_weight
 
 __all__ = ["SensitivityEnvelope", "weight_times_s2"]
@@ -103,7 +103,7 @@ class SensitivityEnvelope:
 
     def stationary_candidates(self) -> np.ndarray | None:
         """Positive frequencies where a piece is stationary or the pieces switch (None if degree too high)."""
-        scale = _frequency_scale(self.n, self.d, self.wn, self.wd)
+        scale = frequency_scale(self.n, self.d, self.wn, self.wd, each="root")
         n, d, wn, wd = (scaled(p, scale) for p in (self.n, self.d, self.wn, self.wd))
         sq = _squared_magnitude_u
         n2, d2, a2, b2 = sq(n), sq(d), sq(wn), sq(wd)
@@ -122,12 +122,6 @@ class SensitivityEnvelope:
         roots = [_positive_real_roots(p) for p in polys]
         u = np.concatenate(roots) if roots else np.zeros(0)
         return np.sqrt(u) * scale
-
-
-def _frequency_scale(*polys) -> float:
-    roots = np.concatenate([np.abs(np.roots(trim(p))) for p in polys if trim(p).size > 1])
-    roots = roots[roots > 0]
-    return float(np.exp(np.mean(np.log(roots)))) if roots.size else 1.0
 
 
 def _even_part_u(poly_w: np.ndarray) -> np.ndarray:

@@ -29,7 +29,7 @@ import control
 import numpy as np
 import scipy.optimize
 
-from hinfdesign.analysis import stable_gain_intervals
+from hinfdesign.analysis import stable_inertia_intervals as _inertia_intervals
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.robust.inertia_range import InertiaRange
@@ -37,7 +37,7 @@ from hinfdesign.numerics.norms import NormCertificate, hinf_norm
 from hinfdesign.numerics.polynomials import strip_common_origin_roots, tf_coefficients, trim
 from hinfdesign.robust.envelope import SensitivityEnvelope, weight_times_s2
 from hinfdesign.validation import require_positive
-from hinfdesign.paper.weights import sensitivity_weight
+from hinfdesign.paper.weights import high_frequency_gain, sensitivity_weight
 
 __all__ = [
     "InertiaRange",
@@ -153,13 +153,18 @@ def _split(controller, inertia_est):
 def stable_inertia_intervals(controller) -> tuple[tuple[float, float], ...]:
     """Exact intervals of I in (0, inf) for which C/(I s^2) is stable.
 
-    chi_I = I s^2 d + n = I (s^2 d + (1/I) n), so the g-intervals of
-    ``stable_gain_intervals(s^2 d, n)`` map to I = 1/g.
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C.
+
+    Returns
+    -------
+    tuple of (float, float)
+        :func:`hinfdesign.analysis.stable_inertia_intervals` in units of inertia (kg m^2).
     """
     _, feedback, _ = _split(controller, None)
-    n, d = tf_coefficients(feedback)
-    gains = stable_gain_intervals(np.polymul([1.0, 0.0, 0.0], d), n)
-    return tuple(sorted((1.0 / hi if hi else math.inf, 1.0 / lo if lo else math.inf) for lo, hi in gains))
+    return _inertia_intervals(feedback)
 
 
 def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.TransferFunction:
@@ -219,7 +224,7 @@ def worst_case_weighted_sensitivity(controller, inertia_range, *, weight=None,
     n, d = tf_coefficients(feedback)
     wn, wd = weight_times_s2(weight)
     env = SensitivityEnvelope(n, d, wn, wd, rng.minimum, rng.maximum)
-    w_inf = _weight_at_infinity(weight)
+    w_inf = high_frequency_gain(weight)
 
     omega = _grid(n, d, wn, wd, rng, grid_points)
     values, _ = env.evaluate(omega)
@@ -310,7 +315,7 @@ def robustness_analysis(controller, inertia_range, *, weight=None, performance_l
         level = require_positive("performance_level", performance_level)
         margin = performance_margin(feedback, rng, level, weight=weight)
     return RobustnessAnalysis(controller=name, inertia_est=nominal_inertia, gamma_nominal=nominal,
-                              weight_at_infinity=_weight_at_infinity(weight), stable_inertia_intervals=intervals,
+                              weight_at_infinity=high_frequency_gain(weight), stable_inertia_intervals=intervals,
                               robustly_stable=robust, worst_case=worst, performance_level=level,
                               performance_margin=margin)
 
@@ -324,13 +329,6 @@ def _first_unstable(intervals, rng: InertiaRange) -> float | None:
             if rng.minimum <= edge <= rng.maximum:
                 return float(edge)
     return rng.minimum
-
-
-def _weight_at_infinity(weight) -> float:
-    num, den = tf_coefficients(weight)
-    if num.size > den.size:
-        raise InvalidArgumentError("weight", "improper", "a proper weight W(s)")
-    return abs(num[0] / den[0]) if num.size == den.size else 0.0
 
 
 def _refine(env: SensitivityEnvelope, lo_w: float, hi_w: float) -> float:

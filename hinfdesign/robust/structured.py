@@ -53,7 +53,7 @@ from hinfdesign.robust.robustness import (InertiaRange, SensitivityEnvelope, Wor
                          worst_case_weighted_sensitivity)
 from hinfdesign.paper.servo import servo_pid_design
 from hinfdesign.validation import require_choice, require_positive
-from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
+from hinfdesign.paper.weights import PAPER_OMEGA_A, high_frequency_gain, sensitivity_weight
 
 __all__ = ["STRUCTURES", "StructuredDesign", "structured_controller", "control_sensitivity",
            "default_control_sensitivity_limit", "structured_design"]
@@ -168,7 +168,7 @@ class _Objective:
         self.structure, self.rng, self.scenarios, self.weight = structure, rng, scenarios, weight
         self.c_max = c_max
         self.omega_extra = np.asarray(omega_extra, dtype=float)
-        self.floor = _weight_at_infinity(weight)
+        self.floor = high_frequency_gain(weight)
         self.penalty = 0.0
         self.evaluations = 0
         probe = SensitivityEnvelope.build([1.0], [1.0], rng, weight)
@@ -347,7 +347,3 @@ def _pid_parameters(i_hat: float) -> np.ndarray:
     pid = servo_pid_design(inertia_est=i_hat)
     return np.array([i_hat * pid.kp, i_hat * pid.ki, i_hat * pid.kd, _PID_FILTER_RAD_S])
 
-
-def _weight_at_infinity(weight) -> float:
-    num, den = (np.atleast_1d(np.squeeze(p)) for p in (weight.num[0][0], weight.den[0][0]))
-    return abs(num[0] / den[0]) if num.size == den.size else 0.0

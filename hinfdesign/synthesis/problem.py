@@ -26,10 +26,10 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from hinfdesign.numerics.coprime import CoprimeFactorization, coprime_factorization, rational_response, scale_polynomial
+from hinfdesign.numerics.coprime import CoprimeFactorization, coprime_factorization, rational_response
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.plant import PAPER_INERTIA_ESTIMATE, joint_plant
-from hinfdesign.numerics.polynomials import tf_coefficients, trim
+from hinfdesign.numerics.polynomials import frequency_scale, scale_polynomial, tf_coefficients, trim
 from hinfdesign.validation import require_positive
 from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
 
@@ -156,17 +156,7 @@ def _as_siso_tf(name: str, system) -> control.TransferFunction:
 
 
 def _frequency_scale(*systems) -> float:
-    mags = []
-    for system in systems:
-        num, den = tf_coefficients(system)
-        for poly in (num, den):
-            poly = trim(poly)
-            while poly.size > 1 and poly[-1] == 0.0:
-                poly = poly[:-1]
-            if poly.size > 1:
-                mags.extend(np.abs(np.roots(poly)))
-    mags = [m for m in mags if m > 0 and math.isfinite(m)]
-    return float(np.exp(np.mean(np.log(mags)))) if mags else 1.0
+    return frequency_scale(*(p for system in systems for p in tf_coefficients(system)), each="root")
 
 
 def mixed_sensitivity_problem(plant, *, w1=None, w2=None, w3=None, omega0: float | None = None,

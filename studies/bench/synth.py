@@ -98,12 +98,13 @@ def mixed_table(omega_a: float, inertia: float) -> list[dict]:
 
 
 def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False) -> dict:
+    from hinfdesign.paper.weights import weight_at_infinity
     from hinfdesign.synthesis.problem import paper_problem
 
     from studies.bench.timing import time_side_by_side
 
     problem = paper_problem(omega_a=omega_a, inertia_est=inertia_est)
-    gamma_star = 3.0 / omega_a**2
+    gamma_star = weight_at_infinity(omega_a)  # Eq. (21) with b = 3 omega_a
     methods = _methods(problem, omega_a, inertia_est)
     gammas = {}
     with warnings.catch_warnings():

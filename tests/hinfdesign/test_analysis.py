@@ -6,7 +6,8 @@ import control
 import numpy as np
 import pytest
 
-from hinfdesign.analysis import analyze_loop, loop_response, phase_margin, stable_gain_intervals
+from hinfdesign.analysis import (analyze_loop, loop_response, phase_margin, stable_gain_intervals,
+                                 stable_inertia_intervals)
 from hinfdesign.paper.controllers import paper_controller
 from hinfdesign.errors import InvalidArgumentError
 
@@ -34,6 +35,14 @@ def test_pid_stable_ratios_by_routh():
     design = pid.design
     ((lo, hi),) = analyze_loop(pid).stable_inertia_ratios
     assert lo == 0.0 and hi == pytest.approx(design.kd * design.kp / design.ki, rel=1e-9)
+
+
+def test_pid_stable_inertias_by_routh():
+    # I s^3 + I_hat (Kt_d s^2 + Kt_p s + Kt_i): stable iff I < I_hat Kt_d Kt_p / Kt_i (in kg m^2).
+    pid = paper_controller("pid", inertia_est=0.5)
+    design = pid.design
+    ((lo, hi),) = stable_inertia_intervals(pid)
+    assert lo == 0.0 and hi == pytest.approx(0.5 * design.kd * design.kp / design.ki, rel=1e-9)
 
 
 @pytest.mark.parametrize("name", ["hinf", "pd", "pid"])

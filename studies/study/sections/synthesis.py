@@ -13,7 +13,8 @@ import warnings
 
 import numpy as np
 
-from hinfdesign.paper.analytic import analytic_gamma, lead_controller
+from hinfdesign.paper.analytic import lead_controller
+from hinfdesign.paper.weights import weight_at_infinity
 from hinfdesign.errors import JointDesignError
 from hinfdesign.synthesis.problem import paper_problem
 from hinfdesign.numerics.norms import frequency_response
@@ -37,7 +38,7 @@ def run(config, context) -> SectionResult:
     omega_a, inertia = settings.omega_a, config.inertia.estimate
     b = settings.b_ratio * omega_a
     problem = paper_problem(omega_a=omega_a, b=b, inertia_est=inertia)
-    gamma_star = analytic_gamma(omega_a, b)
+    gamma_star = weight_at_infinity(omega_a, b)
     pole = settings.laguerre_pole or None
     sizes = settings.basis_sizes
     rows, youla = [], []

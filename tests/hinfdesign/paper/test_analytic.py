@@ -7,13 +7,13 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from hinfdesign.analysis import analyze_loop, sensitivity_functions
-from hinfdesign.paper.analytic import (analytic_gamma, analytic_hinf_design, lead_controller, lead_phase_margin_deg,
+from hinfdesign.paper.analytic import (analytic_hinf_design, lead_controller, lead_phase_margin_deg,
                                  optimal_sensitivity)
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.numerics.polynomials import strip_common_origin_roots, tf_coefficients
-from hinfdesign.paper.weights import sensitivity_weight
+from hinfdesign.paper.weights import sensitivity_weight, weight_at_infinity
 
 # Polynomial evaluation of third-order rational functions: round-off only.
 EVAL_RTOL = 1e-10
@@ -97,7 +97,7 @@ def test_peak_sensitivity_of_lead_loop():
 def test_b_not_3_omega_a_has_no_closed_form():
     with pytest.raises(InfeasibleDesignError, match="improper"):
         analytic_hinf_design(omega_a=15.0, b=30.0)
-    assert analytic_gamma(15.0, 30.0) == pytest.approx(30.0 / 15.0**3)
+    assert weight_at_infinity(15.0, 30.0) == pytest.approx(30.0 / 15.0**3)  # Eq. (21): b / omega_a^3
 
 
 @pytest.mark.parametrize("kwargs,name", [({"omega_a": 0.0}, "omega_a"), ({"omega_a": -1.0}, "omega_a"),
