@@ -119,7 +119,7 @@ def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> Alloca
         return finish(problem, solve_dense(problem), "daqp")
     from allocation.solvers.reference import solve_reference
 
-    forces, _ = solve_reference(problem)
+    forces = solve_reference(problem).forces
     return finish(problem, forces, "cvxpy/clarabel")
 
 

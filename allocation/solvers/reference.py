@@ -40,6 +40,8 @@ directly; infeasible is stage 2's verdict; anything else raises
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from hinfdesign.errors import SolverError
@@ -47,7 +49,7 @@ from hinfdesign.solver_status import is_accepted, is_infeasible
 
 from allocation.problem import AllocationProblem, reachable_preload
 
-__all__ = ["solve_reference", "BAND", "NORM_SLACK", "CLARABEL_SETTINGS"]
+__all__ = ["ReferenceSolution", "solve_reference", "BAND", "NORM_SLACK", "CLARABEL_SETTINGS"]
 
 # Half-width of the torque band of a saturated stage 2 (relative to 1 + |tau*|, scaled units):
 # above stage 1's torque accuracy (~1e-11 at these tolerances), so the band is never empty.
@@ -83,20 +85,45 @@ def _null_basis(A: np.ndarray, m: int) -> np.ndarray:
     return vt[rank:].T
 
 
-def solve_reference(problem: AllocationProblem) -> tuple[np.ndarray, np.ndarray]:
-    """Forces ``(N, m)`` and the saturated verdict ``(N,)`` of every sample, one cvxpy re-solve each.
+@dataclass(frozen=True)
+class ReferenceSolution:
+    """The reference allocator's answer for every sample.
+
+    Attributes
+    ----------
+    forces : numpy.ndarray
+        Forces ``(N, m)``, clipped to the box.
+    saturated : numpy.ndarray
+        ``(N,)`` bool: the torque is out of reach (stage 2 was infeasible; stage 1 gave the forces).
+    """
+
+    forces: np.ndarray
+    saturated: np.ndarray
+
+
+def solve_reference(problem: AllocationProblem) -> ReferenceSolution:
+    """Solve every sample of ``problem`` by the stages of the module docstring, one cvxpy re-solve each.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated allocation problem.
+
+    Returns
+    -------
+    ReferenceSolution
 
     Raises
     ------
     SolverError
-        Clarabel returned any status but optimal (``status`` is cvxpy's).
+        Clarabel's status was not accepted (``status`` is cvxpy's; see the module docstring).
     """
     preload = reachable_preload(problem)
     forces = np.empty((problem.size, problem.m))
     short = np.zeros(problem.size, dtype=bool)
     for k in range(problem.size):
         forces[k], short[k] = _solve_one(problem, k, None if preload is None else preload[k])
-    return np.clip(forces, problem.fmin, problem.fmax), short
+    return ReferenceSolution(forces=np.clip(forces, problem.fmin, problem.fmax), saturated=short)
 
 
 def _solve_one(problem: AllocationProblem, k: int, preload):

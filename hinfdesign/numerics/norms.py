@@ -37,7 +37,7 @@ import scipy.optimize
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.polynomials import geometric_mean_magnitude
 
-__all__ = ["NormCertificate", "hinf_norm", "frequency_response", "grid_peak"]
+__all__ = ["NormCertificate", "GridPeak", "hinf_norm", "frequency_response", "grid_peak"]
 
 # Relative width of the Hamiltonian bracket [lower, upper] on exit.
 DEFAULT_RTOL = 1e-9
@@ -47,6 +47,31 @@ _IMAG_AXIS_TOL = 1e-7
 _CONSISTENCY_RTOL = 1e-6
 _MAX_ITERATIONS = 100
 _CHUNK = 256
+
+
+@dataclass(frozen=True)
+class GridPeak:
+    """The largest gain found on a refined frequency grid (a lower bound on the H-infinity norm).
+
+    Attributes
+    ----------
+    gain : float
+        The largest singular value found.
+    frequency : float
+        Where it is attained (rad/s); inf when the gain at infinity is the largest.
+    """
+
+    gain: float
+    frequency: float
+
+
+@dataclass(frozen=True)
+class _Bracket:
+    """The Hamiltonian iteration's result: an attained gain, a certified upper bound and the gain's frequency."""
+
+    lower: float
+    upper: float
+    frequency: float
 
 
 @dataclass(frozen=True)
@@ -116,8 +141,23 @@ def _sigma_max(system, omega: np.ndarray) -> np.ndarray:
     return np.linalg.svd(response, compute_uv=False)[:, 0]
 
 
-def grid_peak(system, *, points: int = 2000, omega_range: tuple[float, float] | None = None) -> tuple[float, float]:
-    """Return (peak gain, frequency) from a dense log grid refined at its local maxima."""
+def grid_peak(system, *, points: int = 2000, omega_range: tuple[float, float] | None = None) -> GridPeak:
+    """The peak gain on a dense log grid, refined by a bounded scalar search at its eight largest local maxima.
+
+    Parameters
+    ----------
+    system : control.TransferFunction or control.StateSpace
+        A proper LTI system.
+    points : int, optional
+        Grid size (plus the point omega = 0).
+    omega_range : (float, float), optional
+        The grid's range (rad/s); default 1e-4 times the smallest to 1e4 times the largest nonzero pole magnitude.
+
+    Returns
+    -------
+    GridPeak
+        The largest gain found, including the gain at infinity ||D||_2.
+    """
     ss = _as_state_space(system)
     poles = np.linalg.eigvals(np.asarray(ss.A, dtype=float)) if ss.nstates else np.array([])
     if omega_range is None:
@@ -142,7 +182,7 @@ def grid_peak(system, *, points: int = 2000, omega_range: tuple[float, float] | 
     d_gain = float(np.linalg.norm(np.asarray(ss.D, dtype=float), 2)) if ss.D.size else 0.0
     if d_gain > best_gain:
         best_gain, best_w = d_gain, math.inf
-    return best_gain, best_w
+    return GridPeak(gain=best_gain, frequency=best_w)
 
 
 def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, grid_points: int = 2000) -> NormCertificate:
@@ -169,14 +209,16 @@ def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, grid_points: int = 2000) ->
     if a.size and np.max(np.linalg.eigvals(a).real) >= 0:
         return NormCertificate(value=math.inf, upper=math.inf, peak_frequency=math.nan, grid_value=math.inf,
                                stable=False, consistent=True)
-    grid_value, grid_w = grid_peak(ss, points=grid_points)
-    ham_value, ham_upper, ham_w = _hamiltonian_peak(ss, rtol)
-    if grid_value > ham_upper:
+    grid = grid_peak(ss, points=grid_points)
+    grid_value, grid_w = grid.gain, grid.frequency
+    ham = _hamiltonian_peak(ss, rtol)
+    if grid_value > ham.upper:
         # The grid attained more than the Hamiltonian claimed as an upper bound: restart
         # the iteration from the grid's (attained) value instead of trusting the bracket.
-        ham_value, ham_upper, ham_w = _hamiltonian_peak(ss, rtol, start=grid_value)
-        if ham_value <= grid_value:
-            ham_w = grid_w
+        ham = _hamiltonian_peak(ss, rtol, start=grid_value)
+        if ham.lower <= grid_value:
+            ham = _Bracket(lower=ham.lower, upper=ham.upper, frequency=grid_w)
+    ham_value, ham_upper, ham_w = ham.lower, ham.upper, ham.frequency
     value, peak_w = (ham_value, ham_w) if ham_value >= grid_value else (grid_value, grid_w)
     consistent = abs(ham_value - grid_value) <= _CONSISTENCY_RTOL * max(ham_value, grid_value, 1e-300) \
         and value <= ham_upper * (1 + _CONSISTENCY_RTOL)
@@ -187,10 +229,10 @@ def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, grid_points: int = 2000) ->
                            grid_value=grid_value, stable=True, consistent=consistent)
 
 
-def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0) -> tuple[float, float, float]:
+def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0) -> _Bracket:
     """Two-step Bruinsma-Steinbuch iteration on the extended (inverse-free) Hamiltonian pencil.
 
-    Returns (largest gain found, certified upper bound, its frequency). ``start``
+    Returns the largest gain found, a certified upper bound and the gain's frequency. ``start``
     is a gain already known to be attained (e.g. from the grid), used as the
     initial lower bound.
     """
@@ -198,7 +240,7 @@ def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0
     n = a.shape[0]
     d_gain = float(np.linalg.norm(d, 2)) if d.size else 0.0
     if n == 0:
-        return d_gain, d_gain, math.inf
+        return _Bracket(lower=d_gain, upper=d_gain, frequency=math.inf)
     poles = np.linalg.eigvals(a)
     # the scale of the poles' magnitudes; a realisation with a pole at s = 0 keeps unit scale
     omega0 = geometric_mean_magnitude(poles) if np.all(np.abs(poles) > 0) else 1.0
@@ -220,16 +262,16 @@ def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0
         gamma = (1.0 + 2.0 * rtol) * lower
         omegas = _imaginary_eigenvalues(a_s, b_s, c_s, d, gamma, m, p)
         if omegas.size == 0:
-            return lower, gamma, best_w * omega0
+            return _Bracket(lower=lower, upper=gamma, frequency=best_w * omega0)
         probes = np.concatenate([omegas, 0.5 * (omegas[:-1] + omegas[1:])])
         probe_gains = _sigma_max(scaled, probes)
         k = int(np.argmax(probe_gains))
         if probe_gains[k] <= lower * (1.0 + rtol):
             # Near-axis eigenvalues whose gains do not exceed the bound: gamma is within
             # the bracket tolerance of the peak.
-            return lower, gamma, best_w * omega0
+            return _Bracket(lower=lower, upper=gamma, frequency=best_w * omega0)
         lower, best_w = float(probe_gains[k]), float(probes[k])
-    return lower, (1.0 + 2.0 * rtol) * lower, best_w * omega0
+    return _Bracket(lower=lower, upper=(1.0 + 2.0 * rtol) * lower, frequency=best_w * omega0)
 
 
 def _imaginary_eigenvalues(a, b, c, d, gamma: float, m: int, p: int) -> np.ndarray:

@@ -38,6 +38,7 @@ both end points must not exceed it.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -46,13 +47,29 @@ from hinfdesign.robust.inertia_range import InertiaRange
 from hinfdesign.numerics.polynomials import frequency_scale, real_imag_parts, scaled, strip_common_origin_roots, tf_coefficients, trim
 from hinfdesign.paper.weights import sensitivity_weight
 
-__all__ = ["SensitivityEnvelope", "weight_times_s2"]
+__all__ = ["Envelope", "SensitivityEnvelope", "weight_times_s2"]
 
 # Polynomial candidates are skipped above this degree in u = w^2 (np.roots loses accuracy);
 # the grid and its refinement then carry the search.
 _MAX_EXACT_DEGREE = 60
 # Roots with |Im| below this (relative, on the scaled copy) count as real.
 _REAL_ROOT_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """A worst case per sample: its values and the uncertain parameter that attains each.
+
+    Attributes
+    ----------
+    value : numpy.ndarray
+        The worst-case value at each sample (a squared or plain magnitude, as the producer states).
+    maximiser : numpy.ndarray
+        The parameter attaining it (an inertia, or a real perturbation delta).
+    """
+
+    value: np.ndarray
+    maximiser: np.ndarray
 
 
 def weight_times_s2(weight) -> tuple[np.ndarray, np.ndarray]:
@@ -83,7 +100,8 @@ class SensitivityEnvelope:
         wn, wd = weight_times_s2(sensitivity_weight() if weight is None else weight)
         return cls(trim(num), trim(den), wn, wd, rng.minimum, rng.maximum)
 
-    def evaluate(self, omega):
+    def evaluate(self, omega) -> Envelope:
+        """Phi(w) (squared magnitude) and the maximising inertia at each ``omega`` (rad/s)."""
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         s = 1j * omega
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -99,7 +117,7 @@ class SensitivityEnvelope:
             ws0 = np.polyval(self.wn, 0.0) / np.polyval(self.wd, 0.0)
             value[at_zero] = 0.0 if self.integrating else (self.hi * ws0 / c0) ** 2
             inertia[at_zero] = self.hi
-        return value, inertia
+        return Envelope(value=value, maximiser=inertia)
 
     def stationary_candidates(self) -> np.ndarray | None:
         """Positive frequencies where a piece is stationary or the pieces switch (None if degree too high)."""

@@ -169,6 +169,14 @@ def robust_performance_bound(weighted_s, complementary, radius: float) -> float:
     return float(np.max(ws / margin))
 
 
+@dataclass(frozen=True)
+class _LevelSolution:
+    """One SOCP solve at a level gamma: the optimal t (inf if infeasible) and the coefficients (None if infeasible)."""
+
+    t: float
+    coefficients: np.ndarray | None
+
+
 class _Problem:
     """min t s.t. |W S_0| + gamma r |T_0| <= t, |C S_0| <= c_max on a grid; gamma a cvxpy Parameter."""
 
@@ -194,16 +202,16 @@ class _Problem:
                        modulus(cs_a, cs_b) <= 1.0]
         self.problem = cp.Problem(cp.Minimize(self.t), constraints)
 
-    def solve(self, gamma_units: float) -> tuple[float, np.ndarray | None]:
+    def solve(self, gamma_units: float) -> _LevelSolution:
         self.gamma.value = gamma_units
         solve_with_clarabel(self.problem, what=f"the robust Youla SOCP at gamma = {gamma_units:.6g} |W(inf)|",
                             max_iter=300)
         status = self.problem.status
         if is_infeasible(status):
-            return math.inf, None  # the gain budget alone cannot be met
+            return _LevelSolution(t=math.inf, coefficients=None)  # the gain budget alone cannot be met
         if not is_accepted(status):
             raise SolverError("robust Youla SOCP did not solve", solver="CLARABEL", status=str(status))
-        return float(self.t.value), np.asarray(self.c.value) / self.scale
+        return _LevelSolution(t=float(self.t.value), coefficients=np.asarray(self.c.value) / self.scale)
 
 
 def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: float | None = None,
@@ -285,7 +293,8 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
         if best is not None:  # the grid grew: re-check the incumbent level
             upper = math.inf
         while upper == math.inf or upper - lower > bisection_rtol * upper:
-            t_value, coefficients = socp.solve(gamma)
+            level = socp.solve(gamma)
+            t_value, coefficients = level.t, level.coefficients
             solves += 1
             if coefficients is None:
                 raise InfeasibleDesignError(f"no controller meets max_control_sensitivity={c_max:.6g}")

@@ -55,6 +55,7 @@ import numpy as np
 
 from hinfdesign.errors import SolverError
 from hinfdesign._convex import solve_with_clarabel
+from hinfdesign.robust.envelope import Envelope
 from hinfdesign.solver_status import is_accepted
 from hinfdesign.synthesis.youla.design import youla_affine_maps
 
@@ -119,17 +120,29 @@ class RobustRefinement:
                 f"({self.accepted}/{len(self.steps)} steps accepted, {self.seconds:.3g} s)")
 
 
-def real_delta_envelope(weighted_s, complementary, radius: float) -> tuple[np.ndarray, np.ndarray]:
+def real_delta_envelope(weighted_s, complementary, radius: float) -> Envelope:
     """max over real |delta| <= r of |W S_0|/|1 + delta T_0| per sample, and the maximising delta.
 
     The minimiser of the convex quadratic |1 + delta T_0|^2 is -Re T_0/|T_0|^2,
     clipped to [-r, r]. The value is inf where 1 + delta T_0 = 0 for some admissible delta.
+
+    Parameters
+    ----------
+    weighted_s, complementary : array_like
+        W S_0 and T_0 at the samples (complex).
+    radius : float
+        r, the bound on the real perturbation delta.
+
+    Returns
+    -------
+    Envelope
+        ``value`` the worst case per sample, ``maximiser`` the delta attaining it.
     """
     ws, t = np.asarray(weighted_s), np.asarray(complementary)
     with np.errstate(divide="ignore", invalid="ignore"):
         delta = np.clip(np.where(np.abs(t) > 0, -t.real / np.abs(t) ** 2, 0.0), -radius, radius)
         value = np.abs(ws) / np.abs(1.0 + delta * t)
-    return np.where(np.isnan(value), np.inf, value), delta
+    return Envelope(value=np.where(np.isnan(value), np.inf, value), maximiser=delta)
 
 
 class _Samples:
@@ -163,7 +176,7 @@ def _step_problem(samples: _Samples, z_k, gamma_k, radius, floor, c_max, trust, 
     """The linearised SOCP of the module docstring around z_k; returns (z or None if not solved, samples)."""
     ws_a, ws_b, t_a, t_b, cs_a, cs_b = samples.rows
     _, t_k, _ = samples.responses(z_k)
-    _, delta_star = real_delta_envelope(np.ones_like(t_k), t_k, radius)
+    delta_star = real_delta_envelope(np.ones_like(t_k), t_k, radius).maximiser
     fixed = np.linspace(-radius, radius, _DELTA_SAMPLES)
     k_rows = np.arange(t_k.size)
     rows = np.concatenate([np.repeat(k_rows, fixed.size), k_rows] + ([np.array([r for r, _ in samples.cuts])]
@@ -257,7 +270,7 @@ def refine_robust_youla(problem, coefficients, *, omega, radius: float, centre_i
             row = samples.add([worst.frequency])[0]
             samples.cuts.append((int(row), float(np.clip(centre_inertia / worst.inertia - 1.0, -radius, radius))))
         ws, t, _ = dense.responses(z)
-        value, _ = real_delta_envelope(ws, t, radius)
+        value = real_delta_envelope(ws, t, radius).value
         peaks = np.flatnonzero((value[1:-1] >= value[:-2]) & (value[1:-1] >= value[2:])) + 1
         peaks = peaks[np.argsort(-value[peaks])][:_PEAKS_PER_STEP]
         samples.add(dense.omega[peaks])
@@ -276,7 +289,7 @@ def refine_robust_youla(problem, coefficients, *, omega, radius: float, centre_i
                 break
             continue
         ws, t, _ = samples.responses(z)
-        predicted = float(np.max(real_delta_envelope(ws, t, radius)[0]))
+        predicted = float(np.max(real_delta_envelope(ws, t, radius).value))
         worst = certify(z / scale)
         accepted = math.isfinite(worst.value) and worst.value < best.value * (1 - _ACCEPT_RTOL)
         add_cuts(z, worst)

@@ -35,7 +35,7 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.robust.inertia_range import InertiaRange
 from hinfdesign.numerics.norms import NormCertificate, hinf_norm
 from hinfdesign.numerics.polynomials import strip_common_origin_roots, tf_coefficients, trim
-from hinfdesign.robust.envelope import SensitivityEnvelope, weight_times_s2
+from hinfdesign.robust.envelope import Envelope, SensitivityEnvelope, weight_times_s2
 from hinfdesign.validation import require_positive
 from hinfdesign.paper.weights import high_frequency_gain, sensitivity_weight
 
@@ -181,14 +181,35 @@ def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.
     return control.tf(num, den)
 
 
-def weighted_sensitivity_envelope(controller, inertia_range, omega, *, weight=None) -> tuple[np.ndarray, np.ndarray]:
-    """Return (max over I in the interval of |W S_I(j w)|, the maximising I) at each ``omega``."""
+def weighted_sensitivity_envelope(controller, inertia_range, omega, *, weight=None) -> Envelope:
+    """max over I in the interval of |W S_I(j w)|, and the maximising I, at each ``omega``.
+
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C.
+    inertia_range : InertiaRange or (float, float)
+        The interval of inertias.
+    omega : array_like
+        Frequencies (rad/s).
+    weight : control.TransferFunction, optional
+        W(s); default Eq. (20) with the paper's values.
+
+    Returns
+    -------
+    Envelope
+        ``value`` = max_I |W S_I(j w)| (not squared), ``maximiser`` = the maximising I.
+
+    References
+    ----------
+    :mod:`hinfdesign.robust.envelope` (the closed form of the maximum over I).
+    """
     lo_hi = InertiaRange.of(inertia_range)
     _, feedback, _ = _split(controller, None)
     n, d = tf_coefficients(feedback)
     wn, wd = weight_times_s2(sensitivity_weight() if weight is None else weight)
-    value, inertia = SensitivityEnvelope(n, d, wn, wd, lo_hi.minimum, lo_hi.maximum).evaluate(omega)
-    return np.sqrt(value), inertia
+    env = SensitivityEnvelope(n, d, wn, wd, lo_hi.minimum, lo_hi.maximum).evaluate(omega)
+    return Envelope(value=np.sqrt(env.value), maximiser=env.maximiser)
 
 
 def worst_case_weighted_sensitivity(controller, inertia_range, *, weight=None,
@@ -227,7 +248,7 @@ def worst_case_weighted_sensitivity(controller, inertia_range, *, weight=None,
     w_inf = high_frequency_gain(weight)
 
     omega = _grid(n, d, wn, wd, rng, grid_points)
-    values, _ = env.evaluate(omega)
+    values = env.evaluate(omega).value
     candidates = [0.0]
     interior = np.flatnonzero((values[1:-1] >= values[:-2]) & (values[1:-1] >= values[2:])) + 1
     brackets = [(omega[i - 1], omega[i + 1]) for i in interior[np.argsort(-values[interior])][:_REFINE_TOP]]
@@ -237,7 +258,8 @@ def worst_case_weighted_sensitivity(controller, inertia_range, *, weight=None,
     for lo_w, hi_w in brackets:
         candidates.append(_refine(env, lo_w, hi_w))
     cand = np.asarray(candidates)
-    cand_values, cand_inertia = env.evaluate(cand)
+    cand_env = env.evaluate(cand)
+    cand_values, cand_inertia = cand_env.value, cand_env.maximiser
     best = int(np.argmax(cand_values))
     value, frequency, inertia = math.sqrt(cand_values[best]), float(cand[best]), float(cand_inertia[best])
     piece = "minimum" if inertia == rng.minimum else "maximum" if inertia == rng.maximum else "interior"
@@ -333,7 +355,7 @@ def _first_unstable(intervals, rng: InertiaRange) -> float | None:
 
 def _refine(env: SensitivityEnvelope, lo_w: float, hi_w: float) -> float:
     lo_w, hi_w = max(lo_w, 1e-300), max(hi_w, 2e-300)
-    result = scipy.optimize.minimize_scalar(lambda x: -env.evaluate(math.exp(x))[0][0],
+    result = scipy.optimize.minimize_scalar(lambda x: -env.evaluate(math.exp(x)).value[0],
                                             bounds=(math.log(lo_w), math.log(hi_w)), method="bounded",
                                             options={"xatol": 1e-10})
     return math.exp(result.x)

@@ -161,6 +161,14 @@ def control_sensitivity(controller, inertia: float) -> control.TransferFunction:
     return control.tf(inertia * np.polymul(num, [1.0, 0.0, 0.0]), chi)
 
 
+@dataclass(frozen=True)
+class _Split:
+    """The two parts of J(x): performance on the grid (inf if not robustly stable) and the gain violation."""
+
+    performance: float
+    violation: float
+
+
 class _Objective:
     """J(x) on a frequency grid, with exact robust stability and the exact penalty."""
 
@@ -174,32 +182,33 @@ class _Objective:
         probe = SensitivityEnvelope.build([1.0], [1.0], rng, weight)
         self.wn, self.wd = probe.wn, probe.wd
 
-    def split(self, x) -> tuple[float, float]:
+    def split(self, x) -> _Split:
         """(performance on the grid, relative violation of the gain constraint); inf if not robustly stable."""
         n, d = _polynomials(self.structure, np.exp(x))
         gains = stable_gain_intervals(np.polymul([1.0, 0.0, 0.0], d), n)  # g = 1/I
         g_lo, g_hi = 1.0 / self.rng.maximum, 1.0 / self.rng.minimum
         if not any(lo < g_lo and g_hi < hi for lo, hi in gains):
-            return math.inf, math.inf
+            return _Split(performance=math.inf, violation=math.inf)
         chi = np.polyadd(self.rng.minimum * np.polymul([1.0, 0.0, 0.0], d), n)
         omega = np.concatenate([_BASE_GRID, _POLE_GRID * np.max(np.abs(np.roots(chi))), self.omega_extra])
         if self.scenarios is None:
-            values, _ = SensitivityEnvelope(n, d, self.wn, self.wd, self.rng.minimum, self.rng.maximum
-                                            ).evaluate(omega)
+            values = SensitivityEnvelope(n, d, self.wn, self.wd, self.rng.minimum, self.rng.maximum
+                                         ).evaluate(omega).value
             perf = math.sqrt(float(np.max(values)))
         else:
-            perf = max(math.sqrt(float(np.max(SensitivityEnvelope(n, d, self.wn, self.wd, i, i).evaluate(omega)[0])))
+            perf = max(math.sqrt(float(np.max(SensitivityEnvelope(n, d, self.wn, self.wd, i, i).evaluate(omega).value)))
                        for i in self.scenarios)
         s = 1j * omega
         c = np.polyval(n, s) / np.polyval(d, s)
         centre = self.rng.centre_gain_inertia
         cs_peak = float(np.max(np.abs(c * centre * s**2 / (centre * s**2 + c))))
         cs_peak = max(cs_peak, abs(n[0] / d[0]) if n.size == d.size else 0.0)
-        return max(perf, self.floor), max(0.0, cs_peak / self.c_max - 1.0)
+        return _Split(performance=max(perf, self.floor), violation=max(0.0, cs_peak / self.c_max - 1.0))
 
     def __call__(self, x) -> float:
         self.evaluations += 1
-        perf, violation = self.split(x)
+        part = self.split(x)
+        perf, violation = part.performance, part.violation
         return perf + self.penalty * violation if math.isfinite(perf) else 1e300
 
 
@@ -265,7 +274,7 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
 
     objective = _Objective(structure, rng, scenarios, weight, c_max, omega_extra=[])
     start_values = [objective.split(x) for x in start_points]
-    feasible = [v[0] for v in start_values if math.isfinite(v[0])]
+    feasible = [v.performance for v in start_values if math.isfinite(v.performance)]
     if not feasible:
         raise InfeasibleDesignError(f"no start of the {structure} search is stable on I in {rng}")
     objective.penalty = _PENALTY * min(feasible)
@@ -278,8 +287,8 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
 
     finals = []
     best_x, best_f = None, math.inf
-    for x0, (perf, _) in zip(start_points, start_values):
-        if not math.isfinite(perf):
+    for x0, start in zip(start_points, start_values):
+        if not math.isfinite(start.performance):
             finals.append(math.inf)
             continue
         x, f = search(x0)
@@ -292,7 +301,7 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
         feedback = structured_controller(structure, np.exp(best_x))
         worst = worst_case_weighted_sensitivity(feedback, rng, weight=weight)
         cs = _peak(control_sensitivity(feedback, centre))
-        perf_grid, _ = objective.split(best_x)
+        perf_grid = objective.split(best_x).performance
         cuts = []
         if scenarios is None and worst.value > perf_grid * (1 + _CUT_RTOL) and math.isfinite(worst.frequency):
             cuts.append(worst.frequency)
@@ -311,9 +320,9 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
     controller = JointController(name=f"structured-{structure}", feedback=feedback, inertia_est=centre,
                                  feedforward=True, design=params)
     return StructuredDesign(structure=structure, parameters=params, controller=controller, inertia_range=rng,
-                            scenarios=scenarios, objective=objective.split(best_x)[0], worst_case=worst,
+                            scenarios=scenarios, objective=objective.split(best_x).performance, worst_case=worst,
                             control_sensitivity=cs.value, max_control_sensitivity=c_max,
-                            start_objectives=tuple(v[0] for v in start_values), final_objectives=tuple(finals),
+                            start_objectives=tuple(v.performance for v in start_values), final_objectives=tuple(finals),
                             evaluations=objective.evaluations, rounds=rounds,
                             seconds=time.perf_counter() - started)
 

@@ -63,8 +63,8 @@ def run(*, batch: int = 1_000_000, small: int = 200, repeats: int = 3, seed: int
                                                   "daqp m=2": small_n, **dict.fromkeys(grid, small_n),
                                                   "cvxpy re-solve m=2": ref_n, "cvxpy reference m=2": ref_n})
     ref_sub = small.subset(np.arange(small_n) < ref_n)
-    ref, _ = solve_reference(ref_sub)
-    ref8, _ = solve_reference(p8.subset(np.arange(small_n) < ref_n))
+    ref = solve_reference(ref_sub).forces
+    ref8 = solve_reference(p8.subset(np.arange(small_n) < ref_n)).forces
     scale = 1.0 + np.max(np.abs(ref))
     disagreement = {
         "nullspace m=2": float(np.max(np.abs(solve_nullspace(ref_sub).forces - ref)) / scale),

@@ -46,7 +46,7 @@ def run(config, context) -> SectionResult:
     fig, axes = new_figure(1, 1, width=7.5, height=4.5)
     columns = {"omega_rad_s": omega}
     for i, (label, controller) in enumerate(controllers.items()):
-        envelope, _ = weighted_sensitivity_envelope(controller, span, omega)
+        envelope = weighted_sensitivity_envelope(controller, span, omega).value
         axes[0, 0].loglog(omega, envelope, label=label)
         columns[f"envelope_{i}"] = envelope
     axes[0, 0].set_xlabel("frequency (rad/s)")

@@ -39,7 +39,8 @@ def test_mimo_matches_grid_and_frequency_response():
     a = np.array([[-1.0, 2.0], [-3.0, -0.5]])
     system = control.ss(a, np.eye(2), np.array([[1.0, 0.0], [1.0, 1.0]]), np.zeros((2, 2)))
     cert = hinf_norm(system)
-    value, w = grid_peak(system, points=5000)
+    peak = grid_peak(system, points=5000)
+    value, w = peak.gain, peak.frequency
     assert cert.value == pytest.approx(value, rel=1e-7)
     response = frequency_response(system, np.array([w]))[0]
     assert np.linalg.svd(response, compute_uv=False)[0] == pytest.approx(value, rel=1e-12)
@@ -56,7 +57,7 @@ def test_peak_just_above_the_value_at_infinity():
     num_c, den_c = np.squeeze(lead.num[0][0]), np.squeeze(lead.den[0][0])
     plant_den = [inertia, 0.0, 0.0]
     cs = control.tf(np.polymul(num_c, plant_den), np.polyadd(np.polymul(den_c, plant_den), num_c))
-    reference, _ = grid_peak(cs, points=20000)
+    reference = grid_peak(cs, points=20000).gain
     cert = hinf_norm(cs)
     assert reference > 3 * math.sqrt(0.3) * 225 * 1.0017
     assert cert.consistent and cert.upper >= reference * (1 - 1e-12)

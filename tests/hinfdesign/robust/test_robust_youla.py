@@ -161,11 +161,12 @@ def test_real_delta_envelope_against_a_delta_sweep():
     t = rng.normal(size=50) + 1j * rng.normal(size=50)
     deltas = np.linspace(-0.7, 0.7, 20001)
     sweep = np.max(np.abs(ws)[:, None] / np.abs(1 + deltas[None, :] * t[:, None]), axis=1)
-    value, delta = real_delta_envelope(ws, t, 0.7)
+    env = real_delta_envelope(ws, t, 0.7)
+    value, delta = env.value, env.maximiser
     assert np.all(np.abs(delta) <= 0.7)
     assert np.all(value >= sweep * (1 - 1e-12))
     assert value == pytest.approx(sweep, rel=1e-4)  # the delta sample spacing 7e-5
-    assert real_delta_envelope([1.0], [-2.0], 0.7)[0][0] == math.inf  # 1 + 0.5 (-2) = 0
+    assert real_delta_envelope([1.0], [-2.0], 0.7).value[0] == math.inf  # 1 + 0.5 (-2) = 0
 
 
 def test_tiny_gain_budget_is_infeasible():

@@ -108,7 +108,8 @@ def test_envelope_is_the_maximum_over_inertia():
     controller = control.tf([36.0, 1043.0, 959.0], [1.0, 42.0, 57.0])
     weight = sensitivity_weight(2.0)
     omega = np.geomspace(0.5, 50.0, 40)
-    envelope, maximiser = weighted_sensitivity_envelope(controller, (0.18, 0.43), omega, weight=weight)
+    env = weighted_sensitivity_envelope(controller, (0.18, 0.43), omega, weight=weight)
+    envelope, maximiser = env.value, env.maximiser
     inertias = np.linspace(0.18, 0.43, 2001)
     s = 1j * omega
     c = control.frequency_response(controller, omega).complex
