@@ -33,6 +33,17 @@ def min_two_norm_forces(J, tau) -> np.ndarray:
 
     Their resultant is orthogonal to the nullspace of ``J^T`` (Sec. 3.1): no
     internal force.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m)
+        Jacobians of a one-degree-of-freedom joint (Eq. 7).
+    tau : array_like, shape (...)
+        Torques.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m)
     """
     j, t = _single_dof(J, tau)
     return j * (t / np.einsum("...i,...i->...", j, j))[..., None]
@@ -42,8 +53,20 @@ def weighted_two_norm_forces(J, tau, *, weights=None) -> np.ndarray:
     """Minimiser of ``f^T W f`` subject to ``J^T f = tau`` for ``J`` of shape ``(..., m, n)``.
 
     ``f = W^-1 J (J^T W^-1 J)^-1 tau`` (Eq. 8 with the metric ``W``; ``W = I``
-    gives the pseudo-inverse). ``weights`` is ``None``, a positive vector (the
-    diagonal of ``W``) or a symmetric positive definite ``(m, m)`` matrix.
+    gives the pseudo-inverse).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+        Jacobians, full column rank.
+    tau : array_like, shape (..., n)
+        Torques.
+    weights : array_like, optional
+        ``None``, a positive vector (the diagonal of ``W``) or a symmetric positive definite ``(m, m)`` matrix.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m)
     """
     j = require_finite_array("J", J)
     t = require_finite_array("tau", tau)
@@ -66,6 +89,17 @@ def min_inf_norm_forces(J, tau) -> np.ndarray:
     ``||f||_inf`` is ``|tau| / ||J||_1``. Actuators with ``j_i = 0`` may take any
     force within that magnitude; this returns 0 for them (the least 2-norm
     minimiser). Every other force has magnitude ``|tau| / ||J||_1``.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m)
+        Jacobians of a one-degree-of-freedom joint.
+    tau : array_like, shape (...)
+        Torques.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m)
     """
     j, t = _single_dof(J, tau)
     return np.sign(j) * (t / np.sum(np.abs(j), axis=-1))[..., None]
@@ -77,6 +111,17 @@ def min_one_norm_forces(J, tau) -> np.ndarray:
     ``|tau| = |sum j_i f_i| <= max|j_i| ||f||_1``, with equality when only
     actuators with ``|j_i| = max|j|`` work, with ``sgn(f_i) = sgn(j_i tau)``.
     Ties share the torque equally (the least 2-norm minimiser).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m)
+        Jacobians of a one-degree-of-freedom joint.
+    tau : array_like, shape (...)
+        Torques.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m)
     """
     j, t = _single_dof(J, tau)
     mag = np.abs(j)
@@ -109,9 +154,14 @@ def preload_direction(J, gamma=None) -> np.ndarray:
     Parameters
     ----------
     J : array_like, shape (..., 2)
+        Jacobians (Eq. 7).
     gamma : array_like, optional
         When given, Eq. 10 is evaluated as printed, case by case; it agrees with
         the reading above on the joint's valid range.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
     """
     j = require_finite_array("J", J)
     if j.ndim < 1 or j.shape[-1] != 2:
@@ -134,6 +184,15 @@ def nullspace_direction(J) -> np.ndarray:
     ``n_i = (-1)^i det(J without row i)`` (rows counted from 0), normalised. For
     ``m = 2`` it is ``[j2, -j1] / ||J||``, the reading of Eq. 10 in
     :func:`preload_direction`, and it is continuous in ``J``.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n) or (..., 2)
+        Jacobians of full column rank.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m)
     """
     j = require_finite_array("J", J)
     if j.ndim < 2 or j.shape[-2] != j.shape[-1] + 1:
@@ -155,6 +214,19 @@ def two_norm_with_preload(J, tau, preload) -> np.ndarray:
     """Minimum 2-norm forces plus an internal force ``F_pl n`` (Eq. 8 + Sec. 3.3, ``m = 2``).
 
     ``J^T n = 0``, so the torque is unchanged and ``n^T f = F_pl``.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., 2)
+        Jacobians.
+    tau : array_like, shape (...)
+        Torques.
+    preload : array_like
+        F_pl (N), broadcast against ``tau``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
     """
     f = min_two_norm_forces(J, tau)
     pl = require_finite_array("preload", preload)
@@ -166,6 +238,19 @@ def blended_forces(J, tau, weight) -> np.ndarray:
 
     Both allocations are linear in ``tau``, so the blend produces ``tau``
     exactly; ``weight = 1`` is the 2-norm and ``weight = 0`` the infinity-norm.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m)
+        Jacobians.
+    tau : array_like, shape (...)
+        Torques.
+    weight : float or array_like
+        In [0, 1].
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m)
     """
     w = require_in_range("weight", weight, 0.0, 1.0)
     t = require_finite_array("tau", tau)

@@ -106,7 +106,18 @@ class JointGeometry:
         return (self.psi - math.pi, math.pi)
 
     def lengths(self, gamma) -> tuple[np.ndarray, np.ndarray]:
-        """Actuator lengths ``rho1, rho2`` at joint angle ``gamma`` (Eqs. 1-2)."""
+        """Actuator lengths ``rho1, rho2`` at joint angle ``gamma`` (Eqs. 1-2).
+
+        Parameters
+        ----------
+        gamma : array_like
+            Joint angles (rad).
+
+        Returns
+        -------
+        rho1, rho2 : numpy.ndarray
+            Lengths (m), the shape of ``gamma``.
+        """
         g = self._angles(gamma)
         lam, r = self.lam, self.crank
         rho1 = np.sqrt(lam**2 + r**2 - 2.0 * lam * r * np.cos(g))
@@ -123,6 +134,16 @@ class JointGeometry:
         ambiguity, and it also keeps each arccos away from its steep end at the
         actuator's shortest length (``gamma = 0`` for Eq. 3, ``gamma = psi`` for
         Eq. 4), where ``d gamma / d rho`` is unbounded.
+
+        Parameters
+        ----------
+        rho1, rho2 : array_like
+            Measured lengths (m).
+
+        Returns
+        -------
+        numpy.ndarray
+            Joint angles (rad) in :attr:`angle_range`.
         """
         r1 = self._lengths("rho1", rho1)
         r2 = self._lengths("rho2", rho2)
@@ -133,7 +154,18 @@ class JointGeometry:
         return np.where(r1 > r2, np.arccos(c1), self.psi - np.arccos(c2))  # Eq. 3 / Eq. 4
 
     def jacobian(self, gamma) -> np.ndarray:
-        """``J = d rho / d gamma`` of shape ``gamma.shape + (2,)`` (Eq. 7); ``tau = J^T f`` (Eq. 6)."""
+        """``J = d rho / d gamma`` (Eq. 7); the joint torque is ``tau = J^T f`` (Eq. 6).
+
+        Parameters
+        ----------
+        gamma : array_like
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray, shape gamma.shape + (2,)
+            (m / rad).
+        """
         g = self._angles(gamma)
         rho1, rho2 = self.lengths(g)
         lam_r = self.lam * self.crank

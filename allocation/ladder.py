@@ -1,14 +1,14 @@
-"""``allocate``: one entry point over the solver ladder (issue 3).
+"""``allocate``: one entry point over the solver ladder.
 
 ``method="auto"`` picks the fastest exact path that applies:
 
 1. ``"closed_form"`` -- no limits and no preload: Eq. 8 (weighted, any n),
    Eq. 9 and the 1-norm form for ``n = 1`` (:mod:`allocation.closed_forms`);
 2. ``"nullspace"`` -- ``m = n + 1``: the exact vectorised solver
-   (:mod:`allocation.nullspace_solver`); samples it leaves (saturated with
+   (:mod:`allocation.solvers.nullspace`); samples it leaves (saturated with
    ``n >= 2`` or with a minimum preload) go to DAQP, and ``method`` then reads
    ``"nullspace+daqp"``;
-3. ``"daqp"`` -- anything else (:mod:`allocation.dense_solver`);
+3. ``"daqp"`` -- anything else (:mod:`allocation.solvers.dense`);
 4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.cvxpy_reference`),
    only on request.
 
@@ -84,14 +84,44 @@ def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=No
 
 
 def closed_form_applies(problem: AllocationProblem) -> bool:
-    """No limits, no preload, and the norm has a closed form for this ``n`` and these weights."""
+    """Whether a closed form solves ``problem``: no limits, no preload, and a closed form for this norm.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated problem.
+
+    Returns
+    -------
+    bool
+        True for the 2-norm, and for the infinity- and 1-norm with ``n = 1`` and diagonal (or no) weights.
+    """
     if problem.has_limits or problem.has_preload:
         return False
     return problem.norm == "2" or (problem.n == 1 and (problem.weights is None or problem.weights.ndim == 1))
 
 
 def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> AllocationResult:
-    """Solve a validated problem with ``method`` and assemble the result."""
+    """Solve a validated problem with ``method`` and assemble the result.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        From :func:`allocation.problem.build_problem`.
+    method : {"auto", "closed_form", "nullspace", "daqp", "cvxpy"}
+        The rung of the ladder (module docstring); ``"auto"`` picks the fastest exact one.
+
+    Returns
+    -------
+    AllocationResult
+
+    Raises
+    ------
+    InvalidArgumentError
+        ``method="closed_form"`` on a problem it does not solve.
+    SolverError
+        A numerical solver failed; carries its status.
+    """
     if method == "auto":
         method = ("closed_form" if closed_form_applies(problem)
                   else "nullspace" if problem.m == problem.n + 1 else "daqp")
@@ -136,7 +166,24 @@ def _closed_form(problem: AllocationProblem) -> np.ndarray:
 
 
 def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal") -> AllocationResult:
-    """Achieved torque, error, saturation, active bounds and preload of ``forces`` (N, m)."""
+    """Achieved torque, error, saturation, active bounds and preload of ``forces``.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        The problem the forces solve.
+    forces : numpy.ndarray, shape (N, m)
+        The solver's forces.
+    method : str
+        The solver's name, recorded in the result.
+    status : str, optional
+        The solver's status, recorded in the result.
+
+    Returns
+    -------
+    AllocationResult
+        Unbatched (one sample) when the problem was.
+    """
     torque = np.einsum("kij,ki->kj", problem.J, forces)
     error = torque - problem.tau
     scale = 1.0 + np.max(np.abs(problem.tau), axis=1)

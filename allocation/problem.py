@@ -1,6 +1,6 @@
 """The allocation problem, its validation, and the result every solver returns.
 
-Problem (issue 3): forces ``f`` in R^m produce joint torques ``tau = J^T f``
+Problem: forces ``f`` in R^m produce joint torques ``tau = J^T f``
 in R^n (Eq. 6). In lexicographic order:
 
 1. box limits ``fmin <= f <= fmax`` (tightened by rate limits) are hard;
@@ -92,7 +92,17 @@ class AllocationProblem:
         return self.preload_force is not None
 
     def subset(self, mask: np.ndarray) -> "AllocationProblem":
-        """The samples where ``mask`` is true, as a batched problem."""
+        """The samples where ``mask`` is true, as a batched problem.
+
+        Parameters
+        ----------
+        mask : numpy.ndarray, shape (N,)
+            Boolean selection of samples.
+
+        Returns
+        -------
+        AllocationProblem
+        """
         pick = (lambda a: None if a is None else a[mask])
         return AllocationProblem(J=self.J[mask], tau=self.tau[mask], norm=self.norm, fmin=self.fmin[mask],
                                  fmax=self.fmax[mask], weights=self.weights, priority=self.priority,
@@ -126,6 +136,12 @@ class AllocationResult:
     extra: dict = field(default_factory=dict, compare=False, repr=False)
 
     def to_dict(self) -> dict:
+        """The result as a JSON-ready dict (arrays as lists).
+
+        Returns
+        -------
+        dict
+        """
         out = {"forces": self.forces, "torque": self.torque, "torque_error": self.torque_error,
                "saturated": self.saturated, "active": self.active, "method": self.method, "norm": self.norm,
                "status": self.status}
@@ -148,7 +164,23 @@ class AllocationResult:
 
 def build_problem(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
                   previous=None, rate_limit=None, dt=None) -> AllocationProblem:
-    """Validate the arguments of :func:`allocation.allocate` into an :class:`AllocationProblem`."""
+    """Validate the arguments of :func:`allocation.allocate` into an :class:`AllocationProblem`.
+
+    Parameters
+    ----------
+    J, tau, norm, fmin, fmax, preload, weights, priority, previous, rate_limit, dt
+        As :func:`allocation.allocate`.
+
+    Returns
+    -------
+    AllocationProblem
+        Batched arrays (N samples), the box tightened by the rate limits.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Naming the first invalid argument, its value and the allowed range.
+    """
     norm = require_choice("norm", str(norm), NORMS)
     j = require_finite_array("J", J, ndim=(1, 2, 3))
     t = require_finite_array("tau", tau, ndim=(0, 1, 2))
@@ -297,6 +329,16 @@ def reachable_preload(problem: AllocationProblem) -> np.ndarray | None:
 
     ``max d^T f`` over the box is separable: ``sum_i max(d_i fmin_i, d_i fmax_i)``
     (and ``min`` likewise), so no solver is needed.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated problem.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        ``(N,)`` preload forces, None without a preload.
     """
     if problem.preload_force is None:
         return None

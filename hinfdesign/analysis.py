@@ -15,7 +15,7 @@ breakpoints stability is constant and is decided at one interior point. This
 gives the exact stable intervals (no grid), hence both gain margins and the
 set of stable inertia ratios I/I_hat. The phase margin uses the exact
 crossovers, the positive roots of |n_L(jw)|^2 - |d_L(jw)|^2; the peaks of |S|
-and |T| are certified by :func:`hinfdesign.norms.hinf_norm`.
+and |T| are certified by :func:`hinfdesign.numerics.norms.hinf_norm`.
 """
 
 from __future__ import annotations
@@ -77,6 +77,12 @@ class LoopAnalysis:
         return _db(self.gain_margin_lower)
 
     def to_dict(self) -> dict:
+        """The analysis as a dict of its fields (poles as Python complex numbers, for :mod:`studies.jsonio`).
+
+        Returns
+        -------
+        dict
+        """
         return {
             "controller": self.controller, "inertia": self.inertia, "inertia_est": self.inertia_est,
             "stable": self.stable, "gain_margin": self.gain_margin, "gain_margin_db": self.gain_margin_db,
@@ -116,7 +122,18 @@ def _db(factor: float) -> float:
 
 
 def stable_gain_intervals(p, q) -> tuple[tuple[float, float], ...]:
-    """Exact intervals of g in (0, inf) for which p(s) + g q(s) is Hurwitz (module docstring)."""
+    """Exact intervals of g in (0, inf) for which p(s) + g q(s) is Hurwitz (module docstring).
+
+    Parameters
+    ----------
+    p, q : array_like
+        Real polynomial coefficients, highest power first.
+
+    Returns
+    -------
+    tuple of (float, float)
+        Disjoint open intervals (lo, hi), sorted; hi may be inf; empty if no g > 0 stabilises.
+    """
     p, q = trim(p), trim(q)
     omega0 = frequency_scale(p, q)
     p_s, q_s = scaled(p, omega0), scaled(q, omega0)
@@ -149,7 +166,20 @@ def stable_gain_intervals(p, q) -> tuple[tuple[float, float], ...]:
 
 
 def closed_loop_polynomial(controller, inertia: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Return (chi, p, q): chi = p + q with p = I s^2 d_C and q = n_C."""
+    """The characteristic polynomial of C/(I s^2) and its two parts.
+
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C = n_C / d_C.
+    inertia : float
+        I > 0.
+
+    Returns
+    -------
+    chi, p, q : numpy.ndarray
+        chi = p + q with p = I s^2 d_C and q = n_C.
+    """
     inertia = require_positive("inertia", inertia)
     num_c, den_c = tf_coefficients(_feedback(controller))
     p = inertia * np.polymul([1.0, 0.0, 0.0], den_c)
@@ -198,10 +228,22 @@ def stable_inertia_ratios(controller: JointController) -> tuple[tuple[float, flo
 
 
 def phase_margin(num_l, den_l) -> tuple[float, float]:
-    """Return (phase margin in degrees, crossover in rad/s) of L = num/den, exact crossovers.
+    """The phase margin of L = num/den at its exact crossovers.
 
     The margin is the smallest 180 + arg L(j w_c) (wrapped to (-180, 180]) over all
-    crossovers |L(j w_c)| = 1; (inf, nan) when |L| never crosses 1.
+    crossovers |L(j w_c)| = 1, the positive roots of |num(j w)|^2 - |den(j w)|^2.
+
+    Parameters
+    ----------
+    num_l, den_l : array_like
+        Loop numerator and denominator, highest power first.
+
+    Returns
+    -------
+    margin : float
+        Degrees; inf when |L| never crosses 1.
+    crossover : float
+        The crossover of the smallest margin (rad/s); nan when there is none.
     """
     num_l, den_l = trim(num_l), trim(den_l)
     omega0 = frequency_scale(num_l, den_l)
@@ -225,13 +267,45 @@ def phase_margin(num_l, den_l) -> tuple[float, float]:
 
 
 def sensitivity_functions(controller, inertia: float) -> tuple[control.TransferFunction, control.TransferFunction]:
-    """Return (S, T) of the loop C/(I s^2), formed from polynomials without cancellation."""
+    """S and T of the loop C/(I s^2), formed from polynomials without cancellation.
+
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C.
+    inertia : float
+        I > 0.
+
+    Returns
+    -------
+    sensitivity, complementary : control.TransferFunction
+        S = p / chi and T = q / chi (:func:`closed_loop_polynomial`).
+    """
     chi, p, q = closed_loop_polynomial(controller, inertia)
     return control.tf(p, chi), control.tf(q, chi)
 
 
 def loop_response(controller, inertia: float, omega) -> LoopResponse:
-    """Evaluate L, S, T at the frequencies ``omega`` (rad/s)."""
+    """L, S and T of the loop C/(I s^2) at the frequencies ``omega``.
+
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C.
+    inertia : float
+        I > 0.
+    omega : array_like
+        Frequencies (rad/s), one-dimensional, finite.
+
+    Returns
+    -------
+    LoopResponse
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``omega`` or ``inertia`` is invalid.
+    """
     omega = require_finite_array("omega", omega, ndim=(1,))
     inertia = require_positive("inertia", inertia)
     num_c, den_c = tf_coefficients(_feedback(controller))
@@ -243,8 +317,19 @@ def loop_response(controller, inertia: float, omega) -> LoopResponse:
 def analyze_loop(controller: JointController, *, inertia: float | None = None) -> LoopAnalysis:
     """Analyse ``controller`` on the true inertia ``inertia`` (default: its own I_hat).
 
-    Returns margins, crossover, certified peaks of |S| and |T|, closed-loop poles
-    and the exact stable set of inertia ratios.
+    Parameters
+    ----------
+    controller : JointController
+        The controller with its design inertia I_hat.
+    inertia : float, optional
+        The true inertia I.
+
+    Returns
+    -------
+    LoopAnalysis
+        Stability, both gain margins and the phase margin (exact, module docstring),
+        the peaks of |S| and |T| certified by :func:`hinfdesign.numerics.norms.hinf_norm`,
+        the closed-loop poles and the exact stable set of inertia ratios.
     """
     inertia = controller.inertia_est if inertia is None else require_positive("inertia", inertia)
     chi, p, q = closed_loop_polynomial(controller, inertia)

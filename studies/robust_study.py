@@ -1,12 +1,12 @@
 """A controller designed for a range of inertias, beside the paper's baselines (``jointdesign robust``).
 
 The study (:func:`robust_study`) designs for I in [I_min, I_max] by the convex
-Youla method (:mod:`hinfdesign.robust_youla`) or by fixed-structure tuning
-(:mod:`hinfdesign.structured`), then reports for the design and for the
+Youla method (:mod:`hinfdesign.robust.robust_youla`) or by fixed-structure tuning
+(:mod:`hinfdesign.robust.structured`), then reports for the design and for the
 paper's lead (Eq. 22) and servo PID (Eqs. 12-17), both designed for the
 geometric-mean inertia sqrt(I_min I_max): the nominal ||W S||_inf at the
 controller's own I_hat, the exact worst case over the range with the inertia
-where it occurs (:mod:`hinfdesign.robustness`), the exact set of stable
+where it occurs (:mod:`hinfdesign.robust.robustness`), the exact set of stable
 inertia ratios, and, unless ``--no-simulate``, the RMS tracking error of the
 simulated joint (:mod:`studies.nonlinear_sweep`, experiment-like trajectory)
 at a few inertias across the range.

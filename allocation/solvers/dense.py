@@ -4,7 +4,7 @@ Chosen after measurement (``shared/notes/peers.md``): DAQP answers these tiny
 QPs in about 4 us, against 30-50 us for Clarabel set up directly and about
 1 ms for a cvxpy re-solve. The problem is that of :mod:`allocation.problem`,
 with the (reachable, :func:`allocation.problem.reachable_preload`) preload.
-A vectorised screen first sorts the samples by route (:mod:`allocation.dense_screen`). Equalities among the
+A vectorised screen first sorts the samples by route (:mod:`allocation.solvers.dense_screen`). Equalities among the
 bounds are written as such: a locked force (``fmin_i = fmax_i``) and a
 preload at the extreme ``d^T f`` the box allows, which is the box vertex
 ``f_i = fmax_i`` (``d_i > 0``) or ``fmin_i`` (``d_i < 0``) and replaces the
@@ -34,17 +34,17 @@ preload row. Then, per sample:
    on the free forces ``R``, the face is ``E_R f_R = E_R f_1,R`` with
    ``E = [J^T; d^T]`` (the preload row where it is an equality). Where
    ``E_R`` has full column rank (the generic saturated case, certified by
-   :func:`~allocation.dense_face.clearly_full_column_rank` or an SVD) the face is the point
+   :func:`~allocation.solvers.dense_face.clearly_full_column_rank` or an SVD) the face is the point
    ``f_1`` and no more is solved. Otherwise the norm is minimised on the
    face, written with the fixed bounds and an orthonormal basis of the row
-   space of ``E_R`` (:func:`~allocation.dense_face.row_basis`): every equality row is then
+   space of ``E_R`` (:func:`~allocation.solvers.dense_face.row_basis`): every equality row is then
    independent of the others and of the fixed bounds, and ``f_1`` satisfies
    them all, so the face is not empty up to round-off (the former
    ``J^T f = tau*`` beside bounds implying it was reported empty by DAQP,
    ~1 sample in 2000);
 3. for the LP norms, the least 2-norm among the optimal forces, as in the
    other solvers: a QP over the LP's optimal face, read off its multipliers
-   (:mod:`allocation.dense_tiebreak`), skipped where DAQP's working set shows
+   (:mod:`allocation.solvers.dense_tiebreak`), skipped where DAQP's working set shows
    the face is a point.
 
 The 1-norm LP is ``min sum_i w_i (u_i + v_i)`` with ``u_i`` in
@@ -62,7 +62,7 @@ early, torque errors of 1e-5 were seen).
 Any DAQP exit flag other than optimal (or one of ``STEP1_DEFERRED`` in
 step 1, which step 2 settles) raises :class:`~hinfdesign.errors.SolverError` with the flag:
 a stage that should be feasible by construction but is reported infeasible
-is a failure, not a reason to return another stage's forces (:mod:`allocation.daqp_call`).
+is a failure, not a reason to return another stage's forces (:mod:`allocation.solvers.daqp_call`).
 """
 
 from __future__ import annotations
@@ -89,7 +89,23 @@ CHUNK = 1024
 
 
 def solve_dense(problem: AllocationProblem) -> np.ndarray:
-    """Forces ``(N, m)`` solving every sample of ``problem``."""
+    """Solve every sample of ``problem`` by the DAQP stages of the module docstring.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated problem.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, m)
+        The forces, clipped to the box.
+
+    Raises
+    ------
+    SolverError
+        DAQP returned a flag the stage does not accept (:mod:`allocation.solvers.daqp_call`).
+    """
     import daqp
 
     route, vertex = screen(problem)

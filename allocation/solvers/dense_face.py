@@ -6,7 +6,7 @@ certifies that cheaply from the Gram matrix ``E^T E`` (a determinant bound,
 no SVD); what it does not certify goes to :func:`row_basis`, an SVD whose
 orthonormal rows then write the face with independent equalities only.
 Used by the least-error face (step 2) and the LP tie-break (stage 3) of
-:mod:`allocation.dense_solver`.
+:mod:`allocation.solvers.dense`.
 """
 
 from __future__ import annotations
@@ -31,6 +31,20 @@ def clearly_full_column_rank(gram: np.ndarray, free: np.ndarray, rows: int) -> b
     the trace); ``det`` is the product of the pivots of Gaussian elimination. The Gram matrix resolves
     singular values only down to ~1e-8 ||E||, so the certificate asks POINT_CERTIFICATE ||E||; what it
     does not certify goes to the SVD (:func:`row_basis`).
+
+    Parameters
+    ----------
+    gram : numpy.ndarray, shape (m, m)
+        E^T E for the full ``E``.
+    free : numpy.ndarray
+        Indices of the free columns.
+    rows : int
+        Number of rows of ``E``.
+
+    Returns
+    -------
+    bool
+        True only when certified; False means "ask the SVD".
     """
     r = free.size
     if r > rows:
@@ -63,7 +77,19 @@ def clearly_full_column_rank(gram: np.ndarray, free: np.ndarray, rows: int) -> b
 
 
 def row_basis(E: np.ndarray, free: np.ndarray) -> np.ndarray:
-    """An orthonormal basis (rows) of the row space of ``E[:, free]``, singular values below FACE_RANK ||E|| dropped."""
+    """An orthonormal basis (rows) of the row space of ``E[:, free]``, singular values below FACE_RANK ||E|| dropped.
+
+    Parameters
+    ----------
+    E : numpy.ndarray
+        The face's equality rows.
+    free : numpy.ndarray
+        Indices of the free columns.
+
+    Returns
+    -------
+    numpy.ndarray, shape (rank, free.size)
+    """
     from scipy.linalg import lapack  # LAPACK's dgesdd without numpy.linalg's wrapper: half the time here
 
     sub = E[:, free]

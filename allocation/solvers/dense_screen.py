@@ -1,4 +1,4 @@
-"""Vectorised screening of a batch before the per-sample DAQP stages of :mod:`allocation.dense_solver`.
+"""Vectorised screening of a batch before the per-sample DAQP stages of :mod:`allocation.solvers.dense`.
 
 Two decisions are taken for all samples at once, with numpy only:
 
@@ -36,6 +36,18 @@ def screen(problem: AllocationProblem):
     torque outside is out of reach (for ``n = 1`` without preload, exactly then). For ``n >= 2`` the same
     test along ``y = tau`` (``tau^T J^T f <= sum_i max(y_i fmin_i, y_i fmax_i)`` with ``y = J tau``) catches
     most of the rest; the remainder is found out by DAQP in step 1.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated problem.
+
+    Returns
+    -------
+    route : numpy.ndarray, shape (N,)
+        ``EQUALITY``, ``VERTEX`` or ``LEAST_ERROR`` per sample.
+    vertex : numpy.ndarray, shape (N, m)
+        The nearest box vertex where the route is ``VERTEX``.
     """
     J, tau = problem.J, problem.tau
     with np.errstate(invalid="ignore"):  # 0 * inf where a bound is absent and J_ij = 0: that term is 0
@@ -67,12 +79,25 @@ def screen(problem: AllocationProblem):
 
 def preload_at_extreme(problem: AllocationProblem, preload: np.ndarray, box_lo: np.ndarray,
                        box_hi: np.ndarray) -> np.ndarray:
-    """Where the preload is the extreme ``d^T f`` of the box, fix the box vertex attaining it (in
-    ``box_lo``, ``box_hi``, in place) and return where its row is freed (``(N,)`` bool).
+    """Where the preload is the extreme ``d^T f`` of the box, fix the box vertex attaining it.
 
     ``{f in box : d^T f >= max}`` is the face ``f_i = fmax_i`` (``d_i > 0``), ``fmin_i`` (``d_i < 0``):
     as bounds it is exact, where the single row ``d^T f >= max`` beside the bounds was reported
     infeasible by DAQP (round-off at a vertex, as for ``J^T f = tau*``).
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated problem with a preload.
+    preload : numpy.ndarray, shape (N,)
+        The preload to enforce (:func:`allocation.problem.reachable_preload`).
+    box_lo, box_hi : numpy.ndarray, shape (N, m)
+        The box, modified in place where the preload is at its extreme.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N,)
+        Bool: where the preload row is freed (the vertex carries it).
     """
     p, d = problem, problem.preload_direction
     big = np.abs(d) > PRELOAD_EXTREME

@@ -1,7 +1,7 @@
-"""Stage 3 of :mod:`allocation.dense_solver`: the least 2-norm forces on the optimal face of an LP norm.
+"""Stage 3 of :mod:`allocation.solvers.dense`: the least 2-norm forces on the optimal face of an LP norm.
 
 The infinity- and 1-norm problems are LPs (variables ``f, t`` and ``u, v``
-with ``f = u - v``, :mod:`allocation.dense_solver`), whose optimum need not
+with ``f = u - v``, :mod:`allocation.solvers.dense`), whose optimum need not
 be unique; as the other solvers of the ladder, the dense solver returns the
 least 2-norm one. The optimal face of an LP is the set of feasible points
 satisfying with equality every constraint whose multiplier (in any one
@@ -16,7 +16,7 @@ have full rank, fix ``x``, and the face is the LP's own point: no QP is
 built. Otherwise a QP (``H = I``) over the face is solved: for the 1-norm
 directly in ``u, v`` (:func:`least_two_norm_split`), for the infinity-norm
 in ``f`` alone (:func:`least_two_norm`), unless a rank certificate
-(:mod:`allocation.dense_face`) shows the face is a point after all.
+(:mod:`allocation.solvers.dense_face`) shows the face is a point after all.
 """
 
 from __future__ import annotations
@@ -42,14 +42,27 @@ _WORKING_SET_SHORTCUT = True
 def least_two_norm_split(x, lam, A, upper, lower, sense, *, m, solve_qp):
     """Among forces with the optimal 1-norm, the least 2-norm one, from the LP in ``f = u - v``.
 
-    ``x = (u, v)``, ``lam`` are DAQP's optimum and multipliers of the LP with
-    rows ``A`` and bounds ``upper``, ``lower``, ``sense`` (variables, then
-    rows); ``solve_qp(H, c, A, upper, lower, sense, stage=...)`` returns the
-    solution of a QP. The face fixes every bound and row with a multiplier
-    at the side it marks. On it every point is optimal, so ``u_i v_i = 0``
-    (``w_i > 0``) and ``||u||^2 + ||v||^2 = ||f||^2``: the tie-break is the
-    strictly convex QP ``min ||(u, v)||^2`` over the face, which contains the
-    LP's own answer, so it is not empty.
+    The face fixes every bound and row with a multiplier at the side it marks.
+    On it every point is optimal, so ``u_i v_i = 0`` (``w_i > 0``) and
+    ``||u||^2 + ||v||^2 = ||f||^2``: the tie-break is the strictly convex QP
+    ``min ||(u, v)||^2`` over the face, which contains the LP's own answer, so it
+    is not empty.
+
+    Parameters
+    ----------
+    x, lam : numpy.ndarray
+        DAQP's optimum ``(u, v)`` and multipliers of the LP.
+    A, upper, lower, sense : numpy.ndarray
+        The LP's rows and its bounds and constraint types (variables, then rows).
+    m : int
+        Number of forces.
+    solve_qp : callable
+        ``solve_qp(H, c, A, upper, lower, sense, stage=...)`` returns the solution of a QP.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
+        The forces ``u - v``.
     """
     if _WORKING_SET_SHORTCUT and np.count_nonzero(np.abs(lam) > FACE_DUAL) >= len(x):
         return x[:m] - x[m:]  # 2 m independent working-set rows fix x: the LP optimum is unique
@@ -64,11 +77,7 @@ def least_two_norm_split(x, lam, A, upper, lower, sense, *, m, solve_qp):
 def least_two_norm(x, lam, A, upper, lower, sense, *, m, rows, weights, solve_qp):
     """Among forces with the optimal infinity-norm, the least 2-norm one.
 
-    ``x``, ``lam`` are DAQP's optimum and multipliers of the LP with rows
-    ``A`` (``rows`` torque and preload rows, then the ``2 m`` epigraph rows),
-    bounds ``upper``, ``lower`` and ``sense`` (variables, then rows);
-    ``solve_qp(H, c, A, upper, lower, sense, stage=...)`` returns the forces
-    of a QP. Written in ``f`` alone, the optimal face is:
+    Written in ``f`` alone, the LP's optimal face is:
 
     - stationarity in ``t`` gives ``sum_i (lam+_i + lam-_i) = 1`` (rows
       ``w_i f_i - t <= 0``, ``-w_i f_i - t <= 0``); with ``a`` the row of
@@ -81,6 +90,27 @@ def least_two_norm(x, lam, A, upper, lower, sense, *, m, rows, weights, solve_qp
     near-ties, and the face contains the LP's own answer, so it is not
     empty. If the equalities fix ``f`` (a unique LP optimum, the generic
     case) the LP's forces are returned without a second solve.
+
+    Parameters
+    ----------
+    x, lam : numpy.ndarray
+        DAQP's optimum and multipliers of the LP.
+    A : numpy.ndarray
+        The LP's rows: ``rows`` torque and preload rows, then the ``2 m`` epigraph rows.
+    upper, lower, sense : numpy.ndarray
+        Bounds and constraint types (variables, then rows).
+    m : int
+        Number of forces.
+    rows : int
+        Number of torque and preload rows.
+    weights : numpy.ndarray or None
+        The norm's weights ``w``.
+    solve_qp : callable
+        ``solve_qp(H, c, A, upper, lower, sense, stage=...)`` returns the forces of a QP.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
     """
     nx = len(x)
     if _WORKING_SET_SHORTCUT and np.count_nonzero(np.abs(lam) > FACE_DUAL) >= nx:

@@ -49,7 +49,18 @@ class NullspaceSolution:
 
 
 def solve_nullspace(problem: AllocationProblem) -> NullspaceSolution:
-    """Solve every sample of ``problem`` (``m = n + 1``) exactly where the answer is a clamp or a breakpoint."""
+    """Solve every sample of ``problem`` (``m = n + 1``) exactly where the answer is a clamp or a breakpoint.
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+        A validated problem with ``m = n + 1``.
+
+    Returns
+    -------
+    NullspaceSolution
+        Forces, and where they are final; the rest goes to :func:`allocation.solvers.dense.solve_dense`.
+    """
     if problem.m != problem.n + 1:
         raise InvalidArgumentError("method", "nullspace", f"used with m = n + 1 actuators, got m={problem.m}, "
                                                           f"n={problem.n}")

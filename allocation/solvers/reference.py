@@ -29,9 +29,11 @@ Stages (the problem of :mod:`allocation.problem`):
    forces whose norm is within ``NORM_SLACK`` (relative) of the optimum (ties,
    as everywhere here).
 
-Nothing here uses the fast solvers' answers, and there is no polishing: the
-numbers are Clarabel's, at tolerances ``CLARABEL_SETTINGS`` close to round-off
-(the scaled problems make them attainable). Statuses are judged by
+Nothing here uses the fast solvers' answers: the numbers are Clarabel's, at
+tolerances ``CLARABEL_SETTINGS`` close to round-off (the scaled problems make
+them attainable), except that a saturated sample whose stage-1 active set makes
+the least-error point unique gets that point recomputed exactly on the active
+set (from this sample's data and Clarabel's multipliers alone). Statuses are judged by
 :mod:`hinfdesign.solver_status`: accepted passes; accepted with a note
 (``optimal_inaccurate``) passes only where its point's constraints are checked
 directly; infeasible is stage 2's verdict; anything else raises

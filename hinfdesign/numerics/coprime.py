@@ -52,7 +52,20 @@ _BEZOUT_RTOL = 1e-9
 
 
 def rational_response(num, den, omega) -> np.ndarray:
-    """Evaluate num(j omega)/den(j omega); omega = inf gives the limit (0 if strictly proper)."""
+    """num(j omega) / den(j omega); omega = inf gives the limit (0 if strictly proper, inf if improper).
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients, highest power first.
+    omega : array_like
+        Frequencies (rad/s, or scaled units matching the coefficients); inf allowed.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex values, flattened to one dimension.
+    """
     num, den = trim(num), trim(den)
     omega = np.asarray(omega, dtype=float).ravel()
     out = np.empty(omega.size, dtype=complex)
@@ -67,7 +80,20 @@ def rational_response(num, den, omega) -> np.ndarray:
 
 
 def realize_common_denominator(numerators, den) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Controllable canonical (A, B, C, D) of the column [num_i/den], den monic, deg num_i <= deg den."""
+    """Controllable canonical realisation (A, B, C, D) of the column [num_i / den].
+
+    Parameters
+    ----------
+    numerators : sequence of array_like
+        The numerators num_i, each of degree <= deg den.
+    den : array_like
+        The common denominator, monic.
+
+    Returns
+    -------
+    a, b, c, d : numpy.ndarray
+        A (n, n) companion matrix, B (n, 1), C (len(numerators), n), D (len(numerators), 1).
+    """
     den = trim(den)
     den = den / den[0]
     n = den.size - 1
@@ -94,9 +120,23 @@ def realize_common_denominator(numerators, den) -> tuple[np.ndarray, np.ndarray,
 def split_imaginary_axis_factor(den) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Split den = axis * rest, where ``axis`` (monic) collects the imaginary-axis roots.
 
-    Exact factors x^k are taken from trailing zero coefficients; other
-    imaginary-axis roots (+-j w pairs) are found by root finding. Returns
-    (axis, rest, roots_of_axis). Open right-half-plane roots stay in ``rest``.
+    Exact factors s^k are taken from trailing zero coefficients; other
+    imaginary-axis roots (+-j w pairs) are found by root finding. Open
+    right-half-plane roots stay in ``rest``.
+
+    Parameters
+    ----------
+    den : array_like
+        Coefficients, highest power first.
+
+    Returns
+    -------
+    axis : numpy.ndarray
+        The monic factor whose roots are on the imaginary axis.
+    rest : numpy.ndarray
+        den / axis.
+    roots : numpy.ndarray
+        The roots of ``axis``.
     """
     den = trim(den)
     k = 0
@@ -150,16 +190,41 @@ class CoprimeFactorization:
         return trim(self.n).size < self.d.size
 
     def responses(self, omega) -> dict[str, np.ndarray]:
-        """N, M, X, Y at j omega (scaled frequency; inf allowed)."""
+        """N, M, X, Y at j omega (module docstring, the Bezout identity X M + Y N = 1).
+
+        Parameters
+        ----------
+        omega : array_like
+            Scaled frequencies x = omega / omega0; inf allowed.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``{"N": ..., "M": ..., "X": ..., "Y": ...}``, complex.
+        """
         return {"N": rational_response(self.n, self.f, omega), "M": rational_response(self.d, self.f, omega),
                 "X": rational_response(self.x, self.h, omega), "Y": rational_response(self.y, self.h, omega)}
 
     def weight_times_m(self, weight_num, weight_den, *, name: str = "weight") -> tuple[np.ndarray, np.ndarray]:
-        """Return (num, den) of W M with W's imaginary-axis poles cancelled exactly against M's numerator.
+        """(num, den) of W M, W's imaginary-axis poles cancelled exactly against M's numerator.
 
-        ``weight_num``/``weight_den`` are in scaled frequency. Raises
-        InvalidArgumentError if W is improper, has open right-half-plane poles,
-        or has imaginary-axis poles that the plant does not share.
+        Parameters
+        ----------
+        weight_num, weight_den : array_like
+            W in scaled frequency, highest power first.
+        name : str, optional
+            The weight's name in error messages.
+
+        Returns
+        -------
+        num, den : numpy.ndarray
+            W M with the shared imaginary-axis factor removed.
+
+        Raises
+        ------
+        InvalidArgumentError
+            If W is improper, has open right-half-plane poles, or has imaginary-axis
+            poles that the plant does not share.
         """
         wn, wd = trim(weight_num), trim(weight_den)
         _check_weight(wn, wd, name)
@@ -174,7 +239,25 @@ class CoprimeFactorization:
         return trim(np.polymul(wn, trim(d_rest))), trim(np.polymul(rest, self.f))
 
     def weight_times_n(self, weight_num, weight_den, *, name: str = "weight") -> tuple[np.ndarray, np.ndarray]:
-        """Return (num, den) of W N; W must be proper with no poles on the imaginary axis or in the RHP."""
+        """(num, den) of W N; W must be proper with no poles on the imaginary axis or in the right half-plane.
+
+        Parameters
+        ----------
+        weight_num, weight_den : array_like
+            W in scaled frequency, highest power first.
+        name : str, optional
+            The weight's name in error messages.
+
+        Returns
+        -------
+        num, den : numpy.ndarray
+            The product's coefficients.
+
+        Raises
+        ------
+        InvalidArgumentError
+            If W is improper or has poles on the imaginary axis or in the right half-plane.
+        """
         wn, wd = trim(weight_num), trim(weight_den)
         _check_weight(wn, wd, name)
         axis, _, axis_roots = split_imaginary_axis_factor(wd)
@@ -185,6 +268,12 @@ class CoprimeFactorization:
         return trim(np.polymul(wn, self.n)), trim(np.polymul(wd, self.f))
 
     def to_dict(self) -> dict:
+        """The factorisation's polynomials and scales as JSON-ready lists and floats.
+
+        Returns
+        -------
+        dict
+        """
         return {"omega0": self.omega0, "gain0": self.gain0, "coprime_pole": self.coprime_pole * self.omega0,
                 "base_controller_num": self.y, "base_controller_den": self.x}
 
@@ -214,12 +303,22 @@ def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | N
         The root -a (rad/s) of f and h, hence the closed-loop poles of the base
         controller; defaults to omega0.
 
+    Returns
+    -------
+    CoprimeFactorization
+        N, M and the Bezout solution X, Y, in scaled frequency.
+
     Raises
     ------
     InvalidArgumentError
         For an improper plant or a non-positive pole.
     InfeasibleDesignError
         If the plant has an unstable pole-zero cancellation (the Bezout equation has no solution).
+
+    References
+    ----------
+    Zhou, Doyle and Glover, *Robust and Optimal Control*, 1996, Sec. 5.4 and Thm 5.6
+    (coprime factorisation over RH-infinity, the Bezout identity, the Youla parameterisation).
     """
     omega0 = require_positive("omega0", omega0)
     a = 1.0 if coprime_pole is None else require_positive("coprime_pole", coprime_pole) / omega0

@@ -48,7 +48,18 @@ class LaguerreBasis:
         return self.size + int(self.constant)
 
     def evaluate(self, omega) -> np.ndarray:
-        """Return phi_i(j omega), shape (len(omega), dimension); omega = inf gives the limits (1, 0, ...)."""
+        """phi_i(j omega) for every basis function.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies (rad/s); inf gives the limits (1, 0, ..., 0) with the constant, zeros without.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, shape (len(omega), dimension).
+        """
         omega = np.asarray(omega, dtype=float).ravel()
         out = np.zeros((omega.size, self.dimension), dtype=complex)
         finite = np.isfinite(omega)
@@ -65,14 +76,31 @@ class LaguerreBasis:
         return out
 
     def state_space(self) -> tuple[np.ndarray, np.ndarray]:
-        """Return (A, B) with [L_0 .. L_{size-1}]^T = (sI - A)^-1 B (module docstring)."""
+        """(A, B) with [L_0 .. L_{size-1}]^T = (sI - A)^-1 B (module docstring).
+
+        Returns
+        -------
+        a, b : numpy.ndarray
+            A (size, size) lower triangular, B (size, 1).
+        """
         p = self.pole
         a = -p * (np.eye(self.size) + 2.0 * np.tril(np.ones((self.size, self.size)), -1))
         b = np.full((self.size, 1), np.sqrt(2.0 * p))
         return a, b
 
     def parameter(self, coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Return (A, B, C, D) of Q = sum_i c_i phi_i."""
+        """A state-space realisation (A, B, C, D) of Q = sum_i c_i phi_i.
+
+        Parameters
+        ----------
+        coefficients : array_like
+            c, one per basis function (the constant first when the basis has it).
+
+        Returns
+        -------
+        a, b, c, d : numpy.ndarray
+            The realisation of :meth:`state_space` with C = the Laguerre coefficients and D the constant's.
+        """
         c = np.asarray(coefficients, dtype=float).ravel()
         if c.size != self.dimension:
             raise InvalidArgumentError("coefficients", f"length {c.size}", f"a vector of length {self.dimension}")
@@ -81,6 +109,12 @@ class LaguerreBasis:
         return a, b, c[int(self.constant):][None, :], d
 
     def to_dict(self) -> dict:
+        """The basis' size, pole and constant flag.
+
+        Returns
+        -------
+        dict
+        """
         return {"pole": self.pole, "size": self.size, "constant": self.constant}
 
     def __str__(self) -> str:
@@ -89,13 +123,31 @@ class LaguerreBasis:
 
 
 def laguerre_basis(size: int, pole: float, *, constant: bool = True) -> LaguerreBasis:
-    """Return an orthonormal Laguerre basis of ``size`` functions with pole ``pole`` > 0.
+    """An orthonormal Laguerre basis of ``size`` functions with pole ``pole`` > 0.
+
+    Parameters
+    ----------
+    size : int
+        Number of Laguerre functions L_0 .. L_{size-1}.
+    pole : float
+        Their pole -p (rad/s), p > 0.
+    constant : bool, optional
+        Prepend the constant function 1 (a biproper Q).
+
+    Returns
+    -------
+    LaguerreBasis
 
     Raises
     ------
     InvalidArgumentError
         If ``size`` is not an integer >= 0 or ``pole`` is not > 0 (a pole <= 0
         would make the basis unstable, so Q would not be in RH-infinity).
+
+    References
+    ----------
+    Wahlberg, "System identification using Laguerre models", IEEE TAC 36(5), 1991;
+    Boyd and Barratt, *Linear Controller Design*, 1991, Ch. 15.
     """
     if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 0:
         raise InvalidArgumentError("basis size", size, "an integer >= 0")

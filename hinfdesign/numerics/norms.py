@@ -117,7 +117,20 @@ def _as_state_space(system) -> control.StateSpace:
 
 
 def frequency_response(system, omega: np.ndarray) -> np.ndarray:
-    """Return G(j omega) of shape (len(omega), p, m), by batched linear solves (no polynomial evaluation)."""
+    """G(j omega) by batched linear solves (no polynomial evaluation).
+
+    Parameters
+    ----------
+    system : control.TransferFunction or control.StateSpace
+        A proper LTI system.
+    omega : numpy.ndarray
+        Frequencies (rad/s), finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, shape (len(omega), outputs, inputs).
+    """
     ss = _as_state_space(system)
     a, b, c, d = (np.asarray(x, dtype=float) for x in (ss.A, ss.B, ss.C, ss.D))
     omega = np.asarray(omega, dtype=float).ravel()

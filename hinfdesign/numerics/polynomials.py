@@ -31,7 +31,23 @@ _REAL_ROOT_TOL = 1e-7
 
 
 def tf_coefficients(system) -> tuple[np.ndarray, np.ndarray]:
-    """Return (num, den) of a SISO transfer function, leading zeros removed."""
+    """The (num, den) coefficients of a SISO system, highest power first, leading zeros removed.
+
+    Parameters
+    ----------
+    system : control.TransferFunction or control.StateSpace
+        A SISO system (a state-space system is converted first).
+
+    Returns
+    -------
+    num, den : numpy.ndarray
+        Numerator and denominator coefficients.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``system`` is not a python-control LTI system or is not 1x1.
+    """
     if isinstance(system, control.StateSpace):
         system = control.tf(system)
     if not isinstance(system, control.TransferFunction):
@@ -42,7 +58,18 @@ def tf_coefficients(system) -> tuple[np.ndarray, np.ndarray]:
 
 
 def trim(poly) -> np.ndarray:
-    """Drop exactly-zero leading coefficients (keep at least one)."""
+    """Drop exactly-zero leading coefficients (keep at least one).
+
+    Parameters
+    ----------
+    poly : array_like
+        Coefficients, highest power first.
+
+    Returns
+    -------
+    numpy.ndarray
+        The coefficients from the first nonzero one on; ``[0.]`` for the zero polynomial.
+    """
     poly = np.atleast_1d(np.asarray(poly, dtype=float))
     nonzero = np.flatnonzero(poly)
     return poly[nonzero[0]:] if nonzero.size else np.zeros(1)
@@ -53,6 +80,16 @@ def strip_common_origin_roots(num, den) -> tuple[np.ndarray, np.ndarray]:
 
     This is exact: a weight's integrators (1/s^2) meet the sensitivity's double
     zero at s = 0 as exact zeros in the coefficient arrays, so no tolerance is needed.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Numerator and denominator coefficients, highest power first.
+
+    Returns
+    -------
+    num, den : numpy.ndarray
+        The coefficients with their common factors s^k removed.
     """
     num, den = trim(num), trim(den)
     while num.size > 1 and den.size > 1 and num[-1] == 0.0 and den[-1] == 0.0:
@@ -158,7 +195,19 @@ def scaled(poly, omega0: float) -> np.ndarray:
 
 
 def real_imag_parts(poly) -> tuple[np.ndarray, np.ndarray]:
-    """Return real polynomials (R, I) in omega with p(j omega) = R(omega) + j I(omega)."""
+    """Real polynomials (R, I) in omega with p(j omega) = R(omega) + j I(omega).
+
+    Parameters
+    ----------
+    poly : array_like
+        Real coefficients of p(s), highest power first.
+
+    Returns
+    -------
+    real, imag : numpy.ndarray
+        Coefficients of R and I in omega, highest power first (the coefficient of s^k
+        goes to R or I with the sign of the real or imaginary part of j^k).
+    """
     poly = trim(poly)
     degree = poly.size - 1
     real = np.zeros(poly.size)
@@ -172,7 +221,20 @@ def real_imag_parts(poly) -> tuple[np.ndarray, np.ndarray]:
 
 
 def nonnegative_real_roots(poly) -> np.ndarray:
-    """Real roots >= 0 of a real polynomial (sorted), 0 included when it is a root."""
+    """The real roots >= 0 of a real polynomial, sorted, 0 included when it is a root.
+
+    A root counts as real when its imaginary part is at most 1e-7 (1 + |root|).
+
+    Parameters
+    ----------
+    poly : array_like
+        Real coefficients, highest power first.
+
+    Returns
+    -------
+    numpy.ndarray
+        The distinct nonnegative real roots (empty for a constant).
+    """
     poly = trim(poly)
     if poly.size <= 1:
         return np.zeros(0)
@@ -183,7 +245,20 @@ def nonnegative_real_roots(poly) -> np.ndarray:
 
 
 def is_hurwitz(poly) -> bool:
-    """True iff every root of ``poly`` lies in the open left half-plane."""
+    """Whether every root of ``poly`` lies in the open left half-plane.
+
+    The roots are found on the frequency-scaled copy :func:`scaled` (module docstring).
+
+    Parameters
+    ----------
+    poly : array_like
+        Real coefficients, highest power first.
+
+    Returns
+    -------
+    bool
+        True for a nonzero constant; False if s = 0 is a root.
+    """
     poly = trim(poly)
     if poly.size <= 1:
         return bool(poly[0] != 0)

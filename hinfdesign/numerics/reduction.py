@@ -59,7 +59,20 @@ class ReducedSystem:
 
 
 def stable_unstable_split(a, b, c, d):
-    """Return ((As, Bs, Cs, Ds), (Au, Bu, Cu)) with G = G_stable + G_unstable (D kept in the stable part)."""
+    """Additive split G = G_stable + G_unstable by a block-diagonalising similarity (D kept in the stable part).
+
+    Parameters
+    ----------
+    a, b, c, d : array_like
+        A state-space realisation of G.
+
+    Returns
+    -------
+    stable : tuple of numpy.ndarray
+        (As, Bs, Cs, Ds), the open-left-half-plane modes.
+    unstable : tuple of numpy.ndarray
+        (Au, Bu, Cu), the remaining modes.
+    """
     a = np.asarray(a, dtype=float)
     n = a.shape[0]
     if n == 0:
@@ -120,10 +133,21 @@ def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: i
     Parameters
     ----------
     system : control.StateSpace or control.TransferFunction
+        The controller.
     rtol, atol : float
         Keep the smallest order whose error bound is <= max(rtol * max(sigma_1, |D|), atol).
     order : int, optional
         Force the order of the stable part instead.
+
+    Returns
+    -------
+    ReducedSystem
+        The reduced system, its orders, the Hankel singular values and the a-priori error
+        bound ||G - G_r||_inf <= 2 (sigma_{r+1} + ... + sigma_n).
+
+    References
+    ----------
+    Zhou, Doyle and Glover, *Robust and Optimal Control*, 1996, Ch. 7 (balanced truncation and its bound).
     """
     rtol = require_positive("rtol", rtol)
     a, b, c, d = _ss_matrices(system)
@@ -139,8 +163,18 @@ def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: i
 
 
 def balanced_realization(system) -> control.StateSpace:
-    """A balanced realisation of the stable part (unstable part appended unchanged), same order up to
-    exactly non-minimal modes, which are removed."""
+    """A balanced realisation of the stable part, the unstable part appended unchanged.
+
+    Parameters
+    ----------
+    system : control.StateSpace or control.TransferFunction
+        The system.
+
+    Returns
+    -------
+    control.StateSpace
+        The same order, up to exactly non-minimal modes, which are removed.
+    """
     a, b, c, d = _ss_matrices(system)
     (as_, bs, cs, ds), (au, bu, cu) = stable_unstable_split(a, b, c, d)
     (ar, br, cr, dr), _, _ = _balanced_truncation(as_, bs, cs, ds, as_.shape[0], 1.0, 0.0)

@@ -28,7 +28,7 @@ stabilises the loop:
    while |W S'| = k |j w + beta|/|j w + beta + delta| <= k with the supremum k
    reached only as w -> inf. For b < 3 omega_a the same factor would need
    delta < 0, i.e. |W S'| > k somewhere: the bound is approached, not attained,
-   by finite-order designs (:mod:`hinfdesign.youla` shows the slow convergence).
+   by finite-order designs (:mod:`hinfdesign.synthesis.youla.design` shows the slow convergence).
 5. With b = 3 omega_a, S = s^2 (s + 3 omega_a)/(s + omega_a)^3, so
    T = 1 - S = omega_a^2 (3 s + omega_a)/(s + omega_a)^3 and
    C = T/(G S) = I_hat omega_a^2 (3 s + omega_a)/(s + 3 omega_a)
@@ -102,7 +102,29 @@ class AnalyticDesign:
 
 
 def optimal_sensitivity(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -> control.TransferFunction:
-    """Return S(s) = k s^2 (s/b + 1)/(s/omega_a + 1)^3 with k = b/omega_a^3, Eq. (21)."""
+    """The optimal sensitivity of Eq. (21), S(s) = k s^2 (s/b + 1) / (s/omega_a + 1)^3 with k = b / omega_a^3.
+
+    Parameters
+    ----------
+    omega_a : float, optional
+        The weight's triple zero (rad/s), default 15.
+    b : float, optional
+        The weight's pole (rad/s), default 3 omega_a.
+
+    Returns
+    -------
+    control.TransferFunction
+        S, for which S W = k is all-pass (module docstring).
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``omega_a`` or ``b`` is not a finite number > 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eq. (21).
+    """
     omega_a = require_positive("omega_a", omega_a)
     b = PAPER_B_RATIO * omega_a if b is None else require_positive("b", b)
     k = weight_at_infinity(omega_a, b)
@@ -113,7 +135,28 @@ def optimal_sensitivity(omega_a: float = PAPER_OMEGA_A, b: float | None = None) 
 
 def lead_controller(omega_a: float = PAPER_OMEGA_A, inertia_est: float = PAPER_INERTIA_ESTIMATE
                     ) -> control.TransferFunction:
-    """Return C(s) = I_hat omega_a^2 (3 s/omega_a + 1) / (3 (s/(3 omega_a) + 1)), Eq. (22)."""
+    """The lead controller of Eq. (22), C(s) = I_hat omega_a^2 (3 s/omega_a + 1) / (3 (s/(3 omega_a) + 1)).
+
+    Parameters
+    ----------
+    omega_a : float, optional
+        The weight's triple zero (rad/s), default 15.
+    inertia_est : float, optional
+        I_hat of G(s) = 1/(I_hat s^2), default 0.71.
+
+    Returns
+    -------
+    control.TransferFunction
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``omega_a`` or ``inertia_est`` is not a finite number > 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eq. (22).
+    """
     omega_a = require_positive("omega_a", omega_a)
     inertia_est = require_positive("inertia_est", inertia_est)
     gain = inertia_est * omega_a**2 / 3.0
@@ -121,13 +164,19 @@ def lead_controller(omega_a: float = PAPER_OMEGA_A, inertia_est: float = PAPER_I
 
 
 def lead_phase_margin_deg() -> float:
-    """Phase margin of the Eq. (22) loop, atan(4/3) in degrees, at crossover omega_a (module docstring)."""
+    """The phase margin of the Eq. (22) loop at its crossover omega_a: atan(4/3) in degrees (module docstring).
+
+    Returns
+    -------
+    float
+        53.13 degrees, for every omega_a and I_hat.
+    """
     return math.degrees(math.atan(3.0) - math.atan(1.0 / 3.0))
 
 
 def analytic_hinf_design(*, omega_a: float = PAPER_OMEGA_A, b: float | None = None,
                          inertia_est: float = PAPER_INERTIA_ESTIMATE) -> AnalyticDesign:
-    """Return the closed-form optimal design of Section 4.2.
+    """The closed-form optimal design of Section 4.2.
 
     Parameters
     ----------
@@ -139,13 +188,22 @@ def analytic_hinf_design(*, omega_a: float = PAPER_OMEGA_A, b: float | None = No
     inertia_est : float
         The inertia estimate I_hat used in G(s) = 1/(I_hat s^2).
 
+    Returns
+    -------
+    AnalyticDesign
+        gamma* = |W(inf)| (Eq. 21), the optimal S and T and the lead controller (Eq. 22).
+
     Raises
     ------
     InvalidArgumentError
         For non-positive or non-finite arguments.
     InfeasibleDesignError
         If ``b`` differs from 3 omega_a: Eq. (21) then needs an improper
-        controller; use :func:`hinfdesign.youla.youla_synthesis` instead.
+        controller; use :func:`hinfdesign.synthesis.youla.design.youla_synthesis` instead.
+
+    References
+    ----------
+    Boulet and Hayward, Eqs. (20)-(22).
     """
     omega_a = require_positive("omega_a", omega_a)
     b = PAPER_B_RATIO * omega_a if b is None else require_positive("b", b)

@@ -4,8 +4,8 @@ Figure 3's loop: tau = I_ff gamma_ddot_des + C(s) (gamma_des - gamma_m), with
 I_ff = I_hat when acceleration feedforward is used (Section 5 uses it with
 every controller) and 0 otherwise. ``paper_controller`` builds:
 
-- ``"hinf"``: the lead controller of Eq. (22) (:mod:`hinfdesign.analytic`);
-- ``"pid"``: the robust-servomechanism PID of Eqs. (12)-(17) (:mod:`hinfdesign.servo`);
+- ``"hinf"``: the lead controller of Eq. (22) (:mod:`hinfdesign.paper.analytic`);
+- ``"pid"``: the robust-servomechanism PID of Eqs. (12)-(17) (:mod:`hinfdesign.paper.servo`);
 - ``"pd"``: the baseline PD of Figure 4.
 """
 
@@ -57,7 +57,30 @@ class JointController:
 def paper_controller(name: str, *, inertia_est: float = PAPER_INERTIA_ESTIMATE, omega_a: float = PAPER_OMEGA_A,
                      pid_poles=DEFAULT_PID_POLES, pd_poles=DEFAULT_PD_POLES, feedforward: bool = True
                      ) -> JointController:
-    """Return the paper's controller ``name`` ("hinf", "pid" or "pd") designed for ``inertia_est``."""
+    """The paper's controller ``name`` designed for ``inertia_est``.
+
+    Parameters
+    ----------
+    name : {"hinf", "pid", "pd"}
+        The lead of Eq. (22), the servo PID of Eqs. (12)-(17), or the baseline PD of Eq. (12).
+    inertia_est : float, optional
+        I_hat, default 0.71.
+    omega_a : float, optional
+        The H-infinity weight's corner (rad/s), default 15 (``"hinf"`` only).
+    pid_poles, pd_poles : sequence of complex, optional
+        Closed-loop poles of the PID and of the PD (module :mod:`hinfdesign.paper.servo`).
+    feedforward : bool, optional
+        Add the acceleration feedforward I_hat gamma_ddot_des.
+
+    Returns
+    -------
+    JointController
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown ``name`` or invalid design parameters.
+    """
     require_choice("controller", name, CONTROLLER_NAMES)
     inertia_est = require_positive("inertia_est", inertia_est)
     if name == "hinf":

@@ -18,17 +18,25 @@ PAPER_INERTIA_ESTIMATE = 0.71
 
 
 def joint_plant(inertia: float = PAPER_INERTIA_ESTIMATE) -> control.TransferFunction:
-    """Return G(s) = 1 / (I s^2), paper Eq. (11).
+    """G(s) = 1 / (I s^2), paper Eq. (11).
 
     Parameters
     ----------
     inertia : float
         Joint and load inertia I > 0.
 
+    Returns
+    -------
+    control.TransferFunction
+
     Raises
     ------
     InvalidArgumentError
         If ``inertia`` is not a finite number > 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eq. (11).
     """
     inertia = require_positive("inertia", inertia)
     return control.tf([1.0], [inertia, 0.0, 0.0])

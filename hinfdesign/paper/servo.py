@@ -123,10 +123,26 @@ class ServoPIDDesign:
 def pd_design(*, poles=DEFAULT_PD_POLES, inertia_est: float = PAPER_INERTIA_ESTIMATE) -> PDDesign:
     """Place the two poles of y_ddot + K_d y_dot + K_p y = 0 (Eq. 14 with v = e = 0).
 
+    Parameters
+    ----------
+    poles : sequence of 2 complex, optional
+        Closed-loop poles (rad/s), conjugate-closed, in the open left half-plane.
+    inertia_est : float, optional
+        I_hat.
+
+    Returns
+    -------
+    PDDesign
+        K_p = p_1 p_2 and K_d = -(p_1 + p_2), and C(s) = I_hat (K_d s + K_p).
+
     Raises
     ------
     InvalidArgumentError
         If the poles are not two stable, conjugate-closed values, or I_hat <= 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eqs. (12) and (14).
     """
     inertia_est = require_positive("inertia_est", inertia_est)
     poles_arr = _stable_conjugate_poles("poles", poles, count=2)
@@ -149,6 +165,20 @@ def servo_pid_design(*, poles=DEFAULT_PID_POLES, pd_poles=None,
         largest imaginary part magnitude (the complex pair for the defaults).
     inertia_est : float
         I_hat.
+
+    Returns
+    -------
+    ServoPIDDesign
+        The PD stage, the augmented gains (K_1, K_2, K_3) and the combined gains of Eqs. (16)-(17).
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the poles are not stable and conjugate-closed, or I_hat <= 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eqs. (12)-(17) (module docstring for the reconstruction).
     """
     inertia_est = require_positive("inertia_est", inertia_est)
     poles_arr = _stable_conjugate_poles("poles", poles, count=3)

@@ -23,12 +23,28 @@ PAPER_B_RATIO = 3.0
 
 
 def sensitivity_weight(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -> control.TransferFunction:
-    """Return W(s) of Eq. (20), with ``b`` defaulting to the paper's 3 omega_a.
+    """W(s) of Eq. (20), with ``b`` defaulting to the paper's 3 omega_a.
+
+    Parameters
+    ----------
+    omega_a : float, optional
+        The triple zero (rad/s), default 15.
+    b : float, optional
+        The pole (rad/s), default 3 omega_a.
+
+    Returns
+    -------
+    control.TransferFunction
+        (s/omega_a + 1)^3 / (s^2 (s/b + 1)).
 
     Raises
     ------
     InvalidArgumentError
         If ``omega_a`` or ``b`` is not a finite number > 0.
+
+    References
+    ----------
+    Boulet and Hayward, Eq. (20).
     """
     omega_a = require_positive("omega_a", omega_a)
     b = PAPER_B_RATIO * omega_a if b is None else require_positive("b", b)

@@ -31,7 +31,7 @@ the switches), found on a frequency-scaled copy; every candidate is evaluated
 on Phi directly, refined by a bounded scalar search, and joined by the local
 maxima of Phi on a dense logarithmic grid (which alone carries high-order
 controllers). The result is then certified independently: the Hamiltonian
-norm (:func:`hinfdesign.norms.hinf_norm`) of W S_I at the worst inertia and at
+norm (:func:`hinfdesign.numerics.norms.hinf_norm`) of W S_I at the worst inertia and at
 both end points must not exceed it.
 """
 
@@ -73,7 +73,23 @@ class Envelope:
 
 
 def weight_times_s2(weight) -> tuple[np.ndarray, np.ndarray]:
-    """Ws2 = W s^2 as (num, den), the weight's integrators cancelled exactly (at most two allowed)."""
+    """Ws2 = W s^2 as (num, den), the weight's integrators cancelled exactly.
+
+    Parameters
+    ----------
+    weight : control.TransferFunction or control.StateSpace
+        W(s), with at most two poles at s = 0 (the plant's).
+
+    Returns
+    -------
+    num, den : numpy.ndarray
+        Coefficients of W s^2, highest power first.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If W has more than two poles at s = 0.
+    """
     num, den = tf_coefficients(weight)
     num2, den2 = strip_common_origin_roots(np.polymul(num, [1.0, 0.0, 0.0]), den)
     if den2[-1] == 0.0:
@@ -95,13 +111,38 @@ class SensitivityEnvelope:
 
     @classmethod
     def build(cls, num, den, inertia_range, weight=None) -> "SensitivityEnvelope":
-        """Envelope of the controller num/den over ``inertia_range`` with ``weight`` (default Eq. 20)."""
+        """The envelope of the controller num/den over ``inertia_range`` with ``weight``.
+
+        Parameters
+        ----------
+        num, den : array_like
+            The controller's coefficients, highest power first.
+        inertia_range : InertiaRange or (float, float)
+            [I_min, I_max].
+        weight : control.TransferFunction, optional
+            W(s); default Eq. (20) with the paper's values.
+
+        Returns
+        -------
+        SensitivityEnvelope
+        """
         rng = InertiaRange.of(inertia_range)
         wn, wd = weight_times_s2(sensitivity_weight() if weight is None else weight)
         return cls(trim(num), trim(den), wn, wd, rng.minimum, rng.maximum)
 
     def evaluate(self, omega) -> Envelope:
-        """Phi(w) (squared magnitude) and the maximising inertia at each ``omega`` (rad/s)."""
+        """Phi(w) = max_I |W S_I(j w)|^2 and the maximising inertia at each ``omega`` (module docstring).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies (rad/s), >= 0.
+
+        Returns
+        -------
+        Envelope
+            ``value`` the squared magnitude Phi, ``maximiser`` the inertia attaining it.
+        """
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         s = 1j * omega
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -120,7 +161,14 @@ class SensitivityEnvelope:
         return Envelope(value=value, maximiser=inertia)
 
     def stationary_candidates(self) -> np.ndarray | None:
-        """Positive frequencies where a piece is stationary or the pieces switch (None if degree too high)."""
+        """Positive frequencies where a piece of Phi is stationary or the pieces switch (module docstring).
+
+        Returns
+        -------
+        numpy.ndarray or None
+            The candidate frequencies (rad/s); None if a polynomial's degree in u = w^2 exceeds 60,
+            where root finding is not trusted (the grid search then carries the maximum).
+        """
         scale = frequency_scale(self.n, self.d, self.wn, self.wd, each="root")
         n, d, wn, wd = (scaled(p, scale) for p in (self.n, self.d, self.wn, self.wd))
         sq = _squared_magnitude_u

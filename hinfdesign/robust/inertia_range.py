@@ -2,7 +2,7 @@
 
 A mis-estimated inertia acts as a loop-gain factor g = I_hat/I; the interval's
 centre gain g_0 corresponds to the harmonic mean I_0 of its ends, and its gain
-radius r = (I_max - I_min)/(I_max + I_min) < 1 (:mod:`hinfdesign.robust_youla`).
+radius r = (I_max - I_min)/(I_max + I_min) < 1 (:mod:`hinfdesign.robust.robust_youla`).
 """
 
 from __future__ import annotations
@@ -31,7 +31,22 @@ class InertiaRange:
 
     @classmethod
     def of(cls, value) -> "InertiaRange":
-        """Accept an ``InertiaRange`` or a pair ``(I_min, I_max)``."""
+        """Accept an ``InertiaRange`` or a pair ``(I_min, I_max)``.
+
+        Parameters
+        ----------
+        value : InertiaRange or (float, float)
+            The interval.
+
+        Returns
+        -------
+        InertiaRange
+
+        Raises
+        ------
+        InvalidArgumentError
+            If ``value`` is not a pair, or not 0 < I_min <= I_max (finite).
+        """
         if isinstance(value, InertiaRange):
             return value
         if isinstance(value, str):
@@ -45,7 +60,22 @@ class InertiaRange:
 
     @classmethod
     def from_text(cls, text: str) -> "InertiaRange":
-        """Read the text ``"I_MIN:I_MAX"`` (the command line's and study files' form)."""
+        """Read the text ``"I_MIN:I_MAX"`` (the command line's and study files' form).
+
+        Parameters
+        ----------
+        text : str
+            Two numbers separated by a colon.
+
+        Returns
+        -------
+        InertiaRange
+
+        Raises
+        ------
+        InvalidArgumentError
+            If the text does not have that form or the numbers are not 0 < I_min <= I_max.
+        """
         try:
             lo, hi = (float(part) for part in str(text).split(":"))
         except ValueError:

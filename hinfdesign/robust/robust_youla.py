@@ -25,12 +25,12 @@ If |W S_0| + gamma r |T_0| <= gamma on the imaginary axis, then r |T_0| < 1
 
 and 1 + delta T_0 never vanishes on the axis, so by continuity in delta from
 the stable nominal loop (zero exclusion) the loop is stable for every g in the
-interval. S_0 and T_0 are affine in Q (:func:`hinfdesign.youla.youla_affine_maps`),
+interval. S_0 and T_0 are affine in Q (:func:`hinfdesign.synthesis.youla.design.youla_affine_maps`),
 so for fixed gamma the condition is a second-order cone constraint at each
 grid frequency. The weight is W of Eq. (20), omega_a = 15, b = 45 by default.
 
 Since S_g(inf) = 1 for every g, no design gets below |W(inf)| = b/omega_a^3.
-A gain budget ||C S_0||_inf <= c_max (the same as in :mod:`hinfdesign.structured`)
+A gain budget ||C S_0||_inf <= c_max (the same as in :mod:`hinfdesign.robust.structured`)
 keeps the design from buying robustness with unbounded high-frequency gain.
 
 Algorithm: bisection on gamma over one compiled cvxpy problem (gamma a
@@ -40,7 +40,7 @@ max_w |W S_0|/(1 - r |T_0|) <= gamma, which tightens the upper end. When the
 bound of the result on a dense grid exceeds the grid value, the dense peaks
 are added to the grid (cutting planes) and the bisection is resumed. The
 design is then reduced (balanced truncation) and its exact worst case over
-the interval is computed (:mod:`hinfdesign.robustness`); the ratio of the
+the interval is computed (:mod:`hinfdesign.robust.robustness`); the ratio of the
 bound to it is the conservatism of the sufficient condition.
 
 The complex-disc bound is nearly exact for its own optimum (conservatism 1.001
@@ -49,7 +49,7 @@ condition |W S_0| <= gamma |1 + delta T_0| for real delta in [-r, r] admits
 designs whose complex bound is far above their worst case. With ``refine=True``
 (the default) a sequential convex refinement on that exact condition,
 certified by the exact worst case after every step
-(:mod:`hinfdesign.robust_youla_refine`), starts from the bisection's design.
+(:mod:`hinfdesign.robust.robust_youla_refine`), starts from the bisection's design.
 """
 
 from __future__ import annotations
@@ -110,7 +110,7 @@ class RobustYoulaDesign:
     unrefined_worst_case : float
         The exact worst case of the bisection's design (before the refinement).
     refinement : RobustRefinement or None
-        The certified SCP refinement (:mod:`hinfdesign.robust_youla_refine`), None if ``refine=False``.
+        The certified SCP refinement (:mod:`hinfdesign.robust.robust_youla_refine`), None if ``refine=False``.
     conservatism : float
         bound / worst_case.value (>= 1 when the reduction error is negligible; inf when
         r |T_0| >= 1 somewhere, which a refined design may reach since it is certified exactly).
@@ -140,6 +140,12 @@ class RobustYoulaDesign:
         return self.bound / self.worst_case.value
 
     def to_dict(self) -> dict:
+        """The design as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"method": "youla", "inertia_range": [self.inertia_range.minimum, self.inertia_range.maximum],
                 "centre_inertia": self.centre_inertia, "radius": self.radius, "bound": self.bound,
                 "grid_gamma": self.grid_gamma, "lower_gamma": self.lower_gamma,
@@ -161,7 +167,24 @@ class RobustYoulaDesign:
 
 
 def robust_performance_bound(weighted_s, complementary, radius: float) -> float:
-    """max_k |W S_0|/(1 - r |T_0|) over samples; inf where r |T_0| >= 1 (the sufficient condition fails)."""
+    """The sufficient robust-performance bound max_k |W S_0| / (1 - r |T_0|) over the samples.
+
+    Parameters
+    ----------
+    weighted_s, complementary : array_like
+        W S_0 and T_0 at the samples.
+    radius : float
+        r, the relative radius of the gain interval (module docstring).
+
+    Returns
+    -------
+    float
+        The bound; inf where r |T_0| >= 1 (the sufficient condition fails).
+
+    References
+    ----------
+    Doyle, Francis and Tannenbaum, *Feedback Control Theory*, 1992, Sec. 4.4.
+    """
     ws, t = np.abs(np.asarray(weighted_s)), np.abs(np.asarray(complementary))
     margin = 1.0 - radius * t
     if np.any(margin <= 0):
@@ -225,12 +248,13 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
     Parameters
     ----------
     inertia_range : InertiaRange, (I_min, I_max) or "I_MIN:I_MAX"
+        The interval of inertias.
     omega_a, b : float
         Weight of Eq. (20) (b defaults to 3 omega_a).
     max_control_sensitivity : float, optional
-        c_max on ||C S_0||_inf; default :func:`hinfdesign.structured.default_control_sensitivity_limit`.
+        c_max on ||C S_0||_inf; default :func:`hinfdesign.robust.structured.default_control_sensitivity_limit`.
     basis_size, basis_pole : int, float
-        Laguerre basis of Q (:func:`hinfdesign.youla.youla_affine_maps`).
+        Laguerre basis of Q (:func:`hinfdesign.synthesis.youla.design.youla_affine_maps`).
     grid_points : int
         Initial logarithmic grid (plus 0 and inf), 1e-3 to 1e3 times the problem's omega0.
     bisection_rtol : float
@@ -239,13 +263,19 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
         Balanced-truncation tolerance of the returned controller.
     refine : bool
         Run the certified SCP refinement on the exact real-interval worst case
-        (:mod:`hinfdesign.robust_youla_refine`) from the bisection's design; the
+        (:mod:`hinfdesign.robust.robust_youla_refine`) from the bisection's design; the
         best certified design is returned, so it is never worse.
     refine_iterations : int
         Maximum SCP steps.
     complex_margin : float or None
         The refinement keeps r |T_0| <= 1 - complex_margin on its grid (complex-gain robust
         stability, finite bound); None optimises for the real interval only.
+
+    Returns
+    -------
+    RobustYoulaDesign
+        The full and reduced controllers, the bound, the exact worst case of the reduced one
+        and the refinement's record.
 
     Raises
     ------
@@ -255,6 +285,10 @@ def robust_youla_design(inertia_range, *, omega_a: float = PAPER_OMEGA_A, b: flo
         If the gain budget cannot be met with any gamma.
     SolverError
         If Clarabel fails.
+
+    References
+    ----------
+    Boyd and Barratt, *Linear Controller Design*, 1991, Chs. 10 and 15; the module docstring's derivation.
     """
     started = time.perf_counter()
     rng = InertiaRange.of(inertia_range)

@@ -10,7 +10,7 @@ Performance* (1991), Ch. 10 and 14 (specifications convex in Q, cutting planes).
 
 Derivation
 ----------
-With g = I_0/I = 1 + delta, delta in [-r, r] real (:mod:`hinfdesign.robust_youla`),
+With g = I_0/I = 1 + delta, delta in [-r, r] real (:mod:`hinfdesign.robust.robust_youla`),
 W S_g = W S_0/(1 + delta T_0), so the exact robust-performance condition at
 level gamma is
 
@@ -38,7 +38,7 @@ dense grid. A trust region on the scaled coefficients and the gain budget
 
 Certification: a step is accepted only if the exact worst case over the
 interval of the returned (reduced) controller, computed by
-:func:`hinfdesign.robustness.worst_case_weighted_sensitivity` together with the
+:func:`hinfdesign.robust.robustness.worst_case_weighted_sensitivity` together with the
 exact robust-stability set, is finite (robustly stable) and lower than the
 best so far; otherwise the trust region shrinks. The best certified design is
 kept, so the refinement is never worse than its start.
@@ -109,6 +109,12 @@ class RobustRefinement:
         return sum(step.accepted for step in self.steps)
 
     def to_dict(self) -> dict:
+        """The refinement's record as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"initial_worst_case": self.initial_worst_case, "worst_case": self.worst_case,
                 "iterations": len(self.steps), "accepted": self.accepted, "seconds": self.seconds,
                 "history": [{"iteration": s.iteration, "predicted": s.predicted, "worst_case": s.worst_case,
@@ -221,7 +227,7 @@ def refine_robust_youla(problem, coefficients, *, omega, radius: float, centre_i
     problem : MixedSensitivityProblem
         The paper's problem at the centre inertia I_0 (its W1 is the weight W).
     coefficients : ndarray
-        The starting coefficients (a design of :func:`hinfdesign.robust_youla.robust_youla_design`).
+        The starting coefficients (a design of :func:`hinfdesign.robust.robust_youla.robust_youla_design`).
     omega : array_like
         Design grid (rad/s); 0 and inf are dropped (|W S_g| is fixed there).
     radius, centre_inertia : float
@@ -234,7 +240,7 @@ def refine_robust_youla(problem, coefficients, *, omega, radius: float, centre_i
         coefficients -> WorstCaseSensitivity of the controller that would be returned
         (exact over the interval; value inf when not robustly stable).
     basis_size, basis_pole
-        The Laguerre basis of the start (:func:`hinfdesign.youla.youla_affine_maps`).
+        The Laguerre basis of the start (:func:`hinfdesign.synthesis.youla.design.youla_affine_maps`).
     dense_omega : array_like, optional
         Grid on which each candidate's envelope peaks are located for cuts.
     max_iterations : int

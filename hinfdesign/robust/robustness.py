@@ -10,14 +10,14 @@ I in [I_min, I_max]. This module computes, without sampling the parameter:
    with the inertia and the frequency where it is attained;
 3. the *robust-performance margin*: the largest factor by which the interval
    can grow about its centre (in the loop gain g = I_hat/I, as in
-   :mod:`hinfdesign.robust_youla`) while the worst case stays below a level.
+   :mod:`hinfdesign.robust.robust_youla`) while the worst case stays below a level.
 
-The worst case over I is exact: :mod:`hinfdesign.sensitivity_envelope` derives the
+The worst case over I is exact: :mod:`hinfdesign.robust.envelope` derives the
 closed-form maximum over I at each frequency that this search runs on.
 
 Limits: |W S_I(j inf)| = |W(inf)| = b/omega_a^3 for every I and every proper C
 (S_I(inf) = 1 because the plant has relative degree 2), so no controller gets
-below it at any inertia (:mod:`hinfdesign.analytic`, item 3).
+below it at any inertia (:mod:`hinfdesign.paper.analytic`, item 3).
 """
 
 from __future__ import annotations
@@ -92,6 +92,12 @@ class WorstCaseSensitivity:
     consistent: bool
 
     def to_dict(self) -> dict:
+        """The worst case as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"inertia_range": [self.inertia_range.minimum, self.inertia_range.maximum],
                 "worst_case_gamma": self.value, "worst_case_inertia": self.inertia,
                 "worst_case_frequency_rad_s": self.frequency, "piece": self.piece,
@@ -124,6 +130,12 @@ class RobustnessAnalysis:
         return tuple((lo / self.inertia_est, hi / self.inertia_est) for lo, hi in self.stable_inertia_intervals)
 
     def to_dict(self) -> dict:
+        """The analysis as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         out = {"controller": self.controller, "inertia_est": self.inertia_est,
                "gamma_nominal": self.gamma_nominal, "weight_at_infinity": self.weight_at_infinity,
                "stable_inertia_intervals": [list(iv) for iv in self.stable_inertia_intervals],
@@ -168,9 +180,22 @@ def stable_inertia_intervals(controller) -> tuple[tuple[float, float], ...]:
 
 
 def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.TransferFunction:
-    """Return W S_I with the weight's integrators cancelled exactly (a minimal SISO realisation).
+    """W S_I with the weight's integrators cancelled exactly (a minimal SISO realisation).
 
     W S_I = Ws2 I d/(I s^2 d + n) with Ws2 = W s^2 (module docstring).
+
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C = n/d.
+    inertia : float
+        I > 0.
+    weight : control.TransferFunction, optional
+        W(s); default Eq. (20) with the paper's values.
+
+    Returns
+    -------
+    control.TransferFunction
     """
     inertia = require_positive("inertia", inertia)
     _, feedback, _ = _split(controller, None)
@@ -293,6 +318,26 @@ def performance_margin(controller, inertia_range, level: float, *, weight=None, 
     the margin is at most 1/r. k >= 1 means robust performance at ``level`` holds on
     the given interval; the value is 0 if the level fails at I_0 itself.
     Bisection on k is valid because the scaled intervals are nested.
+
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C.
+    inertia_range : InertiaRange or (float, float)
+        [I_min, I_max].
+    level : float
+        The performance level on max_I ||W S_I||_inf.
+    weight : control.TransferFunction, optional
+        W(s); default Eq. (20).
+    inertia_centre : float, optional
+        I_c; default I_0.
+    rtol : float, optional
+        Relative width of the final bracket on k.
+
+    Returns
+    -------
+    float
+        k in [0, 1/r].
     """
     rng = InertiaRange.of(inertia_range)
     level = require_positive("level", level)
@@ -319,8 +364,24 @@ def robustness_analysis(controller, inertia_range, *, weight=None, performance_l
                         inertia_est: float | None = None) -> RobustnessAnalysis:
     """Robust stability set, nominal and worst-case ||W S||_inf and robust-performance margin.
 
-    ``performance_level`` defaults to the worst case itself (margin 1 by
-    construction is uninformative, so then the margin is reported as NaN).
+    Parameters
+    ----------
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C.
+    inertia_range : InertiaRange or (float, float)
+        [I_min, I_max].
+    weight : control.TransferFunction, optional
+        W(s); default Eq. (20).
+    performance_level : float, optional
+        The level of :func:`performance_margin`; default the worst case itself (margin 1 by
+        construction is uninformative, so then the margin is reported as NaN).
+    inertia_est : float, optional
+        I_hat for the nominal norm and the ratios (a bare transfer function only; a
+        :class:`JointController` brings its own); default the interval's geometric mean.
+
+    Returns
+    -------
+    RobustnessAnalysis
     """
     rng = InertiaRange.of(inertia_range)
     name, feedback, est = _split(controller, inertia_est)

@@ -13,7 +13,7 @@ gain constraint ||C S_{I_0}||_inf <= c_max (the torque per unit output
 disturbance at the centre inertia I_0; its value at infinity is the
 controller's high-frequency gain C(j inf)). The set is either the whole
 interval [I_min, I_max], handled exactly in I by the closed-form envelope of
-:mod:`hinfdesign.robustness`, or a finite set of scenarios.
+:mod:`hinfdesign.robust.robustness`, or a finite set of scenarios.
 
 Structures (all parameters > 0, optimised in log coordinates within a box of
 ``box_decades`` around the start):
@@ -29,7 +29,7 @@ one scaled to the closed-loop poles at I_min), the constraint by an exact penalt
 (nonsmooth, so a large enough multiplier makes it exact; Clarke 1983), and J is
 minimised by adaptive Nelder-Mead (scipy) from several starts: the paper's design
 and seeded random perturbations. The exact worst case over the interval is then
-computed (:func:`hinfdesign.robustness.worst_case_weighted_sensitivity`); if it
+computed (:func:`hinfdesign.robust.robustness.worst_case_weighted_sensitivity`); if it
 exceeds the grid value, its frequency is added to the grid and the search is
 resumed (a cutting plane in frequency), as systune does with its active set.
 """
@@ -116,6 +116,12 @@ class StructuredDesign:
         return self.control_sensitivity <= self.max_control_sensitivity * (1 + _CONSTRAINT_RTOL)
 
     def to_dict(self) -> dict:
+        """The design as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"method": "structured", "structure": self.structure, "parameters": dict(self.parameters),
                 "inertia_range": [self.inertia_range.minimum, self.inertia_range.maximum],
                 "scenarios": None if self.scenarios is None else list(self.scenarios),
@@ -134,7 +140,19 @@ class StructuredDesign:
 
 
 def structured_controller(structure: str, parameters) -> control.TransferFunction:
-    """C(s) of ``structure`` for a parameter vector or dict (module docstring)."""
+    """C(s) of ``structure`` for a parameter vector or dict (module docstring).
+
+    Parameters
+    ----------
+    structure : {"lead", "pid"}
+        The controller structure.
+    parameters : array_like or dict
+        Its positive parameters, in the order of the module docstring or by name.
+
+    Returns
+    -------
+    control.TransferFunction
+    """
     structure = require_choice("structure", structure, STRUCTURES)
     names = PARAMETER_NAMES[structure]
     values = [parameters[n] for n in names] if isinstance(parameters, dict) else list(parameters)
@@ -153,7 +171,19 @@ def _polynomials(structure: str, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 
 def control_sensitivity(controller, inertia: float) -> control.TransferFunction:
-    """C S_I = C/(1 + C/(I s^2)) = n I s^2/(I s^2 d + n) for C = n/d (no cancellation needed)."""
+    """C S_I = C/(1 + C/(I s^2)) = n I s^2/(I s^2 d + n) for C = n/d (no cancellation needed).
+
+    Parameters
+    ----------
+    controller : control.TransferFunction
+        C.
+    inertia : float
+        I > 0.
+
+    Returns
+    -------
+    control.TransferFunction
+    """
     inertia = require_positive("inertia", inertia)
     feedback = controller.feedback if isinstance(controller, JointController) else controller
     num, den = (np.atleast_1d(np.squeeze(p)) for p in (feedback.num[0][0], feedback.den[0][0]))
@@ -221,7 +251,9 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
     Parameters
     ----------
     inertia_range : InertiaRange, (I_min, I_max) or "I_MIN:I_MAX"
+        The interval of inertias.
     structure : {"lead", "pid"}
+        The controller structure (module docstring).
     weight : control.TransferFunction, optional
         W(s); default Eq. (20) with ``omega_a`` and b = 3 omega_a.
     scenarios : sequence of float, optional
@@ -239,6 +271,13 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
         Per local search.
     max_rounds : int
         Cutting-plane rounds (exact check, then resume the search with the worst frequency added).
+    omega_a : float
+        The default weight's corner (rad/s).
+
+    Returns
+    -------
+    StructuredDesign
+        The tuned controller with its certified worst case and the search's record.
 
     Raises
     ------
@@ -247,6 +286,11 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
     InfeasibleDesignError
         If no start is robustly stable on the interval, or the gain constraint
         is still violated (certified) after the last round.
+
+    References
+    ----------
+    Apkarian and Noll, "Nonsmooth H-infinity synthesis", IEEE TAC 51(1), 2006 (the structured,
+    fixed-order approach of MATLAB's ``hinfstruct``).
     """
     started = time.perf_counter()
     rng = InertiaRange.of(inertia_range)
@@ -333,6 +377,17 @@ def default_control_sensitivity_limit(inertia_range, *, omega_a: float = PAPER_O
     The lead's gain is proportional to I_hat, so designing it for the heaviest
     load is the most gain the paper's method would spend on the interval; at
     this budget the paper's own heavy-load design is admissible.
+
+    Parameters
+    ----------
+    inertia_range : InertiaRange or (float, float)
+        [I_min, I_max]; I_0 is its harmonic-mean centre.
+    omega_a : float, optional
+        The lead's corner (rad/s).
+
+    Returns
+    -------
+    float
     """
     rng = InertiaRange.of(inertia_range)
     reference = structured_controller("lead", _lead_parameters(rng.maximum, omega_a))

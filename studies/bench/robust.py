@@ -2,9 +2,9 @@
 
 ``jointdesign bench robust`` times, in one run with interleaved repetitions
 (:func:`studies.timing.time_side_by_side`), the convex Youla robust design
-(:mod:`hinfdesign.robust_youla`), the structured lead and PID tunings
-(:mod:`hinfdesign.structured`), and the exact worst-case analysis
-(:mod:`hinfdesign.robustness`) of the paper's lead, the reference the
+(:mod:`hinfdesign.robust.robust_youla`), the structured lead and PID tunings
+(:mod:`hinfdesign.robust.structured`), and the exact worst-case analysis
+(:mod:`hinfdesign.robust.robustness`) of the paper's lead, the reference the
 designs are compared with; each design is reported with its exact worst case.
 """
 

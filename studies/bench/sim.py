@@ -21,7 +21,7 @@ from __future__ import annotations
 
 __all__ = ["run", "TARGETS_S"]
 
-#: Targets of issue 5 on one core, seconds.
+#: Time budgets on one core, seconds: one simulation, a batch of simulations, a linear sweep.
 TARGETS_S = {"single": 0.5, "batch": 20.0, "sweep": 1.0}
 
 

@@ -3,7 +3,7 @@
 ``jointdesign bench synth`` times the closed form (Eq. 22), the Youla SOCP and
 KYP formulations, the full-order LMI and the control.hinfsyn peer in one run
 (interleaved repetitions, medians), each certified on the exact problem, and
-with ``--table`` adds the convergence table of issue 4 (basis size and
+with ``--table`` adds a convergence table (basis size and
 Laguerre pole for Youla; epsilon and back-off for the LMI; epsilon and rho
 for Riccati).
 """

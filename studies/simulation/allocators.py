@@ -4,7 +4,7 @@
 batch (``J`` of shape (B, 2), ``tau`` of shape (B,)). The unlimited allocations
 call the closed forms of :mod:`allocation.closed_forms` (Eqs. 8 and 9; Eq. 8
 plus a preload along Eq. 10's direction); the limited ones go through
-:func:`allocation.allocate` (the nullspace QP of issue 3), which also
+:func:`allocation.allocate` (the lexicographic allocation problem of :mod:`allocation.problem`), which also
 serves the preload when it is available.
 
 In the simulator's inner loop the per-call argument checks of the library

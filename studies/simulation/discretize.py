@@ -1,6 +1,6 @@
 r"""Discretisation of a joint controller at the sample rate, ideal PID included.
 
-Any :class:`hinfdesign.controllers.JointController` has a feedback C(s) = n(s)/d(s)
+Any :class:`hinfdesign.paper.controllers.JointController` has a feedback C(s) = n(s)/d(s)
 of relative degree >= -1 (the lead of Eq. 22 is proper; the servo PID of Eqs.
 16-17, C = I_hat (Kt_d s^2 + Kt_p s + Kt_i)/s, and the PD are improper by one).
 Polynomial division splits it as

@@ -6,9 +6,9 @@ The plant, per batch member (one Python loop over time, arrays over the batch):
 
 with the true kinematics J(gamma) of Eqs. 1-7 (:class:`allocation.kinematics.JointGeometry`),
 a constant disturbance torque w and optional Coulomb (smoothed over v_c = 1 mrad/s)
-and viscous friction. Each actuator force f_i follows :mod:`studies.actuators`.
+and viscous friction. Each actuator force f_i follows :mod:`studies.simulation.actuators`.
 
-The controller, at the sample rate (:mod:`studies.discretize`):
+The controller, at the sample rate (:mod:`studies.simulation.discretize`):
 
 1. sensors: both lengths rho_1, rho_2 (Eqs. 1-2) plus Gaussian noise, the angle
    gamma_m from the sensor-redundancy rule (Eq. 3 if rho_1 > rho_2, else Eq. 4),
@@ -17,7 +17,7 @@ The controller, at the sample rate (:mod:`studies.discretize`):
 3. forces from the allocator (:mod:`studies.allocators`) with J(gamma_m).
 
 The commanded forces are held over the sample; the joint is advanced with the
-actuators' exact mean and double-integral forces (:mod:`studies.actuators`), J
+actuators' exact mean and double-integral forces (:mod:`studies.simulation.actuators`), J
 being evaluated at the true angle at the start of each of ``substeps`` physics
 steps, so that with ideal actuators and no friction the double integrator is
 integrated exactly under zero-order hold.
@@ -179,7 +179,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     parameters : JointParameters
         The true joints, one per batch member.
     trajectory
-        A :mod:`studies.trajectories` object; it must stay inside the valid angle range.
+        A :mod:`studies.simulation.trajectories` object; it must stay inside the valid angle range.
     duration : float
         Simulated time in s (> 0).
     actuator : HydraulicActuator or IdealActuator, optional

@@ -7,7 +7,7 @@ feedforward the linear tracking error is e = (1 - g) S_g gamma_des (g = I_hat/I,
 ``tests/studies/test_simulation.py``), so a linear model may predict the opposite.
 :func:`tracking_comparison` measures it: the RMS tracking error of both
 controllers (paper defaults, never retuned) in each Section 5 scenario
-(:mod:`studies.scenarios`, both readings of the lost hats) under one modelled
+(:mod:`studies.simulation.scenarios`, both readings of the lost hats) under one modelled
 effect at a time:
 
 - ``ideal``: ideal actuators, no noise, no friction, 1 kHz (the linear closed loop, sampled);
@@ -19,24 +19,8 @@ effect at a time:
 - ``fast``: hydraulic with moves of 0.4 s instead of 1 s (6.25 times the acceleration);
 - ``all``: hydraulic, noise, friction and fast moves together.
 
-Finding (measured with these defaults, seed 0, experiment-like motion of 10.5 s,
-8.7 s with fast moves; RMS error in mrad, hinf / pid;
-``print(tracking_comparison(scenarios=(*PAPER_SCENARIOS, "nominal")))`` reprints it):
-
-=====================  =============  =============  =============  =============
-effect                 overestimated  ..-swapped     underestimated nominal
-                       (I_hat/I 1.97) (0.507)        (0.282)        (1)
-=====================  =============  =============  =============  =============
-ideal (linear)          7.98 / 2.82   18.8 / 6.07    48.3 / 22.8    0.046 / 0.251
-hydraulic               7.99 / 2.82   18.9 / 6.08    48.7 / 22.8    0.195 / 0.262
-noise (10 um)           7.99 / 2.76   18.9 / 6.16    48.7 / 22.9    0.199 / 0.177
-friction (1 N m, 0.5)   20.1 / 3.37   32.6 / 7.03    67.2 / 23.6    17.9  / 2.20
-sampling (200 Hz)       8.00 / 3.67   19.1 / 4.80    49.1 / 20.4    0.381 / 1.24
-fast moves (0.4 s)      22.9 / 10.4   40.8 / 23.4    99.0 / 63.4    1.18  / 1.15
-all                     28.4 / 10.7   46.1 / 22.7    94.4 / 57.1    17.4  / 3.31
-=====================  =============  =============  =============  =============
-
-In every Section 5 scenario, under either reading of the lost hats and under
+Result (these defaults, seed 0; ``print(tracking_comparison(scenarios=(*PAPER_SCENARIOS, "nominal")))``
+prints the full table): in every Section 5 scenario, under either reading of the lost hats and under
 every modelled effect, the PID tracks better (RMS ratio pid/hinf 0.17 to 0.64),
 as the linear prediction e = (1 - g) S_g gamma_des with the PID's smaller |S|
 says. No modelled effect reverses the ranking with a mis-estimated inertia;

@@ -13,7 +13,7 @@ the hats were lost. Two readings exist and both are provided:
 
 ``nominal`` (I = I_hat = 0.71) is the reference case. Every scenario uses the
 minimum 2-norm allocation (Section 5) and the experiment-like motion of
-:func:`studies.trajectories.experiment_trajectory`; every report of a scenario
+:func:`studies.simulation.trajectories.experiment_trajectory`; every report of a scenario
 carries its ``reading``.
 """
 

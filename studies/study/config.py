@@ -104,7 +104,7 @@ class SweepConfig:
 class SimulationConfig:
     """The Section 5 experiments and the effects tried on them.
 
-    The reference is the experiment-like motion of :func:`studies.trajectories.experiment_trajectory`
+    The reference is the experiment-like motion of :func:`studies.simulation.trajectories.experiment_trajectory`
     (centre, +amplitude, -amplitude, centre; quintic moves of ``move_time_s``); it is also the motion
     of the sweep's and the Monte Carlo's simulations. The effects table uses that function's defaults.
     """

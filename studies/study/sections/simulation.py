@@ -1,9 +1,9 @@
 """Section: the Section 5 experiments in simulation (Figures 5 and 6, the underestimated case).
 
 Both readings of the OCR-damaged "overestimated inertia" experiment are run
-(:mod:`studies.scenarios`); the claims are judged on the simulated RMS errors of
+(:mod:`studies.simulation.scenarios`); the claims are judged on the simulated RMS errors of
 the paper's controllers (defaults, never retuned), and the effect-by-effect
-ranking of :func:`studies.ranking.tracking_comparison` says which modelled
+ranking of :func:`studies.simulation.ranking.tracking_comparison` says which modelled
 effects could change the verdict.
 """
 

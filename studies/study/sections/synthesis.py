@@ -24,7 +24,7 @@ from studies.study.report_model import Claim, Paragraph, SectionResult, Table
 
 __all__ = ["run"]
 
-#: Issue acceptance: Youla within 1e-6 of gamma*, reduced controller within 1e-3 of Eq. 22.
+#: The claim's tolerances: Youla within 1e-6 of gamma*, its reduced controller within 1e-3 of Eq. 22.
 GAMMA_RTOL = 1e-6
 CONTROLLER_RTOL = 1e-3
 # The Riccati peer runs in a subprocess with this time limit (it can hang on this problem).
