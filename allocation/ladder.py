@@ -9,7 +9,7 @@
    ``n >= 2`` or with a minimum preload) go to DAQP, and ``method`` then reads
    ``"nullspace+daqp"``;
 3. ``"daqp"`` -- anything else (:mod:`allocation.solvers.dense`);
-4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.cvxpy_reference`),
+4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.solvers.reference`),
    only on request.
 
 The lexicographic problem every path solves is stated in

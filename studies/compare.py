@@ -23,6 +23,12 @@ class DesignComparison:
     trajectory: str
 
     def to_dict(self) -> dict:
+        """The comparison as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"designs": self.designs, "scenarios": self.scenarios, "trajectory": self.trajectory}
 
     def __str__(self) -> str:
@@ -56,7 +62,27 @@ def _fmt(value) -> str:
 
 
 def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
-    """Compare the controllers ``names`` of the study ``config`` (module docstring)."""
+    """Compare the controllers ``names`` of the study ``config`` (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study whose controllers, trajectory and actuator settings are used.
+    names : sequence of str, optional
+        At least two controller names; default every controller of ``config``.
+    scenarios : sequence of str, optional
+        Section 5 scenario names; default those of ``config.simulation``.
+
+    Returns
+    -------
+    DesignComparison
+        Per controller: the loop analysis and the tracking metrics in each scenario.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown controller or scenario name, or fewer than two controllers.
+    """
     import numpy as np
 
     from hinfdesign.analysis import analyze_loop

@@ -19,7 +19,19 @@ __all__ = ["to_jsonable", "dumps"]
 
 
 def to_jsonable(obj: Any) -> Any:
-    """Convert ``obj`` to plain JSON types (dict, list, str, int, float, bool, None)."""
+    """Convert ``obj`` to plain JSON types (dict, list, str, int, float, bool, None).
+
+    Parameters
+    ----------
+    obj : object
+        Dataclasses (through ``to_dict`` when they have one), numpy arrays and scalars, complex numbers,
+        tuples, dicts and paths.
+
+    Returns
+    -------
+    object
+        The same data in plain JSON types.
+    """
     if isinstance(obj, bool) or obj is None or isinstance(obj, str):
         return obj
     if isinstance(obj, (int, np.integer)):
@@ -51,5 +63,17 @@ def to_jsonable(obj: Any) -> Any:
 
 
 def dumps(obj: Any, *, indent: int | None = 2) -> str:
-    """Serialise ``obj`` as strict JSON (``allow_nan=False``)."""
+    """Serialise ``obj`` as strict JSON (``allow_nan=False``).
+
+    Parameters
+    ----------
+    obj : object
+        Anything :func:`to_jsonable` accepts.
+    indent : int or None, optional
+        As :func:`json.dumps`.
+
+    Returns
+    -------
+    str
+    """
     return json.dumps(to_jsonable(obj), indent=indent, allow_nan=False, sort_keys=False)

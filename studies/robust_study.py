@@ -8,7 +8,7 @@ geometric-mean inertia sqrt(I_min I_max): the nominal ||W S||_inf at the
 controller's own I_hat, the exact worst case over the range with the inertia
 where it occurs (:mod:`hinfdesign.robust.robustness`), the exact set of stable
 inertia ratios, and, unless ``--no-simulate``, the RMS tracking error of the
-simulated joint (:mod:`studies.nonlinear_sweep`, experiment-like trajectory)
+simulated joint (:mod:`studies.sweeps.nonlinear`, experiment-like trajectory)
 at a few inertias across the range.
 """
 
@@ -39,6 +39,12 @@ class RobustStudy:
     controllers: dict = field(default_factory=dict, compare=False, repr=False)
 
     def to_dict(self) -> dict:
+        """The study as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         out = {"method": self.method, "structure": self.structure, "inertia_range": list(self.inertia_range)}
         out.update(self.design)
         out["baselines"] = self.baselines
@@ -56,7 +62,24 @@ class RobustStudy:
 
 
 def controller_record(controller, inertia_range, *, weight=None, simulate_points: int = 0) -> dict:
-    """Figures of one controller over the range: coefficients, realisation, nominal and worst-case gamma."""
+    """Figures of one controller over the range: coefficients, realisation, nominal and worst-case gamma.
+
+    Parameters
+    ----------
+    controller : JointController
+        The controller.
+    inertia_range : InertiaRange or (float, float)
+        [I_min, I_max].
+    weight : control.TransferFunction, optional
+        W(s); default Eq. (20).
+    simulate_points : int, optional
+        Number of inertias in the range at which the nonlinear simulation is run (0: none).
+
+    Returns
+    -------
+    dict
+        JSON-ready figures (:func:`hinfdesign.robust.robustness.robustness_analysis` and the realisation).
+    """
     import control
 
     from hinfdesign.numerics.polynomials import tf_coefficients
@@ -105,7 +128,32 @@ def _tracking(controller, inertia_range, points: int) -> dict:
 def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead", omega_a: float = 15.0,
                  max_control_sensitivity: float | None = None, starts: int = 4, basis_size: int = 16,
                  simulate_points: int = 5) -> RobustStudy:
-    """Design for the range by ``method`` and compare with the paper's lead and PID (module docstring)."""
+    """Design for the range by ``method`` and compare with the paper's lead and PID (module docstring).
+
+    Parameters
+    ----------
+    inertia_range : InertiaRange or (float, float)
+        [I_min, I_max].
+    method : {"youla", "structured"}
+        :func:`hinfdesign.robust.robust_youla.robust_youla_design` or
+        :func:`hinfdesign.robust.structured.structured_design`.
+    structure : {"lead", "pid"}
+        The structure of a structured design.
+    omega_a : float
+        The weight's corner (rad/s).
+    max_control_sensitivity : float, optional
+        The gain budget c_max; default the paper's lead designed for I_max.
+    starts : int
+        Starts of the structured search.
+    basis_size : int
+        Laguerre basis size of the Youla design.
+    simulate_points : int
+        Inertias at which each controller is simulated.
+
+    Returns
+    -------
+    RobustStudy
+    """
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.robust.robust_youla import robust_youla_design
     from hinfdesign.robust.robustness import InertiaRange

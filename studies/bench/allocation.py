@@ -6,7 +6,7 @@ infinity- and 1-norm. Two cvxpy timings: ``"cvxpy re-solve m=2"``,
 one compiled DPP problem (least 2-norm forces with ``J^T f = tau`` and the box, the Parameters ``J``, ``tau``)
 re-solved by Clarabel per sample, as a user would call cvxpy, is the
 reference of ``speedup_vs_cvxpy``; ``"cvxpy reference m=2"`` is the package's
-full staged reference (:mod:`allocation.cvxpy_reference`), whose answers give
+full staged reference (:mod:`allocation.solvers.reference`), whose answers give
 the disagreement column.
 """
 
@@ -21,6 +21,29 @@ GRID = ((2, 1), (4, 1), (4, 2), (4, 3), (8, 1), (8, 2), (8, 3))
 
 
 def run(*, batch: int = 1_000_000, small: int = 200, repeats: int = 3, seed: int = 0) -> dict:
+    """Time every allocation solver on the same batches (module docstring) and compare with the Clarabel reference.
+
+    Parameters
+    ----------
+    batch : int
+        Samples of the paper's joint for the vectorised solvers.
+    small : int
+        Samples for the per-sample solvers (DAQP, cvxpy).
+    repeats : int
+        Interleaved repetitions (medians reported).
+    seed : int
+        Seeds the random angles, torques and problems.
+
+    Returns
+    -------
+    dict
+        JSON-ready timings, speedups and the largest disagreement with the reference.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If a count is not positive.
+    """
     import numpy as np
 
     from allocation import ACTUATOR_FORCE_LIMIT_N as FMAX, DEFAULT_GEOMETRY, allocate, build_problem
@@ -90,6 +113,18 @@ def cvxpy_resolve(m: int, n: int, fmax: float):
     ``min ||f||_2^2 s.t. J^T f = tau, |f| <= fmax`` with ``J`` and ``tau`` as
     Parameters, solved by Clarabel at its defaults. Saturated samples (no
     feasible force) are left NaN: this is a timing reference, not an allocator.
+
+    Parameters
+    ----------
+    m, n : int
+        Forces and joint axes.
+    fmax : float
+        The force bound.
+
+    Returns
+    -------
+    callable
+        Compiled once (outside any timing) before it is returned.
     """
     import cvxpy as cp
     import numpy as np

@@ -1,7 +1,7 @@
 """Robust design methods over an inertia range: time of each, and the exact worst case it reaches.
 
 ``jointdesign bench robust`` times, in one run with interleaved repetitions
-(:func:`studies.timing.time_side_by_side`), the convex Youla robust design
+(:func:`studies.bench.timing.time_side_by_side`), the convex Youla robust design
 (:mod:`hinfdesign.robust.robust_youla`), the structured lead and PID tunings
 (:mod:`hinfdesign.robust.structured`), and the exact worst-case analysis
 (:mod:`hinfdesign.robust.robustness`) of the paper's lead, the reference the
@@ -19,6 +19,24 @@ __all__ = ["run"]
 
 
 def run(*, inertia_range: InertiaRange | None = None, omega_a: float = 15.0, repeats: int = 3, starts: int = 4) -> dict:
+    """Time the robust designs and the worst-case analysis side by side (module docstring).
+
+    Parameters
+    ----------
+    inertia_range : InertiaRange, optional
+        Default [0.2, 1.5] kg m^2.
+    omega_a : float
+        The weight's corner (rad/s).
+    repeats : int
+        Interleaved repetitions.
+    starts : int
+        Starts of the structured searches.
+
+    Returns
+    -------
+    dict
+        JSON-ready timings and each design's exact worst case.
+    """
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.robust.robust_youla import robust_youla_design
     from hinfdesign.robust.robustness import worst_case_weighted_sensitivity

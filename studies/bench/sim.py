@@ -1,10 +1,10 @@
 """Simulation and sweep speed: vectorised loops beside solve_ivp and python-control references.
 
-Three cases, each timed side by side in one run (medians, :mod:`studies.timing`):
+Three cases, each timed side by side in one run (medians, :mod:`studies.bench.timing`):
 
 1. ``single``: one 10 s simulation at 1 kHz (hydraulic actuators, experiment-like
    motion) versus scipy ``solve_ivp`` on the same loop in continuous time
-   (:mod:`studies.reference_loop`); target under 0.5 s.
+   (:mod:`studies.simulation.reference_loop`); target under 0.5 s.
 2. ``batch``: ``--batch`` (1000) such simulations with inertia ratios 0.1..5 in one
    vectorised loop, versus solve_ivp run by run on ``--reference-runs`` of them,
    extrapolated per run; target under 20 s.
@@ -28,6 +28,28 @@ TARGETS_S = {"single": 0.5, "batch": 20.0, "sweep": 1.0}
 
 
 def run(*, repeats: int = 3, batch: int = 1000, reference_runs: int = 3, ratios: int = 10_000, reference_ratios: int = 20, cases: str = "single,batch,sweep") -> dict:
+    """Time the simulator and the linear sweep beside their references (module docstring).
+
+    Parameters
+    ----------
+    repeats : int
+        Interleaved repetitions.
+    batch : int
+        Simulations in the batch case.
+    reference_runs : int
+        solve_ivp runs for the batch reference (extrapolated).
+    ratios : int
+        Inertia ratios of the sweep case.
+    reference_ratios : int
+        python-control runs for the sweep reference (extrapolated).
+    cases : str
+        Comma-separated subset of ``single,batch,sweep``.
+
+    Returns
+    -------
+    dict
+        JSON-ready timings with :data:`TARGETS_S`.
+    """
     import numpy as np
 
     from hinfdesign.paper.controllers import paper_controller

@@ -35,7 +35,21 @@ def _methods(problem, omega_a: float, inertia: float):
 
 
 def convergence_table(problem, gamma_star: float, omega_a: float) -> list[dict]:
-    """Rows of (method, setting, gamma/gamma* - 1, order, reduced order, seconds); failures are rows too."""
+    """Rows of (method, setting, gamma/gamma* - 1, order, reduced order, seconds); failures are rows too.
+
+    Parameters
+    ----------
+    problem : MixedSensitivityProblem
+        The paper's problem.
+    gamma_star : float
+        Its optimum |W(inf)| (Eq. 21).
+    omega_a : float
+        The weight's corner (rad/s), which sets the basis poles tried.
+
+    Returns
+    -------
+    list of dict
+    """
     from hinfdesign.synthesis.registry import synthesize
 
     runs = []
@@ -83,7 +97,19 @@ MIXED_W3 = "0.2*(s/300+1)^2/(s/3000+1)^2"  # actuator roll-off (force loops at 3
 
 
 def mixed_table(omega_a: float, inertia: float) -> list[dict]:
-    """Certified gamma of each method on the mixed-sensitivity case, relative to the best lower bound."""
+    """Certified gamma of each method on the mixed-sensitivity case, relative to the best lower bound.
+
+    Parameters
+    ----------
+    omega_a : float
+        The weight's corner (rad/s).
+    inertia : float
+        I_hat of the plant.
+
+    Returns
+    -------
+    list of dict
+    """
     from hinfdesign.synthesis.problem import paper_problem
     from hinfdesign.synthesis.registry import synthesize
 
@@ -98,6 +124,24 @@ def mixed_table(omega_a: float, inertia: float) -> list[dict]:
 
 
 def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False) -> dict:
+    """Time the synthesis methods on the paper's problem side by side (module docstring).
+
+    Parameters
+    ----------
+    omega_a : float
+        The weight's corner (rad/s).
+    inertia_est : float
+        I_hat.
+    repeats : int
+        Interleaved repetitions.
+    table : bool
+        Add the convergence and mixed-sensitivity tables.
+
+    Returns
+    -------
+    dict
+        JSON-ready rows: time, certified gamma and gamma/gamma* - 1 per method.
+    """
     from hinfdesign.paper.weights import weight_at_infinity
     from hinfdesign.synthesis.problem import paper_problem
 

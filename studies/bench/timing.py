@@ -36,6 +36,12 @@ class Timing:
         return self.items_per_call / self.median_s if self.median_s > 0 else float("inf")
 
     def to_dict(self) -> dict:
+        """The timing as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"name": self.name, "median_s": self.median_s, "min_s": self.min_s, "max_s": self.max_s,
                 "repeats": self.repeats, "items_per_call": self.items_per_call,
                 "per_item_s": self.per_item_s, "items_per_s": self.items_per_s}
@@ -46,7 +52,23 @@ class Timing:
 
 
 def time_calls(name: str, fn: Callable[[], object], *, repeats: int = 5, items_per_call: int = 1) -> Timing:
-    """Time ``fn()`` ``repeats`` times (after one warm-up call) and return the median."""
+    """Time ``fn()`` ``repeats`` times (after one warm-up call) and return the median.
+
+    Parameters
+    ----------
+    name : str
+        The label of the result.
+    fn : callable
+        Called with no arguments.
+    repeats : int
+        Timed calls.
+    items_per_call : int
+        Work items per call (for the per-item figures).
+
+    Returns
+    -------
+    Timing
+    """
     fn()
     samples = []
     for _ in range(repeats):
@@ -58,7 +80,23 @@ def time_calls(name: str, fn: Callable[[], object], *, repeats: int = 5, items_p
 
 def time_side_by_side(candidates: dict[str, Callable[[], object]], *, repeats: int = 5,
                       items_per_call: dict[str, int] | None = None) -> dict[str, Timing]:
-    """Time several callables doing the same work, interleaving their repetitions."""
+    """Time several callables doing the same work, interleaving their repetitions.
+
+    Interleaving spreads the machine's load changes over every candidate alike.
+
+    Parameters
+    ----------
+    candidates : dict of str to callable
+        Labels and callables of no arguments.
+    repeats : int
+        Timed rounds (each calls every candidate once, after one warm-up round).
+    items_per_call : dict of str to int, optional
+        Work items per call, by label (default 1).
+
+    Returns
+    -------
+    dict of str to Timing
+    """
     items_per_call = items_per_call or {}
     for fn in candidates.values():
         fn()

@@ -45,7 +45,23 @@ class Uncertainty:
             require_in_range(name, getattr(self, name), 0.0, math.inf)
 
     def draw(self, rng: np.random.Generator, samples: int, inertia_est: float) -> dict:
-        """Parameter arrays for ``samples`` joints (keywords of :meth:`JointParameters.batch`)."""
+        """Parameter arrays for ``samples`` joints (keywords of :meth:`JointParameters.batch`).
+
+        Inertia log-uniform in [ratio_min, ratio_max] I_hat; bandwidth scale, friction and noise uniform.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The random source.
+        samples : int
+            Number of joints.
+        inertia_est : float
+            I_hat.
+
+        Returns
+        -------
+        dict
+        """
         log_ratio = rng.uniform(math.log(self.ratio_min), math.log(self.ratio_max), samples)
         return {"inertia": inertia_est * np.exp(log_ratio),
                 "bandwidth_scale": rng.uniform(1 - self.bandwidth_spread, 1 + self.bandwidth_spread, samples),
@@ -77,9 +93,21 @@ class MonteCarloResult:
     executor: str = ""
 
     def summary(self) -> dict:
+        """:func:`summarise` of every controller's metrics.
+
+        Returns
+        -------
+        dict
+        """
         return {name: summarise(m) for name, m in self.metrics.items()}
 
     def to_dict(self) -> dict:
+        """The campaign as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"samples": self.samples, "seed": self.seed, "executor": self.executor, "summary": self.summary(),
                 "parameters": self.parameters,
                 "metrics": {n: {k: v for k, v in m.items()} for n, m in self.metrics.items()}}
@@ -94,7 +122,19 @@ class MonteCarloResult:
 
 
 def summarise(metrics: dict) -> dict:
-    """Stable fraction and quantiles (5, 50, 95 %) of the metrics over the stable runs."""
+    """Stable fraction and quantiles (5, 50, 95 %) of the metrics over the stable runs.
+
+    Parameters
+    ----------
+    metrics : dict
+        Per-sample metrics of one controller (:meth:`TrackingMetrics.to_dict` and the peak forces).
+
+    Returns
+    -------
+    dict
+        Stable fraction, verdict counts, quantiles of the RMS and maximum errors and peak forces,
+        mean saturated fraction; quantiles are inf when no run is stable.
+    """
     stable = np.asarray(metrics["stable"], dtype=bool)
     rms = np.asarray(metrics["rms_error_rad"], dtype=float)[stable]
     mx = np.asarray(metrics["max_error_rad"], dtype=float)[stable]
@@ -114,7 +154,42 @@ def summarise(metrics: dict) -> dict:
 def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, duration: float,
                 uncertainty: Uncertainty = Uncertainty(), inertia_est: float = 0.71, seed: int = 0,
                 executor=None, chunk_size: int = 50, progress: bool | None = None, **options) -> MonteCarloResult:
-    """Simulate every controller on ``samples`` random joints (module docstring); ``options`` go to ``simulate``."""
+    """Simulate every controller on ``samples`` random joints (module docstring).
+
+    Parameters
+    ----------
+    controllers : sequence of str
+        Paper controller names.
+    samples : int
+        Number of random joints (>= 1).
+    trajectory
+        A :mod:`studies.simulation.trajectories` object.
+    duration : float
+        Simulated time per run (s).
+    uncertainty : Uncertainty
+        The distributions of the joints' parameters.
+    inertia_est : float
+        I_hat of every controller.
+    seed : int
+        Seeds the parameters and the noise; results depend on ``seed`` and ``chunk_size`` only.
+    executor : optional
+        From :func:`studies.montecarlo.executors.make_executor`; default serial.
+    chunk_size : int
+        Joints per task.
+    progress : bool or None
+        Progress bar (None: only on a terminal).
+    **options
+        Passed to :func:`studies.simulation.joint.simulate`.
+
+    Returns
+    -------
+    MonteCarloResult
+
+    Raises
+    ------
+    InvalidArgumentError
+        For a bad count or option.
+    """
     from hinfdesign.errors import InvalidArgumentError
 
     from studies.montecarlo.executors import SerialExecutor, progress_bar

@@ -33,7 +33,12 @@ EXECUTOR_NAMES = ("serial", "process", "dask")
 
 
 def dask_available() -> bool:
-    """Whether ``dask.distributed`` can be imported (the optional extra ``dask``)."""
+    """Whether ``dask.distributed`` can be imported (the optional extra ``dask``).
+
+    Returns
+    -------
+    bool
+    """
     try:
         import distributed  # noqa: F401
     except ImportError:
@@ -42,7 +47,21 @@ def dask_available() -> bool:
 
 
 def progress_bar(total: int, *, description: str = "", enabled: bool | None = None):
-    """A tqdm progress bar on stderr; ``enabled=None`` shows it only on a terminal."""
+    """A tqdm progress bar on stderr.
+
+    Parameters
+    ----------
+    total : int
+        Number of steps.
+    description : str
+        The bar's label.
+    enabled : bool or None
+        None shows it only when stderr is a terminal.
+
+    Returns
+    -------
+    tqdm.tqdm
+    """
     from tqdm import tqdm
 
     disable = (not sys.stderr.isatty()) if enabled is None else not enabled
@@ -56,6 +75,22 @@ class SerialExecutor:
     name = "serial"
 
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        """``[fn(t) for t in tasks]``, one after the other.
+
+        Parameters
+        ----------
+        fn : callable
+            A function of one task.
+        tasks : sequence
+            The tasks.
+        progress : callable, optional
+            Called with 1 after each task.
+
+        Returns
+        -------
+        list
+            The results, in the order of ``tasks``.
+        """
         out = []
         for task in tasks:
             out.append(fn(task))
@@ -88,6 +123,22 @@ class ProcessExecutor:
             return max(1, os.cpu_count() or 1)
 
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        """``[fn(t) for t in tasks]`` in a pool of worker processes (``fn`` must be picklable).
+
+        Parameters
+        ----------
+        fn : callable
+            A module-level function of one task.
+        tasks : sequence
+            The tasks.
+        progress : callable, optional
+            Called with 1 after each task.
+
+        Returns
+        -------
+        list
+            The results, in the order of ``tasks``.
+        """
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -118,6 +169,22 @@ class DaskExecutor:
             raise InvalidArgumentError("executor", "dask", "an installed executor: pip install 'jointdesign[dask]'")
 
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        """``[fn(t) for t in tasks]`` on a Dask cluster (the scheduler given, or a local one).
+
+        Parameters
+        ----------
+        fn : callable
+            A module-level function of one task.
+        tasks : sequence
+            The tasks.
+        progress : callable, optional
+            Called with 1 after each task.
+
+        Returns
+        -------
+        list
+            The results, in the order of ``tasks``.
+        """
         from distributed import Client, LocalCluster, as_completed
 
         cluster = None
@@ -143,7 +210,26 @@ class DaskExecutor:
 
 
 def make_executor(name: str, *, workers: int | None = None, scheduler: str | None = None):
-    """Return the executor ``name`` (one of :data:`EXECUTOR_NAMES`)."""
+    """The executor ``name`` (one of :data:`EXECUTOR_NAMES`).
+
+    Parameters
+    ----------
+    name : {"serial", "process", "dask"}
+        The executor.
+    workers : int, optional
+        Worker processes (process, dask).
+    scheduler : str, optional
+        A Dask scheduler address (dask only).
+
+    Returns
+    -------
+    SerialExecutor or ProcessExecutor or DaskExecutor
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown name, or a scheduler with another executor.
+    """
     require_choice("executor", name, EXECUTOR_NAMES)
     if scheduler is not None and name != "dask":
         raise InvalidArgumentError("scheduler", scheduler, "used only with --executor dask")

@@ -86,23 +86,80 @@ class HydraulicActuator:
 
     @staticmethod
     def bandwidth_hz(amplitude, *, bandwidth_scale=1.0) -> np.ndarray:
-        """-3 dB bandwidth in Hz at force amplitude ``amplitude`` (N): 100 Hz at 20 N, 50 Hz at 510 N."""
+        """-3 dB bandwidth in Hz at force amplitude ``amplitude`` (N): 100 Hz at 20 N, 50 Hz at 510 N.
+
+        Linear in the amplitude between those two points and constant outside them (Section 2).
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Force amplitudes (N).
+        bandwidth_scale : float or array_like, optional
+            A factor on the bandwidth.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         a = np.minimum(np.maximum(np.abs(amplitude), SMALL_AMPLITUDE_N), LARGE_AMPLITUDE_N)
         return (SMALL_AMPLITUDE_BANDWIDTH_HZ + _BANDWIDTH_SLOPE * (a - SMALL_AMPLITUDE_N)) * bandwidth_scale
 
     def step(self, force, command, h: float, *, bandwidth_scale=1.0) -> ActuatorStep:
-        """Advance the forces ``force`` by ``h`` seconds under the held ``command`` (same shapes)."""
+        """Advance the forces ``force`` by ``h`` seconds under the held ``command`` (same shapes).
+
+        Parameters
+        ----------
+        force : array_like
+            Forces at the start of the step (N).
+        command : array_like
+            The commanded forces, held over the step (N).
+        h : float
+            Step (s).
+        bandwidth_scale : float or array_like, optional
+            A factor on the bandwidth.
+
+        Returns
+        -------
+        ActuatorStep
+        """
         return self.advance(force, command, h, self.omega_h_coefficients(h, bandwidth_scale))
 
     @staticmethod
     def omega_h_coefficients(h: float, bandwidth_scale=1.0) -> tuple:
-        """(c0, c1) with omega h = c0 + c1 A for A clipped to [20, 510] N (the linear law, times 2 pi h)."""
+        """(c0, c1) with omega h = c0 + c1 A for A clipped to [20, 510] N (the linear law, times 2 pi h).
+
+        Parameters
+        ----------
+        h : float
+            Step (s).
+        bandwidth_scale : float or array_like, optional
+            A factor on the bandwidth.
+
+        Returns
+        -------
+        tuple
+            (c0, c1).
+        """
         scale = 2.0 * math.pi * h * np.asarray(bandwidth_scale, dtype=float)
         return (scale * (SMALL_AMPLITUDE_BANDWIDTH_HZ - _BANDWIDTH_SLOPE * SMALL_AMPLITUDE_N),
                 scale * _BANDWIDTH_SLOPE)
 
     def advance(self, force, command, h: float, coefficients: tuple) -> ActuatorStep:
-        """:meth:`step` with the coefficients of :meth:`omega_h_coefficients` computed once per run."""
+        """:meth:`step` with the coefficients of :meth:`omega_h_coefficients` computed once per run.
+
+        Parameters
+        ----------
+        force, command : array_like
+            As :meth:`step`.
+        h : float
+            Step (s).
+        coefficients : tuple
+            From :meth:`omega_h_coefficients`.
+
+        Returns
+        -------
+        ActuatorStep
+        """
         low, high = self._limits
         target = np.minimum(np.maximum(command, low), high)
         saturated = target != command
@@ -136,13 +193,33 @@ class IdealActuator:
     name = "ideal"
 
     def step(self, force, command, h: float, *, bandwidth_scale=1.0) -> ActuatorStep:
+        """The commanded forces, reached at once (parameters as :meth:`HydraulicActuator.step`).
+
+        Returns
+        -------
+        ActuatorStep
+            Every force equal to ``command``, never saturated.
+        """
         return self.advance(force, command, h, ())
 
     @staticmethod
     def omega_h_coefficients(h: float, bandwidth_scale=1.0) -> tuple:
+        """No coefficients: the ideal actuator has no dynamics (parameters as :meth:`HydraulicActuator.omega_h_coefficients`).
+
+        Returns
+        -------
+        tuple
+            ``()``.
+        """
         return ()
 
     def advance(self, force, command, h: float, coefficients: tuple) -> ActuatorStep:
+        """:meth:`step` (parameters as :meth:`HydraulicActuator.advance`).
+
+        Returns
+        -------
+        ActuatorStep
+        """
         command = np.asarray(command, dtype=float)
         return ActuatorStep(final=command, mean=command, double=command,
                             saturated=np.zeros(command.shape, dtype=bool))
@@ -153,7 +230,26 @@ class IdealActuator:
 
 def make_actuator(name: str, *, rate_limit: float | None = None,
                   force_limit: float = ACTUATOR_FORCE_LIMIT_N) -> HydraulicActuator | IdealActuator:
-    """Return the actuator model ``name`` ("hydraulic" or "ideal")."""
+    """The actuator model ``name``.
+
+    Parameters
+    ----------
+    name : {"hydraulic", "ideal"}
+        The model.
+    rate_limit : float, optional
+        Bound on |f_dot| (N/s) of the hydraulic model.
+    force_limit : float, optional
+        Saturation (N) of the hydraulic model, default 510 (Section 2).
+
+    Returns
+    -------
+    HydraulicActuator or IdealActuator
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown name or a non-positive limit.
+    """
     from hinfdesign.validation import require_choice
 
     require_choice("actuator", name, ACTUATOR_MODELS)

@@ -71,7 +71,19 @@ class Allocator:
                         preload=self.preload if self.preload else None).forces
 
     def pairwise(self, j: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """Forces (2, B) for the Jacobians ``j`` (2, B) and torques ``tau`` (B,), unchecked (module docstring)."""
+        """Forces (2, B) for the Jacobians ``j`` (2, B) and torques ``tau`` (B,), unchecked (module docstring).
+
+        Parameters
+        ----------
+        j : numpy.ndarray, shape (2, B)
+            Jacobians (Eq. 7), one column per joint.
+        tau : numpy.ndarray, shape (B,)
+            Torques.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2, B)
+        """
         if self.name == "two-norm":  # Eq. 8
             return j * (tau / (j[0] * j[0] + j[1] * j[1]))
         if self.name == "inf-norm":  # Eq. 9
@@ -91,5 +103,24 @@ class Allocator:
 
 def make_allocator(name: str = "two-norm", *, preload: float = 0.0,
                    force_limit: float = ACTUATOR_FORCE_LIMIT_N) -> Allocator:
-    """Return the allocator ``name`` (module docstring)."""
+    """The allocator ``name`` (module docstring).
+
+    Parameters
+    ----------
+    name : str, optional
+        One of the allocators of the module docstring; default the minimum 2-norm (Eq. 8).
+    preload : float, optional
+        Internal force F_pl (N) along Eq. 10's direction.
+    force_limit : float, optional
+        Force bound (N) of the limited allocators.
+
+    Returns
+    -------
+    Allocator
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown name or invalid preload or limit.
+    """
     return Allocator(name=name, preload=preload, force_limit=force_limit)

@@ -57,7 +57,17 @@ _MAX_VELOCITY_FILTER_HZ = 100.0
 
 
 def default_velocity_filter_hz(rate_hz: float) -> float:
-    """min(100 Hz, rate/10): see the module docstring."""
+    """The default velocity-filter corner, min(100 Hz, rate/10) (module docstring).
+
+    Parameters
+    ----------
+    rate_hz : float
+        The controller's sampling rate (Hz).
+
+    Returns
+    -------
+    float
+    """
     return min(_MAX_VELOCITY_FILTER_HZ, rate_hz / 10.0)
 
 
@@ -98,12 +108,22 @@ class DiscreteController:
         return self.ad.shape[0]
 
     def velocity_filter_coefficients(self) -> tuple[float, float]:
-        """(a, b) with v_k = a v_{k-1} + b (gamma_k - gamma_{k-1}) (Tustin, module docstring)."""
+        """(a, b) with v_k = a v_{k-1} + b (gamma_k - gamma_{k-1}) (Tustin, module docstring).
+
+        Returns
+        -------
+        tuple of float
+        """
         t, wf = self.sample_time, 2.0 * math.pi * self.velocity_filter_hz
         return (2.0 / t - wf) / (2.0 / t + wf), (2.0 * wf / t) / (2.0 / t + wf)
 
     def realised_feedback(self):
-        """Continuous C_fb(s) = C_p(s) + d_1 s omega_f/(s + omega_f), the feedback path actually realised."""
+        """Continuous C_fb(s) = C_p(s) + d_1 s omega_f/(s + omega_f), the feedback path actually realised.
+
+        Returns
+        -------
+        control.TransferFunction
+        """
         import control
 
         wf = 2.0 * math.pi * self.velocity_filter_hz
@@ -120,6 +140,19 @@ class DiscreteController:
 def discretize_controller(controller: JointController, *, rate_hz: float = 1000.0,
                           velocity_filter_hz: float | None = None) -> DiscreteController:
     """Discretise ``controller`` at ``rate_hz`` (module docstring).
+
+    Parameters
+    ----------
+    controller : JointController
+        The continuous controller.
+    rate_hz : float, optional
+        Sampling rate (Hz).
+    velocity_filter_hz : float, optional
+        The velocity filter's corner (Hz); default :func:`default_velocity_filter_hz`.
+
+    Returns
+    -------
+    DiscreteController
 
     Raises
     ------

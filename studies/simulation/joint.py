@@ -14,7 +14,7 @@ The controller, at the sample rate (:mod:`studies.simulation.discretize`):
    gamma_m from the sensor-redundancy rule (Eq. 3 if rho_1 > rho_2, else Eq. 4),
    the velocity estimate from the filtered differentiator;
 2. torque tau = I_hat gamma_ddot_des + C[gamma_des - gamma_m] (Fig. 3, Section 5);
-3. forces from the allocator (:mod:`studies.allocators`) with J(gamma_m).
+3. forces from the allocator (:mod:`studies.simulation.allocators`) with J(gamma_m).
 
 The commanded forces are held over the sample; the joint is advanced with the
 actuators' exact mean and double-integral forces (:mod:`studies.simulation.actuators`), J
@@ -85,7 +85,30 @@ class JointParameters:
     @classmethod
     def batch(cls, *, inertia, coulomb_friction=0.0, viscous_friction=0.0, disturbance=0.0,
               bandwidth_scale=1.0, length_noise=0.0) -> "JointParameters":
-        """Broadcast the arguments to one batch, checking signs (inertia and bandwidth > 0, others >= 0)."""
+        """Broadcast the arguments to one batch, checking signs (inertia and bandwidth > 0, others >= 0).
+
+        Parameters
+        ----------
+        inertia : array_like
+            True inertias (kg m^2).
+        coulomb_friction, viscous_friction : array_like, optional
+            N m and N m s/rad.
+        disturbance : array_like, optional
+            A constant disturbance torque (N m).
+        bandwidth_scale : array_like, optional
+            A factor on the actuators' bandwidth.
+        length_noise : array_like, optional
+            Standard deviation of the length sensors' noise (m).
+
+        Returns
+        -------
+        JointParameters
+
+        Raises
+        ------
+        InvalidArgumentError
+            For a value of the wrong sign or shapes that do not broadcast.
+        """
         values = dict(inertia=inertia, coulomb_friction=coulomb_friction, viscous_friction=viscous_friction,
                       disturbance=disturbance, bandwidth_scale=bandwidth_scale, length_noise=length_noise)
         arrays = {}
@@ -125,7 +148,17 @@ class TrackingMetrics:
         return self.verdict == "stable"
 
     def run(self, i: int) -> dict:
-        """Metrics of run ``i`` as a plain dict (``divergence_time_s`` None unless it diverged)."""
+        """Metrics of run ``i`` as a plain dict (``divergence_time_s`` None unless it diverged).
+
+        Parameters
+        ----------
+        i : int
+            The batch member.
+
+        Returns
+        -------
+        dict
+        """
         t = float(self.divergence_time_s[i])
         return {"rms_error_rad": float(self.rms_error_rad[i]), "max_error_rad": float(self.max_error_rad[i]),
                 "peak_forces_N": [float(v) for v in self.peak_forces_N[i]],
@@ -133,6 +166,12 @@ class TrackingMetrics:
                 "verdict": str(self.verdict[i]), "divergence_time_s": t if math.isfinite(t) else None}
 
     def to_dict(self) -> dict:
+        """Every run's metrics as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"rms_error_rad": self.rms_error_rad, "max_error_rad": self.max_error_rad,
                 "peak_forces_N": self.peak_forces_N, "saturated_fraction": self.saturated_fraction,
                 "stable": self.stable, "verdict": [str(v) for v in self.verdict],
@@ -182,16 +221,36 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         A :mod:`studies.simulation.trajectories` object; it must stay inside the valid angle range.
     duration : float
         Simulated time in s (> 0).
+    rate_hz : float
+        The controller's sampling rate.
     actuator : HydraulicActuator or IdealActuator, optional
         Default: the hydraulic force loop.
     allocator : Allocator, optional
         Default: the minimum 2-norm allocation of Section 5.
+    geometry : JointGeometry
+        The joint's kinematics (Eqs. 1-7).
+    velocity_filter_hz : float, optional
+        As :func:`studies.simulation.discretize.discretize_controller`.
+    substeps : int
+        Integration steps per sampling period.
     seed : int or SeedSequence
         Seeds the sensor noise; results are deterministic given it.
     record : bool
         Keep the time series (memory B x N); metrics are always computed.
     metrics_start_s : float
         RMS and maximum errors use samples from this time on.
+    divergence_error_rad : float, optional
+        Stop following a run once its error exceeds this (recorded as diverged).
+
+    Returns
+    -------
+    SimulationResult
+        The metrics of every run and, with ``record``, the time series.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For invalid options or a trajectory outside the valid angle range.
     """
     duration = require_positive("duration", duration)
     substeps = int(require_positive("substeps", substeps))

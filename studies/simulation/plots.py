@@ -25,7 +25,21 @@ def _pyplot():
 
 
 def write_time_series_csv(result, path, *, run: int = 0) -> Path:
-    """Write run ``run`` of a recorded :class:`~studies.simulation.SimulationResult` as CSV."""
+    """Write run ``run`` of a recorded :class:`~studies.simulation.joint.SimulationResult` as CSV.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A recorded simulation.
+    path : str or Path
+        The file to write.
+    run : int, optional
+        The batch member.
+
+    Returns
+    -------
+    Path
+    """
     path = Path(path)
     columns = {"time_s": result.time, "reference_rad": result.reference.position, "angle_rad": result.angle[run],
                "error_rad": result.error[run], "torque_cmd_Nm": result.torque[run],
@@ -39,7 +53,25 @@ def write_time_series_csv(result, path, *, run: int = 0) -> Path:
 
 
 def plot_time_series(result, path, *, run: int = 0, title: str = "", force_limit: float | None = 510.0) -> Path:
-    """Desired and actual angle, error and forces of run ``run`` (cf. Figures 5 and 6)."""
+    """Desired and actual angle, error and forces of run ``run`` (cf. Figures 5 and 6).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A recorded simulation.
+    path : str or Path
+        The image file to write.
+    run : int, optional
+        The batch member.
+    title : str, optional
+        Figure title.
+    force_limit : float or None, optional
+        Draws the saturation lines (N).
+
+    Returns
+    -------
+    Path
+    """
     plt = _pyplot()
     path = Path(path)
     t = result.time
@@ -66,7 +98,19 @@ def plot_time_series(result, path, *, run: int = 0, title: str = "", force_limit
 
 
 def write_sweep_csv(sweeps: dict, path) -> Path:
-    """One row per (controller, ratio) with the linear (and simulated) metrics."""
+    """One row per (controller, ratio) with the linear (and simulated) metrics.
+
+    Parameters
+    ----------
+    sweeps : dict
+        Controller name to :class:`~studies.sweeps.linear.LinearSweep`.
+    path : str or Path
+        The file to write.
+
+    Returns
+    -------
+    Path
+    """
     path = Path(path)
     fields = ["controller", "inertia_ratio", "stable", "gain_margin_lower", "gain_margin_upper", "phase_margin_deg",
               "peak_sensitivity", "bandwidth_rad_s", "overshoot_pct", "settling_time_s"]
@@ -82,7 +126,21 @@ def write_sweep_csv(sweeps: dict, path) -> Path:
 
 
 def plot_sweep(sweeps: dict, path, *, simulated: dict | None = None) -> Path:
-    """Phase margin, peak |S| (and simulated RMS error) versus I / I_hat, unstable ratios marked."""
+    """Phase margin, peak |S| (and simulated RMS error) versus I / I_hat, unstable ratios marked.
+
+    Parameters
+    ----------
+    sweeps : dict
+        Controller name to :class:`~studies.sweeps.linear.LinearSweep`.
+    path : str or Path
+        The image file to write.
+    simulated : dict, optional
+        Controller name to a nonlinear sweep, adding the RMS error panel.
+
+    Returns
+    -------
+    Path
+    """
     plt = _pyplot()
     path = Path(path)
     rows = 3 if simulated else 2

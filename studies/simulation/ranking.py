@@ -89,6 +89,12 @@ class ComparisonRow:
         return self.rms_pid / self.rms_hinf
 
     def to_dict(self) -> dict:
+        """The row as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"scenario": self.scenario, "reading": self.reading, "effect": self.effect,
                 "rms_hinf_rad": self.rms_hinf, "rms_pid_rad": self.rms_pid, "max_hinf_rad": self.max_hinf,
                 "max_pid_rad": self.max_pid, "verdict_hinf": self.verdict_hinf, "verdict_pid": self.verdict_pid,
@@ -108,15 +114,42 @@ class TrackingComparison:
     duration_s: float
 
     def row(self, scenario: str, effect: str) -> ComparisonRow:
+        """The row of ``scenario`` under ``effect``.
+
+        Parameters
+        ----------
+        scenario, effect : str
+            Names as in :func:`tracking_comparison`.
+
+        Returns
+        -------
+        ComparisonRow
+
+        Raises
+        ------
+        StopIteration
+            If there is no such row.
+        """
         return next(r for r in self.rows if r.scenario == scenario and r.effect == effect)
 
     def ranking_changes(self) -> tuple[tuple[str, str], ...]:
-        """(scenario, effect) pairs whose winner differs from the same scenario's ``ideal`` row."""
+        """(scenario, effect) pairs whose winner differs from the same scenario's ``ideal`` row.
+
+        Returns
+        -------
+        tuple of (str, str)
+        """
         base = {r.scenario: r.better for r in self.rows if r.effect == "ideal"}
         return tuple((r.scenario, r.effect) for r in self.rows
                      if r.scenario in base and r.better != base[r.scenario])
 
     def to_dict(self) -> dict:
+        """The comparison as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"duration_s": self.duration_s, "rows": [r.to_dict() for r in self.rows],
                 "ranking_changes": [list(c) for c in self.ranking_changes()]}
 
@@ -133,7 +166,23 @@ class TrackingComparison:
 
 def tracking_comparison(*, scenarios=PAPER_SCENARIOS, effects=tuple(EFFECTS), duration: float | None = None,
                         seed: int = 0) -> TrackingComparison:
-    """Simulate hinf and pid in each scenario under each effect (module docstring) and compare."""
+    """Simulate hinf and pid in each scenario under each effect (module docstring) and compare.
+
+    Parameters
+    ----------
+    scenarios : sequence of str
+        Section 5 scenario names.
+    effects : sequence of str
+        Keys of :data:`EFFECTS` (module docstring).
+    duration : float, optional
+        Simulated time (s); default the whole experiment-like motion.
+    seed : int
+        Seeds the sensor noise.
+
+    Returns
+    -------
+    TrackingComparison
+    """
     rows = []
     for name in scenarios:
         scenario = get_scenario(name)

@@ -23,7 +23,32 @@ __all__ = ["reference_simulation"]
 def reference_simulation(controller, inertia: float, trajectory, *, duration: float, rate_hz: float = 1000.0,
                          velocity_filter_hz: float | None = None, force_limit: float = 510.0,
                          rtol: float = 1e-6, atol: float = 1e-9):
-    """Integrate the continuous loop; return (time at rate_hz, gamma) as arrays."""
+    """Integrate the continuous loop with an adaptive ODE solver, as an independent reference.
+
+    Parameters
+    ----------
+    controller : JointController
+        The controller.
+    inertia : float
+        True inertia I.
+    trajectory
+        A :mod:`studies.simulation.trajectories` object.
+    duration : float
+        Simulated time (s).
+    rate_hz : float
+        Output sampling rate.
+    velocity_filter_hz : float, optional
+        As :func:`studies.simulation.discretize.discretize_controller`.
+    force_limit : float
+        Actuator saturation (N).
+    rtol, atol : float
+        Tolerances of :func:`scipy.integrate.solve_ivp`.
+
+    Returns
+    -------
+    time, gamma : numpy.ndarray
+        Sample times at ``rate_hz`` and the joint angle there.
+    """
     from scipy.integrate import solve_ivp
     from scipy.signal import tf2ss
 

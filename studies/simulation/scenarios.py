@@ -43,6 +43,12 @@ class Scenario:
         return self.inertia / self.inertia_est
 
     def to_dict(self) -> dict:
+        """The scenario as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"name": self.name, "inertia": self.inertia, "inertia_est": self.inertia_est,
                 "inertia_ratio": self.ratio, "reading": self.reading, "allocation": self.allocation,
                 "trajectory": self.trajectory}
@@ -66,5 +72,20 @@ PAPER_SCENARIOS = ("overestimated", "overestimated-swapped", "underestimated")
 
 
 def get_scenario(name: str) -> Scenario:
-    """Return the scenario ``name`` (one of :data:`SCENARIOS`)."""
+    """The scenario ``name`` (one of :data:`SCENARIOS`).
+
+    Parameters
+    ----------
+    name : str
+        A scenario name.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown name.
+    """
     return SCENARIOS[require_choice("scenario", name, tuple(SCENARIOS))]

@@ -195,7 +195,23 @@ class PiecewiseQuinticTrajectory(_Trajectory):
 
 def experiment_trajectory(*, amplitude: float = 0.5, move_time: float = 1.0, rest: float = 0.5,
                           center: float = DEFAULT_CENTER) -> PiecewiseQuinticTrajectory:
-    """The experiment-like motion (module docstring): center, +A, -A, center."""
+    """The experiment-like motion (module docstring): center, +A, -A, center.
+
+    Parameters
+    ----------
+    amplitude : float
+        A (rad).
+    move_time : float
+        Duration of each quintic move (s).
+    rest : float
+        Rest between moves (s).
+    center : float
+        The centre angle (rad).
+
+    Returns
+    -------
+    PiecewiseQuinticTrajectory
+    """
     amplitude = require_positive("amplitude", amplitude)
     return PiecewiseQuinticTrajectory(waypoints=(center, center + amplitude, center - amplitude, center),
                                       move_time=move_time, rest=rest)
@@ -235,7 +251,22 @@ class TabulatedTrajectory(_Trajectory):
 
 
 def load_csv_trajectory(path) -> TabulatedTrajectory:
-    """Read a CSV file with header columns ``time`` (s) and ``angle`` (rad)."""
+    """Read a CSV file with header columns ``time`` (s) and ``angle`` (rad).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    TabulatedTrajectory
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the file is missing or its header or values are not as above.
+    """
     path = Path(path)
     if not path.is_file():
         raise InvalidArgumentError("csv", str(path), "an existing CSV file")
@@ -257,7 +288,33 @@ def load_csv_trajectory(path) -> TabulatedTrajectory:
 
 def make_trajectory(name: str, *, amplitude: float | None = None, frequency: float = 0.5,
                     move_time: float = 1.0, center: float = DEFAULT_CENTER, csv_path=None):
-    """Build a trajectory by name (``TRAJECTORY_NAMES``); ``amplitude`` in rad, ``frequency`` in Hz."""
+    """Build a trajectory by name (``TRAJECTORY_NAMES``).
+
+    Parameters
+    ----------
+    name : str
+        One of ``TRAJECTORY_NAMES``.
+    amplitude : float, optional
+        Amplitude (rad); each trajectory has its default.
+    frequency : float
+        Of the sine (Hz).
+    move_time : float
+        Of the quintic moves (s).
+    center : float
+        The centre angle (rad).
+    csv_path : str or Path, optional
+        The file of the ``"csv"`` trajectory.
+
+    Returns
+    -------
+    object
+        A trajectory of :mod:`studies.simulation.trajectories`.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an unknown name, invalid values, or ``"csv"`` without a path.
+    """
     center = require_finite("center", center)
     if name == "step":
         return StepTrajectory(amplitude=0.2 if amplitude is None else require_finite("amplitude", amplitude),
@@ -280,7 +337,22 @@ def make_trajectory(name: str, *, amplitude: float | None = None, frequency: flo
 
 def check_within_range(samples: TrajectorySamples, geometry: JointGeometry = DEFAULT_GEOMETRY,
                        *, margin: float = 0.05) -> None:
-    """Raise unless gamma_des stays ``margin`` rad inside the valid angle range (psi - pi, pi)."""
+    """Raise unless gamma_des stays ``margin`` rad inside the valid angle range (psi - pi, pi).
+
+    Parameters
+    ----------
+    samples : TrajectorySamples
+        The sampled trajectory.
+    geometry : JointGeometry
+        The joint's kinematics.
+    margin : float
+        Distance (rad) to keep from the range's ends.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the desired angle leaves the range.
+    """
     low, high = geometry.angle_range
     lo, hi = float(np.min(samples.position)), float(np.max(samples.position))
     if lo < low + margin or hi > high - margin:

@@ -171,7 +171,26 @@ _POSITIVE = {"psi_deg", "crank_m", "min_length_m", "estimate", "nominal", "omega
 
 
 def load_study(path: str | Path, *, quick: bool = False, source: str | None = None) -> StudyConfig:
-    """Read and validate a study file (see module docstring); ``source`` names it in messages and reports."""
+    """Read and validate a study file (see module docstring).
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+    quick : bool
+        Apply its ``[quick]`` overrides.
+    source : str, optional
+        Names the file in messages and reports; default ``path``.
+
+    Returns
+    -------
+    StudyConfig
+
+    Raises
+    ------
+    StudyFileError
+        If the file cannot be read or is not a valid study.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -181,7 +200,26 @@ def load_study(path: str | Path, *, quick: bool = False, source: str | None = No
 
 
 def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> StudyConfig:
-    """Parse study-file text into a :class:`StudyConfig`, applying ``[quick]`` overrides if asked."""
+    """Parse study-file text into a :class:`StudyConfig`, applying ``[quick]`` overrides if asked.
+
+    Parameters
+    ----------
+    text : str
+        TOML text.
+    source : str
+        Names the text in messages.
+    quick : bool
+        Apply the ``[quick]`` overrides.
+
+    Returns
+    -------
+    StudyConfig
+
+    Raises
+    ------
+    StudyFileError
+        Naming the line of the first invalid entry.
+    """
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -280,13 +318,33 @@ def _line_of(text: str, key: str, table: str | None = None) -> int:
 
 
 def study_trajectory(config: StudyConfig):
-    """The study's reference motion (see :class:`SimulationConfig`)."""
+    """The study's reference motion (see :class:`SimulationConfig`).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+
+    Returns
+    -------
+    PiecewiseQuinticTrajectory
+    """
     from studies.simulation.trajectories import experiment_trajectory
     return experiment_trajectory(amplitude=config.simulation.amplitude_rad, move_time=config.simulation.move_time_s)
 
 
 def config_to_dict(config: StudyConfig) -> dict:
-    """The study as plain data (for results.json)."""
+    """The study as plain data (for results.json).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+
+    Returns
+    -------
+    dict
+    """
     data = dataclasses.asdict(config)
     data.pop("source_text", None)
     return data

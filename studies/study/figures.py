@@ -13,7 +13,22 @@ __all__ = ["new_figure", "save_figure"]
 
 
 def new_figure(rows: int = 1, cols: int = 1, *, width: float = 7.0, height: float = 4.2, sharex: bool = False):
-    """A matplotlib figure on the Agg backend (no display needed)."""
+    """A matplotlib figure on the Agg backend (no display needed).
+
+    Parameters
+    ----------
+    rows, cols : int
+        The subplot grid.
+    width, height : float
+        Size in inches.
+    sharex : bool
+        Share the x axis.
+
+    Returns
+    -------
+    fig, axes
+        As :func:`matplotlib.pyplot.subplots`.
+    """
     import matplotlib
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
@@ -22,7 +37,25 @@ def new_figure(rows: int = 1, cols: int = 1, *, width: float = 7.0, height: floa
 
 
 def save_figure(fig, out_dir: Path, name: str, caption: str, columns: dict[str, np.ndarray]) -> FigureRef:
-    """Write ``figures/<name>.png`` and ``data/<name>.csv`` (columns padded with blanks), close the figure."""
+    """Write ``figures/<name>.png`` and ``data/<name>.csv`` (columns padded with blanks), close the figure.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    out_dir : Path
+        The report directory.
+    name : str
+        The files' stem.
+    caption : str
+        The figure's caption in the report.
+    columns : dict of str to numpy.ndarray
+        The plotted data, one CSV column each.
+
+    Returns
+    -------
+    FigureRef
+    """
     import matplotlib.pyplot as plt
     figures, data = out_dir / "figures", out_dir / "data"
     figures.mkdir(parents=True, exist_ok=True)

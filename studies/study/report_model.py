@@ -1,6 +1,6 @@
 """What a study section produces: text blocks, tables, figures and the paper's claims.
 
-Sections build these; :mod:`studies.report_writer` renders the same content
+Sections build these; :mod:`studies.study.report_writer` renders the same content
 as Markdown, self-contained HTML and ``results.json``.
 """
 
@@ -40,6 +40,12 @@ class Claim:
     reason: str
 
     def to_dict(self) -> dict:
+        """The claim as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"id": self.id, "source": self.source, "statement": self.statement, "measured": self.measured,
                 "holds": bool(self.holds), "reason": self.reason}
 

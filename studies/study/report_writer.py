@@ -1,6 +1,6 @@
 """Render a study as ``report.md``, self-contained ``report.html`` and ``results.json``.
 
-The same :class:`~studies.report_model.SectionResult` blocks give both
+The same :class:`~studies.study.report_model.SectionResult` blocks give both
 documents; the HTML embeds each PNG as base64 so it opens with no server.
 """
 
@@ -25,7 +25,17 @@ img{max-width:100%}figcaption{font-size:0.9em;color:#444}code{background:#f4f4f4
 
 
 def format_value(value) -> str:
-    """Short human-readable rendering of a number or a small structure."""
+    """Short human-readable rendering of a number or a small structure.
+
+    Parameters
+    ----------
+    value : object
+        A bool, float, list, tuple, dict or anything with ``str``.
+
+    Returns
+    -------
+    str
+    """
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
@@ -42,7 +52,26 @@ def format_value(value) -> str:
 
 def write_report(out_dir: Path, *, title: str, preamble: list[Paragraph | Table], sections: list[SectionResult],
                  results: dict) -> dict[str, Path]:
-    """Write the three files into ``out_dir`` and return their paths."""
+    """Write report.md, report.html and results.json into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : Path
+        The report directory.
+    title : str
+        The report's title.
+    preamble : list of Paragraph or Table
+        Blocks before the claims table.
+    sections : list of SectionResult
+        The sections, in order.
+    results : dict
+        The plain data written to results.json.
+
+    Returns
+    -------
+    dict of str to Path
+        The three files by kind.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     claims = [c for s in sections for c in s.claims]
     claims_table = Table(headers=("claim", "paper", "the paper says", "holds", "why, in numbers", "measured"),

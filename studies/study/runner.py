@@ -68,7 +68,20 @@ def _pid_poles(scale: float, zeta: float, *, with_integrator: bool):
 
 
 def build_controller(spec: ControllerConfig, inertia_est: float) -> JointController:
-    """A :class:`JointController` from one ``[[controllers]]`` table of a study file."""
+    """A :class:`JointController` from one ``[[controllers]]`` table of a study file.
+
+    Parameters
+    ----------
+    spec : ControllerConfig
+        The table (kind analytic, pid, pd or a synthesis method).
+    inertia_est : float
+        I_hat.
+
+    Returns
+    -------
+    JointController
+        Named as the table names it.
+    """
     if spec.kind == "analytic":
         controller = paper_controller("hinf", inertia_est=inertia_est, omega_a=spec.omega_a)
     elif spec.kind == "pid":
@@ -86,6 +99,17 @@ def build_controller(spec: ControllerConfig, inertia_est: float) -> JointControl
 
 
 def build_controllers(config: StudyConfig) -> dict[str, JointController]:
+    """Every controller of the study, by name.
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+
+    Returns
+    -------
+    dict of str to JointController
+    """
     return {spec.name: build_controller(spec, config.inertia.estimate) for spec in config.controllers}
 
 
@@ -100,7 +124,24 @@ def _versions() -> dict[str, str]:
 
 
 def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, progress: bool = True) -> StudyRun:
-    """Run every section the study names and write report.md, report.html and results.json."""
+    """Run every section the study names and write report.md, report.html and results.json.
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    out_dir : str or Path
+        The report directory (created).
+    quick : bool
+        Recorded in the report (the ``[quick]`` overrides are applied when loading).
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    StudyRun
+        The sections, their claims and the written paths.
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
@@ -150,7 +191,22 @@ TIMING_KEYS = frozenset({"seconds", "solve_seconds", "total_seconds"})
 
 
 def split_timings(data, path: str = "") -> tuple:
-    """Return (data without timing keys, {dotted path: time}) for plain JSON data."""
+    """Separate timing keys from plain JSON data (results.json must not depend on the machine's speed).
+
+    Parameters
+    ----------
+    data : object
+        Plain JSON data.
+    path : str
+        The dotted path of ``data`` (for the keys of the timings).
+
+    Returns
+    -------
+    data : object
+        The data without the keys of ``TIMING_KEYS``.
+    timings : dict
+        Dotted path to the removed value.
+    """
     timings: dict = {}
     if isinstance(data, dict):
         kept = {}

@@ -15,6 +15,17 @@ def synthesised_controller(spec, inertia_est: float) -> JointController:
 
     The reduced-order controller is used: its certified gamma is within the
     design's reduction tolerance of the full one (see ``SynthesisResult``).
+
+    Parameters
+    ----------
+    spec : ControllerConfig
+        A synthesis table of the study file.
+    inertia_est : float
+        I_hat.
+
+    Returns
+    -------
+    JointController
     """
     from hinfdesign.synthesis.registry import synthesize
 

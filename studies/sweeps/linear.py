@@ -53,12 +53,34 @@ _HALF_POWER = 1.0 / math.sqrt(2.0)
 
 
 def default_ratios(points: int = 2001, ratio_min: float = 0.01, ratio_max: float = 100.0) -> np.ndarray:
-    """Log-spaced I / I_hat from ``ratio_min`` to ``ratio_max``."""
+    """Log-spaced I / I_hat from ``ratio_min`` to ``ratio_max``.
+
+    Parameters
+    ----------
+    points : int
+        Number of ratios.
+    ratio_min, ratio_max : float
+        The ends.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     return np.logspace(math.log10(ratio_min), math.log10(ratio_max), points)
 
 
 def default_frequencies(points: int = 1000) -> np.ndarray:
-    """1e-3 to 1e5 rad/s, log-spaced: every crossover of the paper's loops for rho in [0.01, 100]."""
+    """1e-3 to 1e5 rad/s, log-spaced: every crossover of the paper's loops for rho in [0.01, 100].
+
+    Parameters
+    ----------
+    points : int
+        Number of frequencies.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     return np.logspace(-3, 5, points)
 
 
@@ -80,6 +102,12 @@ class LinearSweep:
     stable_inertia_ratios: tuple[tuple[float, float], ...] = ()
 
     def to_dict(self) -> dict:
+        """The sweep as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         return {"controller": self.controller, "ratios": self.ratios, "stable": self.stable,
                 "gain_margin_upper": self.gain_margin_upper, "gain_margin_lower": self.gain_margin_lower,
                 "phase_margin_deg": self.phase_margin_deg, "peak_sensitivity": self.peak_sensitivity,
@@ -96,7 +124,28 @@ class LinearSweep:
 
 
 def linear_sweep(controller: JointController, ratios=None, *, omega=None, step_metrics: bool = True) -> LinearSweep:
-    """Sweep the loop of ``controller`` over I / I_hat = ``ratios`` (module docstring)."""
+    """Sweep the loop of ``controller`` over I / I_hat = ``ratios`` (module docstring).
+
+    Parameters
+    ----------
+    controller : JointController
+        The controller.
+    ratios : array_like, optional
+        Inertia ratios > 0; default :func:`default_ratios`.
+    omega : array_like, optional
+        Frequencies for the margins, peak |S| and bandwidth; default :func:`default_frequencies`.
+    step_metrics : bool
+        Compute the step overshoot and settling time.
+
+    Returns
+    -------
+    LinearSweep
+
+    Raises
+    ------
+    InvalidArgumentError
+        For non-positive ratios or invalid frequencies.
+    """
     ratios = default_ratios() if ratios is None else require_finite_array("ratios", ratios, ndim=(1,))
     if np.any(ratios <= 0):
         raise_ratio(ratios)
@@ -206,6 +255,18 @@ def _sensitivity_peak_and_bandwidth(l0, omega, log_w, ratios):
 
 
 def raise_ratio(ratios):
+    """Raise the error for inertia ratios that are not all > 0.
+
+    Parameters
+    ----------
+    ratios : array_like
+        The offending ratios.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Always.
+    """
     from hinfdesign.errors import InvalidArgumentError
 
     raise InvalidArgumentError("ratios", ratios, "inertia ratios I / I_hat > 0")

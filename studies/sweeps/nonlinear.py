@@ -20,7 +20,7 @@ __all__ = ["SimulatedSweep", "simulated_sweep"]
 
 @dataclass(frozen=True, eq=False)
 class SimulatedSweep:
-    """Tracking metrics per ratio (see :class:`~studies.simulation.TrackingMetrics`)."""
+    """Tracking metrics per ratio (see :class:`~studies.simulation.joint.TrackingMetrics`)."""
 
     controller: str
     ratios: np.ndarray
@@ -28,6 +28,12 @@ class SimulatedSweep:
     description: str = ""
 
     def to_dict(self) -> dict:
+        """The sweep as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
         out = {"controller": self.controller, "ratios": self.ratios}
         out.update(self.metrics.to_dict())
         return out
@@ -40,7 +46,25 @@ class SimulatedSweep:
 
 
 def simulated_sweep(controller: JointController, ratios, trajectory, *, duration: float, **options) -> SimulatedSweep:
-    """Simulate ``controller`` at I = ratio * I_hat for each ratio (``options`` go to ``simulate``)."""
+    """Simulate ``controller`` at I = ratio * I_hat for each ratio.
+
+    Parameters
+    ----------
+    controller : JointController
+        The controller.
+    ratios : array_like
+        Inertia ratios > 0.
+    trajectory
+        A :mod:`studies.simulation.trajectories` object.
+    duration : float
+        Simulated time (s).
+    **options
+        Passed to :func:`studies.simulation.joint.simulate`.
+
+    Returns
+    -------
+    SimulatedSweep
+    """
     ratios = require_finite_array("ratios", ratios, ndim=(1,))
     params = JointParameters.batch(inertia=controller.inertia_est * ratios)
     result = simulate(controller, params, trajectory, duration=duration, record=False, **options)

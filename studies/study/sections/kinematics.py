@@ -21,11 +21,36 @@ _JACOBIAN_RTOL = 1e-6
 
 
 def geometry_from_config(config) -> JointGeometry:
+    """The joint geometry of the study's ``[kinematics]`` table.
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+
+    Returns
+    -------
+    JointGeometry
+    """
     g = config.geometry
     return JointGeometry(psi=math.radians(g.psi_deg), crank=g.crank_m, min_length=g.min_length_m)
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: the kinematics claims (Eqs. 1-7) (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     geometry = geometry_from_config(config)
     lo, hi = geometry.angle_range
     gamma = np.linspace(lo, hi, 2001)

@@ -24,6 +24,20 @@ _HINF_PM_RANGE = (50.0, 55.0)
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: margins, Figure 4 and the Bode plots of the three loops (Sections 4.1-4.2) (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     controllers = context.controllers
     analyses = {name: analyze_loop(c, inertia=config.inertia.nominal) for name, c in controllers.items()}
     table = Table(

@@ -14,6 +14,20 @@ __all__ = ["run"]
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: the Monte Carlo campaign over random joints (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     settings = config.montecarlo
     trajectory = study_trajectory(config)
     uncertainty = Uncertainty(ratio_min=settings.ratio_min, ratio_max=settings.ratio_max)

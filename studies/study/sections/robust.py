@@ -18,6 +18,20 @@ __all__ = ["run"]
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: the robustness of the study's controllers over the inertia range (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     from hinfdesign.robust.inertia_range import InertiaRange
 
     from studies.robust_study import robust_study

@@ -29,6 +29,20 @@ DETERIORATION_FACTOR = 10.0
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: the Section 5 experiments (Figures 5 and 6) (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     settings = config.simulation
     trajectory = study_trajectory(config)
     duration = trajectory.default_duration
@@ -73,7 +87,7 @@ def run(config, context) -> SectionResult:
 
 
 class _RunView:
-    """Run ``index`` of a batched :class:`~studies.simulation.SimulationResult`."""
+    """Run ``index`` of a batched :class:`~studies.simulation.joint.SimulationResult`."""
 
     def __init__(self, result, index: int):
         self.time, self.metrics = result.time, result.metrics.run(index)

@@ -14,6 +14,20 @@ __all__ = ["run"]
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: the inertia sweep of the study's controllers (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     settings = config.sweep
     ratios = default_ratios(settings.points, settings.ratio_min, settings.ratio_max)
     omega = np.logspace(-3, 5, settings.frequencies)

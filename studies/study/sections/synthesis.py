@@ -2,7 +2,7 @@
 
 Youla (exact problem), LMI (epsilon-shifted weight) and Riccati (regularised
 peer) designs, each certified on the exact problem by
-:func:`hinfdesign.synthesis_result.certify`, converge (or not) to gamma* of Eq. 21.
+:func:`hinfdesign.synthesis.result.certify`, converge (or not) to gamma* of Eq. 21.
 """
 
 from __future__ import annotations
@@ -32,6 +32,20 @@ _RICCATI_TIMEOUT_S = 20.0
 
 
 def run(config, context) -> SectionResult:
+    """Run this section: the numerical H-infinity synthesis against the closed form (Section 4.2) (module docstring).
+
+    Parameters
+    ----------
+    config : StudyConfig
+        The study.
+    context : StudyContext
+        The output directory, flags, controllers and shared cache.
+
+    Returns
+    -------
+    SectionResult
+        The section's text, tables, figures, claims and data for results.json.
+    """
     from hinfdesign.synthesis.registry import synthesize
 
     settings = config.synthesis
