@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from hinfdesign.errors import SolverError
-from hinfdesign.solver_status import DAQP_FLAGS, daqp_status, is_accepted
+from hinfdesign.solver_status import daqp_status, is_accepted
 
-__all__ = ["call_daqp", "DAQP_SETTINGS", "DAQP_STATUS", "STEP1_DEFERRED", "NO_BOUND"]
+__all__ = ["call_daqp", "DAQP_SETTINGS", "STEP1_DEFERRED", "NO_BOUND"]
 
 NO_BOUND = 1e30  # DAQP's "no bound"
 # Accuracy asked of DAQP: forces are exact solutions of the final active set
@@ -23,9 +23,6 @@ NO_BOUND = 1e30  # DAQP's "no bound"
 # at which its proximal iterations on singular Hessians stop (DAQP's default
 # 1e-6 stopped the least-error stage early, torque errors of 1e-5 were seen).
 DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000, "eta_prox": 1e-12}
-
-#: DAQP's exit flags by name (the one table is :data:`hinfdesign.solver_status.DAQP_FLAGS`).
-DAQP_STATUS = DAQP_FLAGS
 
 # Exit flags of step 1 that hand the sample to step 2 rather than raise: infeasible (the torque is out
 # of reach), overdetermined (more equalities than forces), and unbounded, cycling or the iteration limit,

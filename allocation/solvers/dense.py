@@ -69,7 +69,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from allocation.solvers.daqp_call import DAQP_SETTINGS, DAQP_STATUS, NO_BOUND as _INF, STEP1_DEFERRED, call_daqp
+from allocation.solvers.daqp_call import DAQP_SETTINGS, NO_BOUND as _INF, STEP1_DEFERRED, call_daqp
 from allocation.solvers.dense_face import FACE_RANK, POINT_CERTIFICATE, clearly_full_column_rank, row_basis
 from allocation.solvers.dense_screen import (EQUALITY as _EQUALITY, PRELOAD_EXTREME, SCREEN_TOL,
                            VERTEX as _VERTEX, preload_at_extreme, screen)
@@ -77,7 +77,7 @@ from allocation.solvers.dense_tiebreak import FACE_DUAL, least_two_norm, least_t
 from allocation.problem import AllocationProblem, reachable_preload
 
 __all__ = ["solve_dense", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
-           "PRELOAD_EXTREME", "STEP1_DEFERRED", "DAQP_SETTINGS", "DAQP_STATUS"]
+           "PRELOAD_EXTREME", "STEP1_DEFERRED", "DAQP_SETTINGS"]
 
 # A least-error multiplier above this, relative to the largest, fixes its bound
 # or preload on the face (step 2). DAQP gives inactive constraints exactly 0

@@ -185,10 +185,6 @@ class CoprimeFactorization:
     def order(self) -> int:
         return self.d.size - 1
 
-    @property
-    def strictly_proper(self) -> bool:
-        return trim(self.n).size < self.d.size
-
     def responses(self, omega) -> dict[str, np.ndarray]:
         """N, M, X, Y at j omega (module docstring, the Bezout identity X M + Y N = 1).
 

@@ -13,7 +13,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Timing", "time_calls", "time_side_by_side"]
+__all__ = ["Timing", "time_side_by_side"]
 
 
 @dataclass(frozen=True)
@@ -49,33 +49,6 @@ class Timing:
     def __str__(self) -> str:
         return (f"{self.name}: median {self.median_s:.3g} s per call ({self.per_item_s:.3g} s per item, "
                 f"{self.items_per_s:.3g} items/s) over {self.repeats} repeats")
-
-
-def time_calls(name: str, fn: Callable[[], object], *, repeats: int = 5, items_per_call: int = 1) -> Timing:
-    """Time ``fn()`` ``repeats`` times (after one warm-up call) and return the median.
-
-    Parameters
-    ----------
-    name : str
-        The label of the result.
-    fn : callable
-        Called with no arguments.
-    repeats : int
-        Timed calls.
-    items_per_call : int
-        Work items per call (for the per-item figures).
-
-    Returns
-    -------
-    Timing
-    """
-    fn()
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return _timing(name, samples, items_per_call)
 
 
 def time_side_by_side(candidates: dict[str, Callable[[], object]], *, repeats: int = 5,

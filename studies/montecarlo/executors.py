@@ -39,11 +39,9 @@ def dask_available() -> bool:
     -------
     bool
     """
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    from importlib.util import find_spec
+
+    return find_spec("distributed") is not None
 
 
 def progress_bar(total: int, *, description: str = "", enabled: bool | None = None):

@@ -5,7 +5,7 @@ batch (``J`` of shape (B, 2), ``tau`` of shape (B,)). The unlimited allocations
 call the closed forms of :mod:`allocation.closed_forms` (Eqs. 8 and 9; Eq. 8
 plus a preload along Eq. 10's direction); the limited ones go through
 :func:`allocation.allocate` (the lexicographic allocation problem of :mod:`allocation.problem`), which also
-serves the preload when it is available.
+serves the preload within the limits.
 
 In the simulator's inner loop the per-call argument checks of the library
 functions would cost more than the rest of a time step, so
@@ -26,20 +26,12 @@ import numpy as np
 
 from allocation import closed_forms
 from allocation.kinematics import ACTUATOR_FORCE_LIMIT_N
-from hinfdesign.errors import InvalidArgumentError
+from allocation.ladder import allocate
 from hinfdesign.validation import require_choice, require_finite, require_positive
 
 __all__ = ["ALLOCATION_NAMES", "Allocator", "make_allocator"]
 
 ALLOCATION_NAMES = ("two-norm", "inf-norm", "preload", "qp")
-
-
-def _general_allocate():
-    try:
-        from allocation.ladder import allocate
-    except ImportError:  # the general solver is not in this tree yet
-        return None
-    return allocate
 
 
 @dataclass(frozen=True)
@@ -54,9 +46,6 @@ class Allocator:
         require_choice("allocation", self.name, ALLOCATION_NAMES)
         require_finite("preload", self.preload)
         require_positive("force_limit", self.force_limit)
-        if self.name == "qp" and _general_allocate() is None:
-            raise InvalidArgumentError("allocation", self.name, "an unlimited allocation ('two-norm', 'inf-norm', "
-                                       "'preload'): allocation.allocate is not available in this installation")
 
     def __call__(self, J: np.ndarray, tau: np.ndarray) -> np.ndarray:
         if self.name == "two-norm":
@@ -65,7 +54,6 @@ class Allocator:
             return closed_forms.min_inf_norm_forces(J, tau)
         if self.name == "preload":
             return closed_forms.two_norm_with_preload(J, tau, np.full(tau.shape, self.preload))
-        allocate = _general_allocate()
         limit = self.force_limit
         return allocate(J, tau, norm="2", fmin=-limit, fmax=limit,
                         preload=self.preload if self.preload else None).forces

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from allocation import allocate
 from allocation.closed_forms import (blended_forces, min_inf_norm_forces, min_two_norm_forces, preload_direction,
                                      two_norm_with_preload)
 
@@ -60,7 +61,7 @@ def run(config, context) -> SectionResult:
     nullspace = float(np.max(np.abs(np.sum(jac * normal, axis=-1)) / np.linalg.norm(jac, axis=-1)))
     unit = float(np.max(np.abs(np.linalg.norm(normal, axis=-1) - 1.0)))
 
-    limited = _limited_allocation(jac, capacity_formula, settings.force_limit_N, context)
+    limited = _limited_allocation(jac, capacity_formula, settings.force_limit_N)
     claims = [
         Claim(id="two_norm_no_internal_force", source="Section 3.1, Eq. 8",
               statement="The minimum 2-norm forces produce no internal (non-working) force: the resultant is "
@@ -98,21 +99,19 @@ def run(config, context) -> SectionResult:
     ax = axes[0, 1]
     ax.plot(deg, capacity_formula, label="inf-norm capacity fmax(|j1| + |j2|)")
     ax.plot(deg, capacity_two, label="2-norm capacity (Eq. 8 scaled to fmax)")
-    if limited is not None:
-        ax.plot(deg, limited["achieved"], "k:", label="QP with limits, demand 1.2x capacity: achieved")
+    ax.plot(deg, limited["achieved"], "k:", label="QP with limits, demand 1.2x capacity: achieved")
     ax.set_xlabel("joint angle gamma (deg)")
     ax.set_ylabel("torque (N m)")
     ax.set_title(f"Torque capacity with |f_i| <= {settings.force_limit_N:g} N")
     ax.legend(fontsize=7)
     ax = axes[0, 2]
-    if bounded is not None:
-        for key, style, label in (("within", "-", f"tau = {settings.torque_Nm:g} N m"),
-                                  ("beyond", "--", "tau = 1.2x inf-norm capacity (saturated)")):
-            ax.plot(deg, bounded[key][:, 0], style, color="C0")
-            ax.plot(deg, bounded[key][:, 1], style, color="C1")
-            ax.plot([], [], style, color="k", label=label)
-        ax.axhline(settings.force_limit_N, color="0.5", lw=0.8)
-        ax.axhline(-settings.force_limit_N, color="0.5", lw=0.8)
+    for key, style, label in (("within", "-", f"tau = {settings.torque_Nm:g} N m"),
+                              ("beyond", "--", "tau = 1.2x inf-norm capacity (saturated)")):
+        ax.plot(deg, bounded[key][:, 0], style, color="C0")
+        ax.plot(deg, bounded[key][:, 1], style, color="C1")
+        ax.plot([], [], style, color="k", label=label)
+    ax.axhline(settings.force_limit_N, color="0.5", lw=0.8)
+    ax.axhline(-settings.force_limit_N, color="0.5", lw=0.8)
     ax.set_xlabel("joint angle gamma (deg)")
     ax.set_ylabel("actuator force (N): f1 blue, f2 orange")
     ax.set_title(f"QP: |f_i| <= {settings.force_limit_N:g} N, preload >= {settings.preload_N:g} N")
@@ -121,11 +120,9 @@ def run(config, context) -> SectionResult:
                "f1_inf_norm_N": finf[:, 0], "f2_inf_norm_N": finf[:, 1], "f1_preload_N": fpre[:, 0],
                "f2_preload_N": fpre[:, 1], "f1_blend_N": fblend[:, 0], "f2_blend_N": fblend[:, 1],
                "capacity_inf_norm_Nm": capacity_formula, "capacity_two_norm_Nm": capacity_two}
-    if limited is not None:
-        columns["achieved_with_limits_Nm"] = limited["achieved"]
-    if bounded is not None:
-        for key in ("within", "beyond"):
-            columns[f"f1_qp_{key}_N"], columns[f"f2_qp_{key}_N"] = bounded[key][:, 0], bounded[key][:, 1]
+    columns["achieved_with_limits_Nm"] = limited["achieved"]
+    for key in ("within", "beyond"):
+        columns[f"f1_qp_{key}_N"], columns[f"f2_qp_{key}_N"] = bounded[key][:, 0], bounded[key][:, 1]
     figure = save_figure(fig, context.out_dir, "allocation",
                          "Actuator forces of each allocator over the angle range, and torque capacity under limits",
                          columns)
@@ -141,18 +138,13 @@ def run(config, context) -> SectionResult:
     data = {"internal_force_two_norm_rel": internal_two, "internal_force_inf_norm_rel": internal_inf,
             "torque_errors_rel": torque_errors, "capacity_inf_norm_min_Nm": float(capacity_formula.min()),
             "capacity_inf_norm_max_Nm": float(capacity_formula.max())}
-    if limited is not None:
-        data["limited"] = {k: v for k, v in limited.items() if k != "achieved"}
+    data["limited"] = {k: v for k, v in limited.items() if k != "achieved"}
     return SectionResult(name="allocation", title="Force allocation (Section 3)", blocks=(text, table, figure),
                          claims=tuple(claims), data=data)
 
 
-def _limited_allocation(jac, capacity, fmax, context):
+def _limited_allocation(jac, capacity, fmax):
     """Demand 1.2x the inf-norm capacity with |f| <= fmax: the limited allocator must saturate at the capacity."""
-    try:
-        from allocation import allocate
-    except ImportError:
-        return None
     demand = 1.2 * capacity
     result = allocate(jac, demand, norm="inf", fmin=-fmax, fmax=fmax)
     achieved = np.asarray(result.torque, dtype=float).reshape(capacity.shape)
@@ -169,10 +161,6 @@ def _limited_allocation(jac, capacity, fmax, context):
 
 def _bounded_forces(jac, capacity, settings):
     """Minimum 2-norm forces with box limits and a minimum preload, within and beyond the capacity."""
-    try:
-        from allocation import allocate
-    except ImportError:
-        return None
     limits = {"fmin": -settings.force_limit_N, "fmax": settings.force_limit_N, "preload": settings.preload_N}
     within = allocate(jac, np.full(capacity.shape, settings.torque_Nm), **limits)
     beyond = allocate(jac, 1.2 * capacity, **limits)
@@ -186,16 +174,15 @@ def _inf_norm_claim(equal, inf_not_larger, capacity_formula, capacity_two, limit
     holds = equal <= _ROUND_OFF and inf_not_larger and torque_errors["inf-norm"] <= _ROUND_OFF and gain >= 1.0
     reason = (f"||f1| - |f2|| / max|f| <= {equal:.2g}; max|f| never above the 2-norm solution's; capacity "
               f"fmax(|j1| + |j2|) is {gain:.3g}x or more the 2-norm allocator's")
-    if limited is not None:
-        measured["limited_solver"] = limited["method"]
-        measured["limited_capacity_rel_error"] = limited["max_capacity_rel_error"]
-        measured["clarabel_reference_capacity_rel_error"] = limited["max_reference_rel_error"]
-        ok = limited["all_saturated"] and limited["max_capacity_rel_error"] <= _REFERENCE_RTOL \
-            and limited["max_reference_rel_error"] <= _REFERENCE_RTOL and limited["max_force_over_limit"] <= 1 + 1e-9
-        holds = holds and ok
-        reason += (f"; with a demand of 1.2x that capacity the limited allocator ({limited['method']}) saturates "
-                   f"at it to {limited['max_capacity_rel_error']:.2g} relative, the Clarabel LP reference to "
-                   f"{limited['max_reference_rel_error']:.2g}")
+    measured["limited_solver"] = limited["method"]
+    measured["limited_capacity_rel_error"] = limited["max_capacity_rel_error"]
+    measured["clarabel_reference_capacity_rel_error"] = limited["max_reference_rel_error"]
+    ok = limited["all_saturated"] and limited["max_capacity_rel_error"] <= _REFERENCE_RTOL \
+        and limited["max_reference_rel_error"] <= _REFERENCE_RTOL and limited["max_force_over_limit"] <= 1 + 1e-9
+    holds = holds and ok
+    reason += (f"; with a demand of 1.2x that capacity the limited allocator ({limited['method']}) saturates "
+               f"at it to {limited['max_capacity_rel_error']:.2g} relative, the Clarabel LP reference to "
+               f"{limited['max_reference_rel_error']:.2g}")
     return Claim(id="inf_norm_equal_forces", source="Section 3.2, Eq. 9",
                  statement="The minimum inf-norm forces are equal in magnitude and minimise the largest force; "
                            "equivalently they maximise the output torque given actuator limits.",
