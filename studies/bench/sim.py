@@ -78,7 +78,7 @@ def run(*, repeats: int = 3, batch: int = 1000, reference_runs: int = 3, ratios:
     if "single" in cases:
         one = JointParameters.batch(inertia=1.42)
         ours = simulate(pid, one, traj, duration=10.0, record=True)
-        t_ref, g_ref = reference_simulation(pid, 1.42, traj, duration=10.0)
+        g_ref = reference_simulation(pid, 1.42, traj, duration=10.0).angle
         timings = time_side_by_side({
             "vectorised": lambda: simulate(pid, one, traj, duration=10.0, record=True),
             "solve_ivp": lambda: reference_simulation(pid, 1.42, traj, duration=10.0)}, repeats=repeats)

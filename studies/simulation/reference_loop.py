@@ -12,17 +12,34 @@ discretisation (Tustin at the sample rate and the zero-order hold).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from allocation.kinematics import DEFAULT_GEOMETRY
 
-__all__ = ["reference_simulation"]
+__all__ = ["ReferenceRun", "reference_simulation"]
+
+
+@dataclass(frozen=True)
+class ReferenceRun:
+    """The continuous loop's joint angle, sampled.
+
+    Attributes
+    ----------
+    time : numpy.ndarray
+        Sample times (s) at the output rate.
+    angle : numpy.ndarray
+        gamma (rad) at those times.
+    """
+
+    time: np.ndarray
+    angle: np.ndarray
 
 
 def reference_simulation(controller, inertia: float, trajectory, *, duration: float, rate_hz: float = 1000.0,
                          velocity_filter_hz: float | None = None, force_limit: float = 510.0,
-                         rtol: float = 1e-6, atol: float = 1e-9):
+                         rtol: float = 1e-6, atol: float = 1e-9) -> ReferenceRun:
     """Integrate the continuous loop with an adaptive ODE solver, as an independent reference.
 
     Parameters
@@ -46,7 +63,7 @@ def reference_simulation(controller, inertia: float, trajectory, *, duration: fl
 
     Returns
     -------
-    time, gamma : numpy.ndarray
+    ReferenceRun
         Sample times at ``rate_hz`` and the joint angle there.
     """
     from scipy.integrate import solve_ivp
@@ -91,4 +108,4 @@ def reference_simulation(controller, inertia: float, trajectory, *, duration: fl
     y0[0], y0[1], y0[4] = ref0.position[0], ref0.velocity[0], ref0.position[0]
     t_eval = np.arange(int(round(duration * rate_hz))) / rate_hz
     sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, rtol=rtol, atol=atol, max_step=1.0 / rate_hz)
-    return sol.t, sol.y[0]
+    return ReferenceRun(time=sol.t, angle=sol.y[0])

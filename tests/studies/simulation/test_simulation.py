@@ -139,7 +139,7 @@ def test_hydraulic_loop_agrees_with_continuous_solve_ivp():
     controller = paper_controller("pid")
     traj = experiment_trajectory()
     res = simulate(controller, JointParameters.batch(inertia=1.42), traj, duration=3.0)
-    _, gamma = reference_simulation(controller, 1.42, traj, duration=3.0)
+    gamma = reference_simulation(controller, 1.42, traj, duration=3.0).angle
     e_ref = res.reference.position - gamma
     # The two differ by the discretisation only (Tustin + ZOH at 1 kHz): a fraction of a
     # percent of the RMS error (0.05 % over 10 s when measured), 0.2 mrad in angle.
