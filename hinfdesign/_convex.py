@@ -21,12 +21,26 @@ CLARABEL_TOLERANCE = 1e-9
 
 
 def solve_with_clarabel(problem, *, what: str, max_iter: int = 400) -> str:
-    """Solve the cvxpy ``problem`` with Clarabel and return its status string.
+    """Solve the cvxpy ``problem`` with Clarabel at :data:`CLARABEL_TOLERANCE` and return its status.
+
+    Parameters
+    ----------
+    problem : cvxpy.Problem
+        The program (solved in place: its variables hold the solution).
+    what : str
+        Names the program in the error message.
+    max_iter : int, optional
+        Clarabel's iteration limit.
+
+    Returns
+    -------
+    str
+        cvxpy's status string, to be judged by :mod:`hinfdesign.solver_status`.
 
     Raises
     ------
     SolverError
-        If Clarabel raises (status ``"exception"``); ``what`` names the program in the message.
+        If Clarabel raises (status ``"exception"``).
     """
     import cvxpy as cp
 

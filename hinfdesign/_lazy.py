@@ -14,7 +14,7 @@ __all__ = ["lazy_exports"]
 
 
 def lazy_exports(package: str, exports: dict[str, str]):
-    """Return ``(__getattr__, __dir__, __all__)`` for ``package`` exporting ``{name: module}``.
+    """``(__getattr__, __dir__, __all__)`` for ``package`` exporting ``{name: module}``.
 
     Parameters
     ----------
@@ -22,6 +22,11 @@ def lazy_exports(package: str, exports: dict[str, str]):
         The package's ``__name__``.
     exports : dict of str to str
         Each public name and the absolute name of the module defining it.
+
+    Returns
+    -------
+    tuple
+        The module-level ``__getattr__`` and ``__dir__`` functions (PEP 562) and the sorted ``__all__``.
     """
     def __getattr__(name: str):
         try:

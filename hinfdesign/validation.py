@@ -24,7 +24,24 @@ __all__ = [
 
 
 def require_finite(name: str, value: object) -> float:
-    """Return ``value`` as a float, or raise if it is not a finite real number."""
+    """``value`` as a float, if it is a finite real number.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    value : object
+        The argument (bools are refused).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``value`` is not a finite real number.
+    """
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         raise InvalidArgumentError(name, value, "a finite real number")
     out = float(value)
@@ -34,7 +51,24 @@ def require_finite(name: str, value: object) -> float:
 
 
 def require_positive(name: str, value: object) -> float:
-    """Return ``value`` as a float, or raise unless it is finite and > 0."""
+    """``value`` as a float, if it is finite and > 0.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    value : object
+        The argument.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``value`` is not a finite number > 0.
+    """
     out = require_finite(name, value) if _is_real(value) else None
     if out is None or not out > 0:
         raise InvalidArgumentError(name, value, "a finite number > 0")
@@ -43,7 +77,28 @@ def require_positive(name: str, value: object) -> float:
 
 def require_in_range(name: str, value: object, low: float, high: float, *,
                      low_open: bool = False, high_open: bool = False) -> float:
-    """Return ``value`` as a float, or raise unless it lies in the interval given."""
+    """``value`` as a float, if it lies in the interval from ``low`` to ``high``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    value : object
+        The argument.
+    low, high : float
+        The interval's ends.
+    low_open, high_open : bool, optional
+        Exclude that end (default: closed).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``value`` is not a finite number in the interval (the message states it).
+    """
     left = "(" if low_open else "["
     right = ")" if high_open else "]"
     allowed = f"a finite number in {left}{low:g}, {high:g}{right}"
@@ -58,7 +113,26 @@ def require_in_range(name: str, value: object, low: float, high: float, *,
 
 
 def require_finite_array(name: str, value: object, *, ndim: tuple[int, ...] | None = None) -> np.ndarray:
-    """Return ``value`` as a float array, or raise if it holds NaN/inf or has the wrong rank."""
+    """``value`` as a float array, if it holds finite numbers only and has an allowed rank.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    value : object
+        Anything :func:`numpy.asarray` converts to floats.
+    ndim : tuple of int, optional
+        The allowed numbers of dimensions.
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``value`` is not numeric, holds NaN or inf, or has another rank.
+    """
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -72,7 +146,26 @@ def require_finite_array(name: str, value: object, *, ndim: tuple[int, ...] | No
 
 
 def require_choice(name: str, value: object, choices: tuple[str, ...] | list[str]) -> str:
-    """Return ``value`` if it is one of ``choices``, else raise listing them."""
+    """``value``, if it is one of ``choices``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    value : object
+        The argument.
+    choices : sequence of str
+        The allowed values, listed in the message.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``value`` is not one of ``choices``.
+    """
     if value not in choices:
         raise InvalidArgumentError(name, value, "one of " + ", ".join(repr(c) for c in choices))
     return value  # type: ignore[return-value]
