@@ -4,8 +4,8 @@ A controller C = n/d designed for I_hat runs on the true plant 1/(I s^2),
 I in [I_min, I_max]. This module computes, without sampling the parameter:
 
 1. the *robust-stability set*: the exact intervals of I for which
-   chi_I(s) = I s^2 d(s) + n(s) is Hurwitz (:func:`hinfdesign.analysis.stable_gain_intervals`
-   with g = 1/I, the "foundation" analysis);
+   chi_I(s) = I s^2 d(s) + n(s) is Hurwitz (:func:`hinfdesign.analysis.stable_inertia_intervals`:
+   the exact gain intervals of :func:`hinfdesign.analysis.stable_gain_intervals` with g = 1/I);
 2. the *worst-case weighted sensitivity* max over I in [I_min, I_max] of ||W S_I||_inf,
    with the inertia and the frequency where it is attained;
 3. the *robust-performance margin*: the largest factor by which the interval
