@@ -11,6 +11,16 @@ move to -epsilon omega0, and z = rho u is appended. The controller is
 certified on the exact problem. hinfsyn starts its gamma iteration at 1e100
 and can hang or abort the interpreter, so it runs in a child process under a
 time limit; a timeout, crash or exception becomes a :class:`SolverError`.
+
+A biproper plant (D22 != 0) is solved on its loop-shifted plant and the
+controller recovered as K = K0 (I + D22 K0)^-1
+(:mod:`hinfdesign.synthesis.generalized_plant`). hinfsyn's controller carries
+a parasitic mode near omega0/rho^k (-4e9 rad/s on Skogestad and
+Postlethwaite's Example 2.11 S/KS problem) that makes the closed-loop
+eigenvalues ill-conditioned enough to flip the stability verdict; modes
+beyond 1e6 omega0 are residualised (:mod:`hinfdesign.synthesis.parasitic`)
+and the controller returned is the one certified. A controller that does not
+stabilise the exact loop raises :class:`SolverError`; it is never returned.
 """
 
 from __future__ import annotations
@@ -23,7 +33,8 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError, SolverError
 from hinfdesign.synthesis.assumptions import require_hinf_assumptions
-from hinfdesign.synthesis.lmi.design import generalized_plant
+from hinfdesign.synthesis.generalized_plant import StateSpaceMatrices, generalized_plant, undo_loop_shift
+from hinfdesign.synthesis.parasitic import PARASITIC_CUTOFF, residualize_fast_modes
 from hinfdesign.synthesis.problem import MixedSensitivityProblem
 from hinfdesign.synthesis.result import SynthesisResult, finish_result
 from hinfdesign.validation import require_positive
@@ -86,20 +97,35 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
         If the regularised problem still violates an assumption of
         :mod:`hinfdesign.hinf_assumptions` (named, with the fix).
     SolverError
-        On timeout, crash or an exception of hinfsyn.
+        On timeout, crash or an exception of hinfsyn, or when its controller does not
+        stabilise the exact (unregularised) loop.
     """
     rho = require_positive("rho", rho)
     timeout = require_positive("timeout", timeout)
     if not np.isfinite(timeout):
         raise InvalidArgumentError("timeout", timeout, "a finite number of seconds")
     plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True, rho=rho)
-    require_hinf_assumptions(plant.state_space())
+    shifted = plant.loop_shifted()
+    require_hinf_assumptions(shifted.state_space())
     t0 = time.perf_counter()
-    (ak, bk, ck, dk), gamma = _hinfsyn_with_time_limit(plant.state_space(), timeout)
+    (ak, bk, ck, dk), gamma = _hinfsyn_with_time_limit(shifted.state_space(), timeout)
     solve_seconds = time.perf_counter() - t0
+    k = undo_loop_shift(StateSpaceMatrices(a=ak, b=bk, c=ck, d=dk), plant.d22)
+    ak, bk, ck, dk = residualize_fast_modes(k.a, k.b, k.c, k.d, cutoff=PARASITIC_CUTOFF)
+    notes = []
+    if ak.shape[0] < k.a.shape[0]:
+        notes.append(f"{k.a.shape[0] - ak.shape[0]} parasitic mode(s) of hinfsyn's controller beyond "
+                     f"{PARASITIC_CUTOFF:g} omega0 residualised")
     w0, g0 = plant.omega0, plant.gain0
     controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
-    return finish_result(method="riccati", problem=problem, controller=controller, solver="control.hinfsyn",
-                         solver_status="ok", solver_gamma=gamma, solve_seconds=solve_seconds,
-                         options={"epsilon": epsilon, "rho": rho, "timeout": timeout, "omega0": w0},
-                         reduction_rtol=reduction_rtol)
+    result = finish_result(method="riccati", problem=problem, controller=controller, solver="control.hinfsyn",
+                           solver_status="ok", solver_gamma=gamma, solve_seconds=solve_seconds,
+                           options={"epsilon": epsilon, "rho": rho, "timeout": timeout, "omega0": w0,
+                                    "loop_shift_d22": float(plant.d22[0, 0])},
+                           notes=notes, reduction_rtol=reduction_rtol)
+    if not result.closed_loop_stable:
+        worst = float(np.max(result.certificate.closed_loop_poles.real))
+        raise SolverError(f"control.hinfsyn's controller (gamma {gamma:.6g} on the regularised problem) does not "
+                          f"stabilise the exact loop (closed-loop pole with Re = {worst:.3g} rad/s); change epsilon "
+                          "or rho", solver="control.hinfsyn", status="unstable closed loop")
+    return result

@@ -14,7 +14,10 @@ The weights' imaginary-axis poles (W1 = Eq. 20 has 1/s^2) are modes of the
 generalized plant that no controller can stabilise, which this formulation
 requires; they are shifted to -epsilon omega0 (+ j w). The shifted weight is
 smaller, so the LMI's gamma is below the exact one; the returned controller is
-certified on the exact, unshifted problem. For the strictly proper plant D22 = 0.
+certified on the exact, unshifted problem. A biproper plant (D22 != 0) is
+designed on its loop-shifted plant (D22 = 0) and the controller recovered as
+K = K0 (I + D22 K0)^-1 (:mod:`hinfdesign.synthesis.generalized_plant`; Zhou,
+Doyle and Glover 1996, Sec. 17.2), which leaves the closed loop unchanged.
 
 With variables X, Y, A^, B^, C^, D^ (SGC 1997, Sec. IV) the bound
 ||T_zw||_inf < gamma is the LMI
@@ -29,13 +32,16 @@ and the controller is recovered from M N' = I - X Y (SVD split for conditioning)
 Minimising gamma drives I - X Y towards singularity, so a second solve fixes
 gamma <= (1 + backoff) gamma_min and minimises trace(X + Y).
 
-Solve and reconstruction (:mod:`hinfdesign.lmi_sgc`): the system matrix
+Solve and reconstruction (:mod:`hinfdesign.synthesis.lmi.sgc`): the system matrix
 [[A, B], [C, 0]] is diagonally balanced, stage 1 is re-solved once in
 coordinates where its X, Y are balanced, the back-off stage is retried at a
 larger back-off when Clarabel fails, and both the explicit SGC formulas and a
 fixed-Lyapunov bounded-real LMI in the controller matrices (Gahinet-Apkarian
 1994 Sec. 4) are tried in each coordinate system; every candidate is certified
-on the exact problem and the best one is returned.
+on the exact problem and the best one is returned, after its modes beyond
+1e6 omega0 (artefacts of a nearly singular I - X Y) are residualised
+(:mod:`hinfdesign.synthesis.parasitic`). If no candidate stabilises the exact
+loop, :class:`~hinfdesign.errors.SolverError` is raised with the LMI's status.
 
 Measured (certified gamma / solver's minimum on the shifted problem):
 
@@ -62,7 +68,7 @@ gamma is an upper bound. At epsilon = 1e-3 this brackets the exact optimum in
 0.2135 (N = 16, pole 15). At larger epsilon the shifted problem no longer
 asks for the low-frequency gain that W1's double pole needs, and the
 controllers certify far worse (0.56-0.95). Before the system-matrix
-balancing Clarabel failed at every epsilon (:mod:`hinfdesign.lmi_sgc`).
+balancing Clarabel failed at every epsilon (:mod:`hinfdesign.synthesis.lmi.sgc`).
 
 On the paper's problem [[X, I], [I, Y]] has condition 1e9-1e11: the problem
 is singular (D12 = 0 for the paper's weight) and the shifted weight modes
@@ -76,135 +82,23 @@ from __future__ import annotations
 
 import time
 import warnings
-from dataclasses import dataclass
 
 import control
 import numpy as np
 
-from hinfdesign.numerics.coprime import realize_common_denominator, split_imaginary_axis_factor
 from hinfdesign.errors import InvalidArgumentError, SolverError
+from hinfdesign.synthesis.generalized_plant import generalized_plant, undo_loop_shift
 from hinfdesign.synthesis.lmi.sgc import solve_sgc
-from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
+from hinfdesign.synthesis.parasitic import PARASITIC_CUTOFF, residualize_fast_modes
+from hinfdesign.synthesis.problem import MixedSensitivityProblem
 from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_positive
 
-__all__ = ["GeneralizedPlant", "generalized_plant", "lmi_synthesis", "lmi_epsilon_sweep", "DEFAULT_BACKOFF",
-           "DEFAULT_EPSILON"]
+__all__ = ["lmi_synthesis", "lmi_epsilon_sweep", "DEFAULT_BACKOFF", "DEFAULT_EPSILON"]
 
 # Only epsilon ~ 0.1 omega0 gives a usable controller on the paper's problem (see the convergence table).
 DEFAULT_EPSILON = 1e-1
 DEFAULT_BACKOFF = 1e-2
-
-
-@dataclass(frozen=True)
-class GeneralizedPlant:
-    """P = (A, B1, B2, C1, C2, D11, D12, D21, D22) in scaled frequency (x = s/omega0).
-
-    ``outputs`` names the rows of z; ``epsilon`` is the shift applied (scaled units).
-    """
-
-    a: np.ndarray
-    b1: np.ndarray
-    b2: np.ndarray
-    c1: np.ndarray
-    c2: np.ndarray
-    d11: np.ndarray
-    d12: np.ndarray
-    d21: np.ndarray
-    d22: np.ndarray
-    outputs: tuple
-    epsilon: float
-    omega0: float
-    gain0: float
-
-    def state_space(self) -> control.StateSpace:
-        """P as one StateSpace with inputs [w; u] and outputs [z; y] (for control.hinfsyn)."""
-        b = np.hstack([self.b1, self.b2])
-        c = np.vstack([self.c1, self.c2])
-        d = np.block([[self.d11, self.d12], [self.d21, self.d22]])
-        return control.ss(self.a, b, c, d)
-
-
-def _shift_axis_poles(num, den, epsilon: float):
-    axis, rest, roots = split_imaginary_axis_factor(den)
-    if axis.size == 1:
-        return num, den
-    shifted = np.real(np.poly(roots - epsilon))
-    return num, np.polymul(rest, shifted)
-
-
-def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
-                      shift_plant: bool = False, rho: float = 0.0) -> GeneralizedPlant:
-    """Build the scaled generalized plant of the module docstring.
-
-    Parameters
-    ----------
-    epsilon : float
-        Imaginary-axis poles of the weights are moved to -epsilon (relative to omega0).
-    shift_plant : bool
-        Also move the plant's imaginary-axis poles (the Riccati peer needs it).
-    rho : float
-        If > 0, append z = rho u (scaled) so that D12 has full column rank (Riccati peer).
-    """
-    epsilon = require_positive("epsilon", epsilon)
-    fact = problem.factorization()
-    n, d = fact.n, fact.d
-    if n.size >= d.size:
-        raise InvalidArgumentError("plant", "biproper", "a strictly proper plant for the LMI/Riccati methods "
-                                   "(D22 = 0); use the Youla method")
-    if shift_plant:
-        n, d = _shift_axis_poles(n, d, epsilon)
-    ag, bg, cg, _ = realize_common_denominator([n], d)
-    weights = problem.scaled_weights(fact)
-    blocks = []
-    for name in OBJECTIVES:
-        if name in weights:
-            wn, wd = _shift_axis_poles(*weights[name], epsilon)
-            if np.any(np.roots(wd).real > 0) if wd.size > 1 else False:
-                raise InvalidArgumentError(name[:2], "unstable poles", "a weight with no right-half-plane poles")
-            blocks.append((name, realize_common_denominator([wn], wd)))
-    ng = ag.shape[0]
-    sizes = [blk[1][0].shape[0] for blk in blocks]
-    n_total = ng + sum(sizes)
-    a = np.zeros((n_total, n_total))
-    a[:ng, :ng] = ag
-    b1 = np.zeros((n_total, 1))
-    b2 = np.zeros((n_total, 1))
-    b2[:ng] = bg
-    rows_c1, rows_d11, rows_d12, outputs = [], [], [], []
-    offset = ng
-    for (name, (aw, bw, cw, dw)), size in zip(blocks, sizes):
-        sl = slice(offset, offset + size)
-        a[sl, sl] = aw
-        c1 = np.zeros(n_total)
-        c1[sl] = cw[0]
-        if name == "w1_s":  # driven by o = G u + d
-            a[sl, :ng] = bw @ cg
-            b1[sl] = bw
-            c1[:ng] = dw[0, 0] * cg[0]
-            rows_d11.append(dw[0, 0])
-            rows_d12.append(0.0)
-        elif name == "w2_cs":  # driven by u
-            b2[sl] = bw
-            rows_d11.append(0.0)
-            rows_d12.append(dw[0, 0])
-        else:  # driven by G u
-            a[sl, :ng] = bw @ cg
-            c1[:ng] = dw[0, 0] * cg[0]
-            rows_d11.append(0.0)
-            rows_d12.append(0.0)
-        rows_c1.append(c1)
-        outputs.append(name)
-        offset += size
-    if rho > 0:
-        rows_c1.append(np.zeros(n_total))
-        rows_d11.append(0.0)
-        rows_d12.append(float(rho))
-        outputs.append("rho_u")
-    c2 = -np.concatenate([cg[0], np.zeros(n_total - ng)])[None, :]
-    return GeneralizedPlant(a=a, b1=b1, b2=b2, c1=np.array(rows_c1), c2=c2, d11=np.array(rows_d11)[:, None],
-                            d12=np.array(rows_d12)[:, None], d21=np.array([[-1.0]]), d22=np.zeros((1, 1)),
-                            outputs=tuple(outputs), epsilon=epsilon, omega0=fact.omega0, gain0=fact.gain0)
 
 
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
@@ -225,36 +119,55 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
 
     Raises
     ------
+    InfeasibleDesignError
+        If Clarabel proves the LMI infeasible.
     SolverError
-        If Clarabel fails on either LMI.
+        If Clarabel fails on the LMI, or no reconstructed controller stabilises the exact loop
+        (``status`` is Clarabel's).
     """
     backoff = float(backoff)
     if not 0 <= backoff < 1:
         raise InvalidArgumentError("backoff", backoff, "a number in [0, 1)")
-    plant = generalized_plant(problem, epsilon=epsilon)
-    notes: list[str] = []
-    t0 = time.perf_counter()
     if variable_bound is not None:
         variable_bound = require_positive("variable_bound", variable_bound)
-    mats = (plant.a, plant.b1, plant.b2, plant.c1, plant.c2, plant.d11, plant.d12, plant.d21)
-    candidates, solver_gamma, gamma_min, status, cond = solve_sgc(mats, backoff, notes, variable_bound)
+    plant = generalized_plant(problem, epsilon=epsilon)
+    notes: list[str] = []
+    if plant.biproper:
+        notes.append(f"biproper plant: designed on the loop-shifted plant (D22 = {float(plant.d22[0, 0]):.6g} "
+                     "removed), K = K0 (1 + D22 K0)^-1")
+    t0 = time.perf_counter()
+    solution = solve_sgc(plant.loop_shifted(), backoff, notes, variable_bound)
     solve_seconds = time.perf_counter() - t0
     w0, g0 = plant.omega0, plant.gain0
     certified = {}
-    for name, (ak, bk, ck, dk) in candidates.items():
+    for name, shifted in solution.candidates.items():
+        try:
+            k = undo_loop_shift(shifted, plant.d22)
+        except SolverError as exc:
+            notes.append(f"candidate {name!r} dropped: {exc}")
+            continue
+        ak, bk, ck, dk = residualize_fast_modes(k.a, k.b, k.c, k.d, cutoff=PARASITIC_CUTOFF)
+        if ak.shape[0] < k.a.shape[0]:
+            notes.append(f"candidate {name!r}: {k.a.shape[0] - ak.shape[0]} mode(s) beyond "
+                         f"{PARASITIC_CUTOFF:g} omega0 residualised")
         controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             certified[name] = (certify(problem, controller).gamma, controller)
-    # both reconstructions are certified on the exact problem; the better one is returned
-    chosen = min(certified, key=lambda k: certified[k][0])
-    controller = certified[chosen][1]
+    stable = {k: v for k, v in certified.items() if np.isfinite(v[0])}
+    if not stable:
+        raise SolverError(f"the LMI was solved (gamma {solution.solver_gamma:.6g} on the epsilon-shifted plant) but "
+                          "no reconstructed controller stabilises the exact loop; change epsilon or the back-off",
+                          solver="CLARABEL", status=solution.status)
+    # every reconstruction is certified on the exact problem; the best one is returned
+    chosen = min(stable, key=lambda k: stable[k][0])
     options = {"epsilon": epsilon, "backoff": backoff, "omega0": w0, "generalized_plant_order": plant.a.shape[0],
-               "solver_gamma_min": gamma_min, "coupling_condition": cond, "reconstruction": chosen,
-               "variable_bound": variable_bound,
+               "solver_gamma_min": solution.gamma_min, "coupling_condition": solution.coupling_condition,
+               "reconstruction": chosen, "variable_bound": variable_bound, "loop_shift_d22": float(plant.d22[0, 0]),
                "certified_by_reconstruction": {k: v[0] for k, v in certified.items()}}
-    return finish_result(method="lmi", problem=problem, controller=controller, solver="CLARABEL",
-                         solver_status=status, solver_gamma=solver_gamma, solve_seconds=solve_seconds, options=options, notes=notes, reduction_rtol=reduction_rtol)
+    return finish_result(method="lmi", problem=problem, controller=stable[chosen][1], solver="CLARABEL",
+                         solver_status=solution.status, solver_gamma=solution.solver_gamma,
+                         solve_seconds=solve_seconds, options=options, notes=notes, reduction_rtol=reduction_rtol)
 
 
 def lmi_epsilon_sweep(problem: MixedSensitivityProblem, epsilons=(1e-1, 1e-2, 1e-3, 1e-4), *,

@@ -7,8 +7,8 @@ change of variables); Gahinet and Apkarian, Int. J. Robust Nonlinear Control
 Laub et al. (1987) for the balancing of two Gramian-like matrices; Parlett
 and Reinsch (1969) for diagonal balancing (LAPACK gebal).
 
-The LMI itself is written out in :mod:`hinfdesign.lmi_synthesis`. This module
-solves it in three steps:
+The LMI itself is written out in :mod:`hinfdesign.synthesis.lmi.design`. This
+module solves it for a generalized plant with D22 = 0 in three steps:
 
 1. *Diagonal balancing of the system matrix* [[A, B], [C, 0]] (not A alone)
    and normalisation of z by its largest C1/D11 entry.
@@ -38,14 +38,16 @@ at a back-off of 5e-2.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg
 
-from hinfdesign.errors import SolverError
+from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, SolverError
 from hinfdesign._convex import solve_with_clarabel
+from hinfdesign.synthesis.generalized_plant import GeneralizedPlant, StateSpaceMatrices
 
-__all__ = ["solve_sgc", "system_balancing", "lyapunov_balancing"]
+__all__ = ["SgcSolution", "solve_sgc", "system_balancing", "lyapunov_balancing"]
 
 # Strictness margin of the LMIs (normalised problem).
 _MARGIN = 1e-8
@@ -55,6 +57,38 @@ _REBALANCE_PASSES = 1
 # Stage 2 failed at back-off 1e-2 and solved at 5e-2 on the mixed case.
 _BACKOFF_GROWTH = 5.0
 _BACKOFF_RETRIES = 2
+
+
+@dataclass(frozen=True)
+class SgcSolution:
+    """What :func:`solve_sgc` returns.
+
+    Attributes
+    ----------
+    candidates : dict
+        Name -> :class:`StateSpaceMatrices`, controllers in the plant's (scaled) units.
+    solver_gamma : float
+        gamma of the variables the candidates were built from.
+    gamma_min : float
+        Smallest stage-1 gamma (the LMI's minimum on the given plant).
+    status : str
+        Clarabel's status of the last solve used.
+    coupling_condition : float
+        Condition number of [[X, I], [I, Y]] (last pass).
+    """
+
+    candidates: dict
+    solver_gamma: float
+    gamma_min: float
+    status: str
+    coupling_condition: float
+
+
+@dataclass(frozen=True)
+class _Stage2:
+    values: tuple
+    gamma: float
+    status: str
 
 
 def _status_ok(status: str) -> bool:
@@ -91,19 +125,19 @@ def lyapunov_balancing(xv: np.ndarray, yv: np.ndarray) -> tuple[np.ndarray, np.n
     return r @ u / np.sqrt(sigma)[None, :], sigma
 
 
-def _transform(mats, t: np.ndarray):
-    """The plant matrices in coordinates x = T x'."""
-    a, b1, b2, c1, c2, d11, d12, d21 = mats
+def _transform(plant: GeneralizedPlant, t: np.ndarray) -> GeneralizedPlant:
+    """The plant in coordinates x = T x'."""
     t_inv = np.linalg.inv(t)
-    return (t_inv @ a @ t, t_inv @ b1, t_inv @ b2, c1 @ t, c2 @ t, d11, d12, d21)
+    return replace(plant, a=t_inv @ plant.a @ t, b1=t_inv @ plant.b1, b2=t_inv @ plant.b2, c1=plant.c1 @ t,
+                   c2=plant.c2 @ t)
 
 
 class _SgcProgram:
-    """The SGC LMI (module docstring of :mod:`hinfdesign.lmi_synthesis`) as cvxpy variables and constraints."""
+    """The SGC LMI (module docstring of :mod:`hinfdesign.synthesis.lmi.design`) as cvxpy variables and constraints."""
 
-    def __init__(self, mats, variable_bound: float | None):
+    def __init__(self, plant: GeneralizedPlant, variable_bound: float | None):
         import cvxpy as cp
-        a, b1, b2, c1, c2, d11, d12, d21 = mats
+        a, b1, b2, c1, c2, d11, d12, d21 = _matrices(plant)
         n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
         self.x = x = cp.Variable((n, n), symmetric=True)
         self.y = y = cp.Variable((n, n), symmetric=True)
@@ -142,8 +176,12 @@ class _SgcProgram:
         return (0.5 * (xv + xv.T), 0.5 * (yv + yv.T), self.ah.value, self.bh.value, self.ch.value, self.dh.value)
 
 
-def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list):
-    """Conditioning solve (module docstring, step 3); returns (values, gamma, status) or None."""
+def _matrices(plant: GeneralizedPlant):
+    return plant.a, plant.b1, plant.b2, plant.c1, plant.c2, plant.d11, plant.d12, plant.d21
+
+
+def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list) -> _Stage2 | None:
+    """Conditioning solve (module docstring, step 3); None if every back-off failed."""
     import cvxpy as cp
     for attempt in range(_BACKOFF_RETRIES + 1):
         level = backoff * _BACKOFF_GROWTH ** attempt
@@ -152,38 +190,37 @@ def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list)
         if _status_ok(status):
             if attempt:
                 notes.append(f"the back-off LMI failed at back-off {backoff:g}; solved at {level:g}")
-            return program.values(), float(program.gamma.value), status
+            return _Stage2(values=program.values(), gamma=float(program.gamma.value), status=status)
     notes.append(f"the back-off LMI failed up to back-off {level:g}; using the gamma-minimising variables")
     return None
 
 
-def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = None):
-    """Solve the SGC LMI for the plant matrices ``mats`` = (A, B1, B2, C1, C2, D11, D12, D21) (D22 = 0).
-
-    Returns (candidates, solver_gamma, gamma_min, status, condition): candidate
-    controllers (A_K, B_K, C_K, D_K) in the plant's input/output units keyed by
-    name, the gamma of the returned variables, the smallest stage-1 gamma, the
-    solver status and the condition number of [[X, I], [I, Y]] (last pass).
+def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
+              variable_bound: float | None = None) -> SgcSolution:
+    """Solve the SGC LMI for a generalized plant with D22 = 0 (loop-shift a biproper one first).
 
     Raises
     ------
+    InvalidArgumentError
+        If the plant has D22 != 0.
+    InfeasibleDesignError
+        If Clarabel proves the first stage-1 LMI infeasible.
     SolverError
-        If the first stage-1 solve fails.
+        If the first stage-1 solve fails otherwise (with Clarabel's status).
     """
-    a, b1, b2, c1, c2, d11, d12, d21 = mats
-    tv = system_balancing(a, np.hstack([b1, b2]), np.vstack([c1, c2]))
-    mats = _transform(mats, np.diag(tv))
-    c1b = mats[3]
-    sigma = max(float(np.max(np.abs(d11))), float(np.max(np.abs(c1b))), 1e-300)
-    mats = mats[:3] + (c1b / sigma, mats[4], d11 / sigma, d12 / sigma, d21)
+    if plant.biproper:
+        raise InvalidArgumentError("plant.d22", plant.d22.tolist(), "zero (use GeneralizedPlant.loop_shifted)")
+    tv = system_balancing(plant.a, np.hstack([plant.b1, plant.b2]), np.vstack([plant.c1, plant.c2]))
+    plant = _transform(plant, np.diag(tv))
+    sigma = max(float(np.max(np.abs(plant.d11))), float(np.max(np.abs(plant.c1))), 1e-300)
+    plant = replace(plant, c1=plant.c1 / sigma, d11=plant.d11 / sigma, d12=plant.d12 / sigma)
     candidates, gamma_min, best = {}, np.inf, None
     for rebalance in range(_REBALANCE_PASSES + 1):
-        program = _SgcProgram(mats, variable_bound)
+        program = _SgcProgram(plant, variable_bound)
         status = program.solve(program.gamma)
         if not _status_ok(status):
             if rebalance == 0:
-                raise SolverError("the Gahinet-Apkarian LMI was not solved; increase epsilon or the back-off",
-                                  solver="CLARABEL", status=status)
+                _raise_stage1_failure(status)
             notes.append(f"stage 1 failed after re-balancing pass {rebalance} ({status}); earlier passes kept")
             break
         gamma_min = min(gamma_min, float(program.gamma.value))
@@ -191,7 +228,7 @@ def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = 
         if backoff > 0:
             stage2 = _stage2(program, float(program.gamma.value), backoff, notes)
             if stage2 is not None:
-                values, gamma_value, status = stage2
+                values, gamma_value, status = stage2.values, stage2.gamma, stage2.status
         if status != "optimal":
             notes.append(f"CLARABEL reported {status} for the LMI (pass {rebalance}); every controller is "
                          "certified independently")
@@ -199,9 +236,9 @@ def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = 
         n = xv.shape[0]
         cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
         suffix = "" if rebalance == 0 else f" (re-balanced {rebalance})"
-        candidates["explicit" + suffix] = _explicit_controller(mats, *values, notes)
+        candidates["explicit" + suffix] = _explicit_controller(plant, *values, notes)
         try:
-            candidates["fixed-lyapunov" + suffix] = _fixed_lyapunov_controller(mats, xv, yv)
+            candidates["fixed-lyapunov" + suffix] = _fixed_lyapunov_controller(plant, xv, yv)
         except SolverError as exc:
             notes.append(f"the fixed-Lyapunov reconstruction failed{suffix} ({exc.status})")
         best = (gamma_value * sigma, status, cond)
@@ -211,14 +248,25 @@ def solve_sgc(mats, backoff: float, notes: list, variable_bound: float | None = 
             except np.linalg.LinAlgError:
                 notes.append("X is not positive definite; no re-balancing")
                 break
-            mats = _transform(mats, t)
+            plant = _transform(plant, t)
     # the controller's input y and output u are untouched by the state transformations
-    return candidates, best[0], gamma_min * sigma, best[1], best[2]
+    return SgcSolution(candidates=candidates, solver_gamma=best[0], gamma_min=gamma_min * sigma, status=best[1],
+                       coupling_condition=best[2])
 
 
-def _explicit_controller(mats, xv, yv, ahv, bhv, chv, dhv, notes):
+def _raise_stage1_failure(status: str):
+    import cvxpy as cp
+    if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+        raise InfeasibleDesignError(f"the Gahinet-Apkarian LMI is infeasible (CLARABEL status {status}): no "
+                                    "controller of the epsilon-shifted plant reaches a finite level; check that "
+                                    "the plant is stabilisable and detectable")
+    raise SolverError("the Gahinet-Apkarian LMI was not solved; change epsilon or the problem's omega0",
+                      solver="CLARABEL", status=status)
+
+
+def _explicit_controller(plant: GeneralizedPlant, xv, yv, ahv, bhv, chv, dhv, notes) -> StateSpaceMatrices:
     """SGC 1997 inverse change of variables with M N' = I - X Y split by an SVD (balanced factors)."""
-    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    a, b1, b2, c1, c2, d11, d12, d21 = _matrices(plant)
     n = a.shape[0]
     u, s, vt = np.linalg.svd(np.eye(n) - xv @ yv)
     m_mat = u * np.sqrt(s)[None, :]
@@ -232,10 +280,10 @@ def _explicit_controller(mats, xv, yv, ahv, bhv, chv, dhv, notes):
     bk = np.linalg.solve(n_mat, bhv - yv @ b2 @ dk)
     ak = np.linalg.solve(n_mat, ahv - n_mat @ bk @ c2 @ xv - yv @ b2 @ ck @ m_mat.T
                          - yv @ (a + b2 @ dk @ c2) @ xv) @ m_inv_t
-    return ak, bk, ck, dk
+    return StateSpaceMatrices(a=ak, b=bk, c=ck, d=dk)
 
 
-def _fixed_lyapunov_controller(mats, xv, yv):
+def _fixed_lyapunov_controller(plant: GeneralizedPlant, xv, yv) -> StateSpaceMatrices:
     r"""Controller from the bounded-real LMI with the closed-loop Lyapunov matrix fixed (Gahinet-Apkarian 1994, Sec. 4).
 
     X_cl = [[Y, Y - X^-1], [Y - X^-1, Y - X^-1]] has (X_cl^-1)_11 = X and is
@@ -244,7 +292,7 @@ def _fixed_lyapunov_controller(mats, xv, yv):
     without inverting the ill-conditioned M, N of the explicit formulas.
     """
     import cvxpy as cp
-    a, b1, b2, c1, c2, d11, d12, d21 = mats
+    a, b1, b2, c1, c2, d11, d12, d21 = _matrices(plant)
     n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
     x_inv = np.linalg.inv(xv)
     e = yv - x_inv
@@ -273,4 +321,4 @@ def _fixed_lyapunov_controller(mats, xv, yv):
     if not _status_ok(prob.status):
         raise SolverError("the fixed-Lyapunov LMI was not solved", solver="CLARABEL", status=str(prob.status))
     t = theta.value
-    return t[:n, :n], t[:n, n:], t[n:, :n], t[n:, n:]
+    return StateSpaceMatrices(a=t[:n, :n], b=t[:n, n:], c=t[n:, :n], d=t[n:, n:])

@@ -4,7 +4,7 @@ import pytest
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.synthesis.assumptions import check_hinf_assumptions, require_hinf_assumptions
-from hinfdesign.synthesis.lmi.design import generalized_plant
+from hinfdesign.synthesis.generalized_plant import generalized_plant
 from hinfdesign.synthesis.problem import paper_problem
 
 

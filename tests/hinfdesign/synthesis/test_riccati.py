@@ -18,3 +18,25 @@ def test_regularised_design_is_certified_on_the_exact_problem():
 def test_time_limit_turns_into_a_solver_error():
     with pytest.raises(SolverError, match="did not answer"):
         riccati_synthesis(paper_problem(), timeout=1e-6)
+
+
+def test_parasitic_mode_no_longer_makes_a_stable_loop_certify_as_unstable():
+    # Skogestad and Postlethwaite (2005), Example 2.11, second design: G = 200/((10s+1)(0.05s+1)^2),
+    # W1 = (s/sqrt(M) + wb)^2/(s + wb sqrt(A))^2 with M = 1.5, wb = 10, A = 1e-4, W2 = 1. hinfsyn's controller has
+    # a mode at -4e9 rad/s whose ill-conditioned closed loop certified as unstable (gamma = inf) although the
+    # loop is stable (Nyquist: G, K stable, no encirclement). After residualisation (hinfdesign.synthesis.parasitic)
+    # the returned controller is certified stable, and independently so by python-control's feedback poles.
+    import control
+    import numpy as np
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    m, wb, a = 1.5, 10.0, 1e-4
+    w1 = control.tf([1 / m, 2 * wb / m ** 0.5, wb ** 2], [1.0, 2 * wb * a ** 0.5, wb ** 2 * a])
+    problem = mixed_sensitivity_problem("200/((10*s+1)*(0.05*s+1)^2)", w1=w1, w2="1", omega0=1.8)
+    result = riccati_synthesis(problem)
+    assert result.closed_loop_stable
+    loop = control.feedback(control.ss(problem.plant) * result.controller, 1)
+    assert np.max(loop.poles().real) < 0
+    # hinfsyn's gamma is for the regularised problem (z = rho u added, so not below the exact level of its own
+    # controller); residualising a mode at 1e6 omega0 changes the level by O(omega_peak/(1e6 omega0)) times the
+    # controller's high-frequency gain: measured 1.7e-5 relative, bounded here by 1e-4
+    assert result.gamma <= result.solver_gamma * (1 + 1e-4)

@@ -3,7 +3,8 @@
 import pytest
 
 from hinfdesign.errors import InvalidArgumentError
-from hinfdesign.synthesis.lmi.design import generalized_plant, lmi_synthesis
+from hinfdesign.synthesis.generalized_plant import generalized_plant
+from hinfdesign.synthesis.lmi.design import lmi_synthesis
 from hinfdesign.synthesis.problem import paper_problem
 
 
@@ -83,3 +84,38 @@ def test_mixed_sensitivity_lmi_and_youla_bracket_the_optimum():
     # agreement of the two certified designs: measured 0.5 %; 3 % is the bracket width measured above
     assert lmi.gamma == pytest.approx(youla.gamma, rel=3e-2)
     assert min(lmi.gamma, youla.gamma) <= shifted_min * 1.03
+
+
+def test_biproper_plant_by_loop_shifting_approaches_the_interpolation_optimum():
+    # G = (s - 2)/(s + 3), W1 = (s/2 + 1)/(s + 1e-3): S(2) = 1 at the RHP zero, so every stabilising controller
+    # has ||W1 S|| >= |W1(2)| = 2/2.001, the optimum (one interpolation point: W1 S = W1(2) is optimal;
+    # hinfdesign.synthesis.bounds). The LMI designs on the loop-shifted plant (D22 = 0).
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    problem = mixed_sensitivity_problem("(s-2)/(s+3)", w1="(s/2+1)/(s+1e-3)", omega0=1.0)
+    result = lmi_synthesis(problem)
+    optimum = 2.0 / 2.001
+    assert result.closed_loop_stable
+    assert result.options["loop_shift_d22"] != 0.0
+    assert optimum * (1 - 1e-12) <= result.gamma
+    # measured 1.5e-3 above: the epsilon = 0.1 shift of W1's pole at -1e-3 rad/s costs that much (module docstring)
+    assert result.gamma <= optimum * (1 + 3e-3)
+
+
+def test_no_stabilising_reconstruction_raises_a_solver_error_with_the_lmi_status(monkeypatch):
+    # A zero controller leaves G = 1/(s - 1) unstable: the certificate says so, and lmi_synthesis must raise
+    # rather than return it with gamma = inf.
+    import numpy as np
+    from hinfdesign.errors import SolverError
+    from hinfdesign.synthesis.generalized_plant import StateSpaceMatrices
+    from hinfdesign.synthesis.lmi import design, sgc
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    zero = StateSpaceMatrices(a=np.zeros((0, 0)), b=np.zeros((0, 1)), c=np.zeros((1, 0)), d=np.zeros((1, 1)))
+
+    def fake_solve(plant, backoff, notes, variable_bound=None):
+        return sgc.SgcSolution(candidates={"zero": zero}, solver_gamma=1.0, gamma_min=1.0, status="optimal",
+                               coupling_condition=1.0)
+    monkeypatch.setattr(design, "solve_sgc", fake_solve)
+    problem = mixed_sensitivity_problem("1/(s-1)", w1="0.5", omega0=1.0)
+    with pytest.raises(SolverError, match="no reconstructed controller stabilises") as info:
+        lmi_synthesis(problem)
+    assert info.value.status == "optimal"
