@@ -3,6 +3,7 @@
 - :mod:`~hinfdesign.synthesis.problem`, :mod:`~hinfdesign.synthesis.tf_expression`: problems, weights as expressions in s;
 - :mod:`~hinfdesign.synthesis.youla`, :mod:`~hinfdesign.synthesis.lmi`, :mod:`~hinfdesign.synthesis.riccati`:
   the methods (with :mod:`~hinfdesign.synthesis.assumptions` for the Riccati standard assumptions);
+- :mod:`~hinfdesign.synthesis.bounds`: interpolation (Nevanlinna-Pick) lower bounds, exact for one-block problems;
 - :mod:`~hinfdesign.synthesis.result`: certification of a returned controller and its reduction;
 - :mod:`~hinfdesign.synthesis.registry`: :func:`synthesize`, the one dispatch on a method name.
 """
@@ -14,6 +15,8 @@ _EXPORTS = {
     "PaperParameters": "hinfdesign.synthesis.problem",
     "mixed_sensitivity_problem": "hinfdesign.synthesis.problem",
     "paper_problem": "hinfdesign.synthesis.problem",
+    "LowerBound": "hinfdesign.synthesis.bounds",
+    "lower_bound": "hinfdesign.synthesis.bounds",
     "SynthesisResult": "hinfdesign.synthesis.result",
     "certify": "hinfdesign.synthesis.result",
     "synthesize": "hinfdesign.synthesis.registry",

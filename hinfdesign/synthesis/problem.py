@@ -97,31 +97,10 @@ class MixedSensitivityProblem:
         return out
 
     def lower_bound(self) -> tuple[float, str]:
-        """A controller-independent lower bound on the optimal level, and where it comes from.
-
-        Interpolation constraints that every internally stabilising proper
-        controller satisfies (Zames and Francis 1983; Skogestad and
-        Postlethwaite 2005, Sec. 5.6):
-
-        - strictly proper plant: S(inf) = 1, so gamma >= |W1(inf)|
-          (see :mod:`hinfdesign.analytic`, item 3);
-        - at an imaginary-axis pole j w_p of the plant (the double integrator:
-          w_p = 0), S(j w_p) = 0 and T(j w_p) = 1, so gamma >= |W3(j w_p)|.
-
-        The larger one is returned (0 and "none" if neither applies).
-        """
-        from hinfdesign.numerics.coprime import split_imaginary_axis_factor
-        num, den = tf_coefficients(self.plant)
-        candidates = [(0.0, "none")]
-        if self.w1 is not None and trim(num).size < den.size:
-            value = abs(complex(rational_response(*tf_coefficients(self.w1), [math.inf])[0]))
-            candidates.append((value, "|W1(inf)| (S(inf) = 1 for a strictly proper plant)"))
-        if self.w3 is not None:
-            _, _, axis_roots = split_imaginary_axis_factor(den)
-            for w_p in sorted(set(np.round(np.abs(axis_roots.imag), 12))):
-                value = abs(complex(rational_response(*tf_coefficients(self.w3), [w_p])[0]))
-                candidates.append((value, f"|W3(j{w_p:g})| (T = 1 at the plant's imaginary-axis pole)"))
-        return max(candidates, key=lambda item: item[0])
+        """(value, source) of :func:`hinfdesign.synthesis.bounds.lower_bound` (interpolation bounds)."""
+        from hinfdesign.synthesis.bounds import lower_bound
+        bound = lower_bound(self)
+        return bound.value, bound.source
 
     def to_dict(self) -> dict:
         out = {"label": self.label, "omega0": self.omega0}

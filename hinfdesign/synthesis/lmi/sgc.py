@@ -17,7 +17,8 @@ module solves it for a generalized plant with D22 = 0 in three steps:
    solved again in those coordinates (``_REBALANCE_PASSES`` times); each
    pass's controller is a candidate.
 3. *Stage 2, conditioning.* gamma <= (1 + backoff) gamma_min, minimise
-   trace(X + Y); if Clarabel fails, the back-off is multiplied by
+   trace(X + Y) (and once more at ``_FINE_BACKOFF_RATIO`` times the back-off,
+   one more candidate); if Clarabel fails, the back-off is multiplied by
    ``_BACKOFF_GROWTH`` (at most ``_BACKOFF_RETRIES`` times), and if every
    attempt fails the stage-1 variables are used (each recorded in the notes).
 
@@ -57,6 +58,10 @@ _REBALANCE_PASSES = 1
 # Stage 2 failed at back-off 1e-2 and solved at 5e-2 on the mixed case.
 _BACKOFF_GROWTH = 5.0
 _BACKOFF_RETRIES = 2
+# An extra stage 2 at this fraction of the back-off gives one more candidate (explicit formulas): on one-block
+# problems with RHP zeros/poles the certified gamma follows the back-off (5.6e-3 above the optimum at 1e-2,
+# 5.7e-4 at 1e-3), while on the paper's problem 1e-3 certifies 0.18 above gamma* against 2e-2 at 1e-2.
+_FINE_BACKOFF_RATIO = 0.1
 
 
 @dataclass(frozen=True)
@@ -225,8 +230,12 @@ def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
             break
         gamma_min = min(gamma_min, float(program.gamma.value))
         values, gamma_value = program.values(), float(program.gamma.value)
+        suffix = "" if rebalance == 0 else f" (re-balanced {rebalance})"
         if backoff > 0:
-            stage2 = _stage2(program, float(program.gamma.value), backoff, notes)
+            fine = _stage2(program, gamma_value, backoff * _FINE_BACKOFF_RATIO, [])
+            if fine is not None:
+                candidates["explicit, fine back-off" + suffix] = _explicit_controller(plant, *fine.values, [])
+            stage2 = _stage2(program, gamma_value, backoff, notes)
             if stage2 is not None:
                 values, gamma_value, status = stage2.values, stage2.gamma, stage2.status
         if status != "optimal":
@@ -235,7 +244,6 @@ def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
         xv, yv = values[:2]
         n = xv.shape[0]
         cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
-        suffix = "" if rebalance == 0 else f" (re-balanced {rebalance})"
         candidates["explicit" + suffix] = _explicit_controller(plant, *values, notes)
         try:
             candidates["fixed-lyapunov" + suffix] = _fixed_lyapunov_controller(plant, xv, yv)

@@ -97,8 +97,9 @@ def test_biproper_plant_by_loop_shifting_approaches_the_interpolation_optimum():
     assert result.closed_loop_stable
     assert result.options["loop_shift_d22"] != 0.0
     assert optimum * (1 - 1e-12) <= result.gamma
-    # measured 1.5e-3 above: the epsilon = 0.1 shift of W1's pole at -1e-3 rad/s costs that much (module docstring)
-    assert result.gamma <= optimum * (1 + 3e-3)
+    # measured 2.6e-4 above (the fine back-off candidate of hinfdesign.synthesis.lmi.sgc); the reference
+    # suite's acceptance for the LMI is 1e-3
+    assert result.gamma <= optimum * (1 + 1e-3)
 
 
 def test_no_stabilising_reconstruction_raises_a_solver_error_with_the_lmi_status(monkeypatch):
