@@ -251,6 +251,8 @@ class SynthesisResult:
     gamma_lower : float
         A lower bound on the optimal level (0 if the method gives none).
     gamma_lower_source : str
+    gamma_lower_exact : bool
+        Whether ``gamma_lower`` is the problem's optimum (:func:`hinfdesign.synthesis.bounds.lower_bound`).
     solver, solver_status : str
     solver_gamma : float
         The solver's own objective (information only; never the achieved level).
@@ -280,6 +282,7 @@ class SynthesisResult:
     options: dict = field(default_factory=dict)
     history: tuple = ()
     notes: tuple = ()
+    gamma_lower_exact: bool = False
 
     @property
     def gamma(self) -> float:
@@ -344,9 +347,11 @@ def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, 
         controller = control.ss(controller)
     cert = certify(problem, controller)
     reduced, cert_reduced = _performance_preserving_reduction(problem, controller, cert, reduction_rtol)
-    lower, source = problem.lower_bound()
+    from hinfdesign.synthesis.bounds import lower_bound
+    bound = lower_bound(problem)
+    lower, source = bound.value, bound.source
     return SynthesisResult(method=method, problem=problem, controller=controller, order=int(controller.nstates),
                            reduced=reduced, certificate=cert, certificate_reduced=cert_reduced, gamma_lower=lower,
                            gamma_lower_source=source, solver=solver, solver_status=solver_status,
                            solver_gamma=solver_gamma, solve_seconds=solve_seconds, options=dict(options),
-                           history=tuple(history), notes=tuple(notes))
+                           history=tuple(history), notes=tuple(notes), gamma_lower_exact=bound.exact)

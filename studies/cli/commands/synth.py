@@ -90,6 +90,8 @@ def run(args) -> dict:
     full = result.to_dict()
     payload = {"method": args.method if args.method != "youla" else f"youla-{args.formulation}",
                "gamma": result.gamma, "gamma_lower": result.gamma_lower if result.gamma_lower > 0 else None,
+               "gamma_lower_source": result.gamma_lower_source, "gamma_lower_exact": result.gamma_lower_exact,
+               "gamma_gap": result.gamma / result.gamma_lower - 1.0 if result.gamma_lower > 0 else None,
                "gamma_analytic": gamma_analytic,
                "gamma_excess": None if gamma_analytic is None else result.gamma / gamma_analytic - 1.0,
                "closed_loop_stable": result.closed_loop_stable, "order": result.order,

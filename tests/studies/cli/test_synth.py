@@ -61,3 +61,15 @@ def test_peer_methods_report_gamma_relative_to_closed_form(method, capsys):
     payload = json.loads(out)
     assert status == 0 and payload["method"] == method
     assert payload["gamma_excess"] >= -1e-12  # never below gamma* (|W(inf)| bound)
+
+
+def test_payload_states_the_certified_gap_to_the_lower_bound(capsys):
+    # Paper's problem: S(inf) = 1 gives gamma >= |W(inf)| = 3/omega_a^2 (hinfdesign.synthesis.bounds); W has a
+    # double pole at 0, so the bound is not claimed exact although Eq. 21 shows it is the optimum here.
+    status, out, _ = _run(["synth", "--method", "youla", "--basis", "8", "--json"], capsys)
+    payload = json.loads(out)
+    assert status == 0
+    assert payload["gamma_lower"] == pytest.approx(3 / 15**2, rel=1e-12)
+    assert payload["gamma_gap"] == pytest.approx(payload["gamma"] / payload["gamma_lower"] - 1, rel=1e-12)
+    assert 0 <= payload["gamma_gap"] < GAMMA_RTOL
+    assert payload["gamma_lower_exact"] is False and "W1(inf)" in payload["gamma_lower_source"]
