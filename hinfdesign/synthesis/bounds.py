@@ -66,7 +66,9 @@ gamma_NP of the W1 S data (at the points where W1 is analytic; nothing
 requires F/W1 to be stable for a lower bound), and likewise for W3 T;
 plus |W1(inf)|, |W1(j w)| at imaginary-axis zeros and |W3(j w)| at
 imaginary-axis poles of the plant. Repeated RHP roots contribute once (the
-derivative constraints are dropped). The largest of these is returned.
+derivative constraints are dropped); if the Cauchy matrix of nearly
+coincident points is numerically singular, the largest single-point bound
+|v_k| is used. The largest of these is returned.
 """
 
 from __future__ import annotations
@@ -172,8 +174,11 @@ def _block_bound(weight, ones, zeros, omega0: float) -> float:
     if points.size == 0:
         return 0.0
     keep = _analytic_at(weight, points, omega0)
-    values = np.concatenate([_weight_at(weight, ones), np.zeros(zeros.size)])
-    return pick_bound(points[keep] / omega0, values[keep])
+    values = np.concatenate([_weight_at(weight, ones), np.zeros(zeros.size)])[keep]
+    try:
+        return pick_bound(points[keep] / omega0, values)
+    except np.linalg.LinAlgError:  # nearly coincident points (a near pole-zero cancellation): each alone is a bound
+        return float(np.max(np.abs(values), initial=0.0))
 
 
 def lower_bound(problem) -> LowerBound:

@@ -11,11 +11,17 @@ mode does nothing at the problem's frequencies, but it makes the closed-loop
 eigenvalue problem so ill-conditioned that round-off moves the slow
 closed-loop poles by tens of rad/s (a stable loop computed as unstable).
 
+A badly conditioned LMI reconstruction gives the same kind of mode in the
+right half-plane (+1.3e7 rad/s on RobustAndOptimalControl.jl's DC-servo
+problem at omega0 = 10 rad/s), which destabilises the loop although the
+controller's in-band response is the optimal one.
+
 With the fast modes split off by an ordered real Schur form and a Sylvester
 equation (:func:`hinfdesign.numerics.reduction.stable_unstable_split` applied
-to A + R I, whose "stable" part is the modes with Re < -R), the controller is
-K = K_slow + C_f (sI - A_f)^-1 B_f and the fast part is replaced by its DC
-value (residualisation):
+to sigma A + R I, whose "stable" part is the modes with Re(p) < -R for sigma
+= 1 and Re(p) > R for sigma = -1; the same similarity transforms A), the
+controller is K = K_slow + C_f (sI - A_f)^-1 B_f and the
+fast part, stable or not, is replaced by its DC value (residualisation):
 
     K_r = (A_s, B_s, C_s, D - C_f A_f^-1 B_f).
 
@@ -37,15 +43,25 @@ __all__ = ["PARASITIC_CUTOFF", "residualize_fast_modes"]
 PARASITIC_CUTOFF = 1e6
 
 
+def _residualize_beyond(a, b, c, d, cutoff: float, sigma: float):
+    """Residualise the modes with sigma Re(p) < -cutoff (the "stable" part of sigma A + cutoff I)."""
+    (tf, bf, cf, _), (ts, b_s, c_s) = stable_unstable_split(sigma * a + cutoff * np.eye(a.shape[0]), b, c, d)
+    if tf.shape[0] == 0:
+        return a, b, c, d
+    af = sigma * (tf - cutoff * np.eye(tf.shape[0]))
+    a_s = sigma * (ts - cutoff * np.eye(ts.shape[0]))
+    return a_s, b_s, c_s, d - cf @ np.linalg.solve(af, bf)
+
+
 def residualize_fast_modes(a, b, c, d, *, cutoff: float):
-    """(A, B, C, D) without the modes with Re(p) < -cutoff, residualised (module docstring).
+    """(A, B, C, D) without the modes with |Re(p)| > cutoff, residualised (module docstring).
 
     Parameters
     ----------
     a, b, c, d : array_like
         A controller realisation.
     cutoff : float
-        Modes with real part below -cutoff (same units as A) are removed.
+        Modes with real part beyond +-cutoff (same units as A) are removed, stable or not.
 
     Returns
     -------
@@ -53,12 +69,9 @@ def residualize_fast_modes(a, b, c, d, *, cutoff: float):
         (A_s, B_s, C_s, D_r); the input when no mode is beyond the cutoff.
     """
     a, b, c, d = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (a, b, c, d))
-    n = a.shape[0]
-    if n == 0 or np.min(np.linalg.eigvals(a).real) >= -cutoff:
+    if a.shape[0] == 0 or np.max(np.abs(np.linalg.eigvals(a).real)) <= cutoff:
         return a, b, c, d
-    (af, bf, cf, _), (a_s, b_s, c_s) = stable_unstable_split(a + cutoff * np.eye(n), b, c, d)
-    if af.shape[0] == 0:
-        return a, b, c, d
-    af = af - cutoff * np.eye(af.shape[0])
-    d_r = d - cf @ np.linalg.solve(af, bf)
-    return a_s - cutoff * np.eye(a_s.shape[0]), b_s, c_s, d_r
+    for sigma in (1.0, -1.0):  # fast stable modes (Re < -cutoff), then fast unstable ones (Re > cutoff)
+        if a.shape[0]:
+            a, b, c, d = _residualize_beyond(a, b, c, d, cutoff, sigma)
+    return a, b, c, d

@@ -114,3 +114,15 @@ def test_an_independent_design_approaches_the_exact_bound_from_above(plant, weig
     result = riccati_synthesis(problem)
     assert bound.exact and result.closed_loop_stable
     assert bound.value * (1 - PICK_RTOL) <= result.gamma <= bound.value * (1 + INFIMUM_RTOL)
+
+
+def test_a_numerically_singular_pick_matrix_falls_back_to_single_points(monkeypatch):
+    # If the Cholesky factor of the Cauchy matrix fails, each interpolation point alone still bounds the level:
+    # ||W1 S|| >= |W1(z)| at the zero z = 3 (value 0 at the pole).
+    from hinfdesign.synthesis import bounds
+
+    def singular(points, values):
+        raise np.linalg.LinAlgError("not positive definite")
+    monkeypatch.setattr(bounds, "pick_bound", singular)
+    bound = bounds.lower_bound(mixed_sensitivity_problem("(s-3)/(s-1)", w1=W_A))
+    assert bound.value == pytest.approx(abs(_w_a(3.0)), rel=1e-12)

@@ -120,3 +120,22 @@ def test_no_stabilising_reconstruction_raises_a_solver_error_with_the_lmi_status
     with pytest.raises(SolverError, match="no reconstructed controller stabilises") as info:
         lmi_synthesis(problem)
     assert info.value.status == "optimal"
+
+
+def test_fast_unstable_reconstruction_mode_is_residualised_not_returned():
+    # RobustAndOptimalControl.jl's DC-servo S/KS example (test/test_hinf_design.jl, the plant's poles shifted off
+    # the axis): at omega0 = 10 rad/s the explicit reconstruction has a pole at +1.3e7 rad/s (I - X Y nearly
+    # singular), which made the certified gamma inf. Residualised (hinfdesign.synthesis.parasitic), the returned
+    # controller stabilises (certificate and python-control's feedback poles) and certifies within 1e-3 of the
+    # LMI's own minimum (nothing is shifted: no imaginary-axis weight pole). That minimum is the full-order
+    # optimum only to Clarabel's accuracy on this badly conditioned LMI: measured 3e-6 above the certified value.
+    import control
+    import numpy as np
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    problem = mixed_sensitivity_problem("11.2/(s^2+0.12001*s+1.2e-6)", w1="(s/1.5+20)/(s+2e-7)", w2="1",
+                                        omega0=10.0)
+    result = lmi_synthesis(problem)
+    loop = control.feedback(control.ss(problem.plant) * result.controller, 1)
+    assert result.closed_loop_stable and np.max(loop.poles().real) < 0
+    optimum = result.options["solver_gamma_min"]
+    assert result.gamma == pytest.approx(optimum, rel=1e-3)
