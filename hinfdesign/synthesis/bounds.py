@@ -65,7 +65,19 @@ cannot increase its norm, so ||[W1 S; W2 C S; W3 T]|| >= ||W1 S|| >=
 gamma_NP of the W1 S data (at the points where W1 is analytic; nothing
 requires F/W1 to be stable for a lower bound), and likewise for W3 T;
 plus |W1(inf)|, |W1(j w)| at imaginary-axis zeros and |W3(j w)| at
-imaginary-axis poles of the plant. Repeated RHP roots contribute once (the
+imaginary-axis poles of the plant.
+
+Control block W2 C S (simple RHP poles p_j; Glover 1986, and Skogestad and
+Postlethwaite 2005, Sec. 5.9: ||K S|| >= 1/|G_s(p)| for one pole). With the
+all-pass B_p = prod_j (s - p_j)/(s + conj p_j) and G_s = G B_p (the plant
+with its RHP poles mirrored), C S = T/G is stable with zeros at the p_j
+(T(p_j) = 1, G(p_j) = inf), so H = W2 C S / B_p is in RH-inf (W2 stable),
+||H|| = ||W2 C S|| on the axis (|B_p| = 1), and
+
+    H(p_j) = W2(p_j) T(p_j) / G_s(p_j) = W2(p_j) / G_s(p_j),
+
+a Pick problem at the poles. For G = 1/(s - 1), W2 = 1: G_s = 1/(s + 1),
+||C S|| >= 2, reached by C = 2 (C S = 2 (s - 1)/(s + 1)). Repeated RHP roots contribute once (the
 derivative constraints are dropped); if the Cauchy matrix of nearly
 coincident points is numerically singular, the largest single-point bound
 |v_k| is used. The largest of these is returned.
@@ -181,6 +193,22 @@ def _block_bound(weight, ones, zeros, omega0: float) -> float:
         return float(np.max(np.abs(values), initial=0.0))
 
 
+def _control_block_bound(weight, num, den, poles, p_rhp, omega0: float) -> float:
+    """gamma_NP of H = W2 C S / B_p with H(p_j) = W2(p_j)/G_s(p_j) (module docstring), simple RHP poles."""
+    keep = _analytic_at(weight, p_rhp, omega0)
+    p_rhp = p_rhp[keep]
+    if p_rhp.size == 0:
+        return 0.0
+    others = poles[_side(poles, omega0) <= 0]
+    g_s = np.array([np.polyval(num, p) / (den[0] * np.prod(p - others) * np.prod(p + np.conj(p_rhp)))
+                    for p in p_rhp])
+    values = _weight_at(weight, p_rhp) / g_s
+    try:
+        return pick_bound(p_rhp / omega0, values)
+    except np.linalg.LinAlgError:
+        return float(np.max(np.abs(values)))
+
+
 def lower_bound(problem) -> LowerBound:
     """The interpolation lower bound of the module docstring, exact for one-block problems.
 
@@ -211,6 +239,11 @@ def lower_bound(problem) -> LowerBound:
         for w_z in sorted(set(np.round(np.abs(axis_zeros.imag), 12))):
             value = abs(complex(rational_response(*tf_coefficients(problem.w1), [w_z])[0]))
             candidates.append((value, f"|W1(j{w_z:g})| (S = 1 at the plant's imaginary-axis zero)"))
+    if problem.w2 is not None and p_rhp.size and not p_repeated:
+        value = _control_block_bound(problem.w2, num, den, poles, p_rhp, w0)
+        if value > 0:
+            candidates.append((value, "Nevanlinna-Pick bound on W2 C S (C S / B_p = 1/G_s at the RHP poles "
+                                      f"{', '.join(f'{p:.4g}' for p in p_rhp)} rad/s)"))
     if problem.w3 is not None:
         value = _block_bound(problem.w3, p_rhp, z_rhp, w0)
         if value > 0:

@@ -90,8 +90,20 @@ class SgcSolution:
 
 
 @dataclass(frozen=True)
+class _LmiVariables:
+    """Values of the SGC variables X, Y (symmetrised), A^, B^, C^, D^."""
+
+    x: np.ndarray
+    y: np.ndarray
+    ah: np.ndarray
+    bh: np.ndarray
+    ch: np.ndarray
+    dh: np.ndarray
+
+
+@dataclass(frozen=True)
 class _Stage2:
-    values: tuple
+    values: _LmiVariables
     gamma: float
     status: str
 
@@ -118,8 +130,8 @@ def system_balancing(a, b, c) -> np.ndarray:
     return scale[:n] / scale[n]
 
 
-def lyapunov_balancing(xv: np.ndarray, yv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """T with T^-1 X T^-T = T' Y T = Sigma (diagonal); returns (T, Sigma). X, Y positive definite.
+def lyapunov_balancing(xv: np.ndarray, yv: np.ndarray) -> np.ndarray:
+    """T with T^-1 X T^-T = T' Y T = Sigma (diagonal); X, Y positive definite.
 
     With X = R R' (Cholesky) and R' Y R = U Sigma^2 U', T = R U Sigma^-1/2
     (the square-root balancing of Laub et al. 1987 applied to X and Y).
@@ -127,7 +139,7 @@ def lyapunov_balancing(xv: np.ndarray, yv: np.ndarray) -> tuple[np.ndarray, np.n
     r = np.linalg.cholesky(0.5 * (xv + xv.T))
     w, u = np.linalg.eigh(r.T @ (0.5 * (yv + yv.T)) @ r)
     sigma = np.sqrt(np.maximum(w, 1e-300))
-    return r @ u / np.sqrt(sigma)[None, :], sigma
+    return r @ u / np.sqrt(sigma)[None, :]
 
 
 def _transform(plant: GeneralizedPlant, t: np.ndarray) -> GeneralizedPlant:
@@ -176,9 +188,10 @@ class _SgcProgram:
         except SolverError:
             return "exception"
 
-    def values(self):
+    def values(self) -> _LmiVariables:
         xv, yv = self.x.value, self.y.value
-        return (0.5 * (xv + xv.T), 0.5 * (yv + yv.T), self.ah.value, self.bh.value, self.ch.value, self.dh.value)
+        return _LmiVariables(x=0.5 * (xv + xv.T), y=0.5 * (yv + yv.T), ah=self.ah.value, bh=self.bh.value,
+                             ch=self.ch.value, dh=self.dh.value)
 
 
 def _matrices(plant: GeneralizedPlant):
@@ -219,7 +232,8 @@ def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
     plant = _transform(plant, np.diag(tv))
     sigma = max(float(np.max(np.abs(plant.d11))), float(np.max(np.abs(plant.c1))), 1e-300)
     plant = replace(plant, c1=plant.c1 / sigma, d11=plant.d11 / sigma, d12=plant.d12 / sigma)
-    candidates, gamma_min, best = {}, np.inf, None
+    candidates, gamma_min = {}, np.inf
+    solver_gamma, last_status, cond = np.inf, "", np.inf
     for rebalance in range(_REBALANCE_PASSES + 1):
         program = _SgcProgram(plant, variable_bound)
         status = program.solve(program.gamma)
@@ -234,32 +248,32 @@ def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
         if backoff > 0:
             fine = _stage2(program, gamma_value, backoff * _FINE_BACKOFF_RATIO, [])
             if fine is not None:
-                candidates["explicit, fine back-off" + suffix] = _explicit_controller(plant, *fine.values, [])
+                candidates["explicit, fine back-off" + suffix] = _explicit_controller(plant, fine.values, [])
             stage2 = _stage2(program, gamma_value, backoff, notes)
             if stage2 is not None:
                 values, gamma_value, status = stage2.values, stage2.gamma, stage2.status
         if status != "optimal":
             notes.append(f"CLARABEL reported {status} for the LMI (pass {rebalance}); every controller is "
                          "certified independently")
-        xv, yv = values[:2]
+        xv, yv = values.x, values.y
         n = xv.shape[0]
         cond = float(np.linalg.cond(np.block([[xv, np.eye(n)], [np.eye(n), yv]])))
-        candidates["explicit" + suffix] = _explicit_controller(plant, *values, notes)
+        candidates["explicit" + suffix] = _explicit_controller(plant, values, notes)
         try:
             candidates["fixed-lyapunov" + suffix] = _fixed_lyapunov_controller(plant, xv, yv)
         except SolverError as exc:
             notes.append(f"the fixed-Lyapunov reconstruction failed{suffix} ({exc.status})")
-        best = (gamma_value * sigma, status, cond)
+        solver_gamma, last_status = gamma_value * sigma, status
         if rebalance < _REBALANCE_PASSES:
             try:
-                t, _ = lyapunov_balancing(xv, yv)
+                t = lyapunov_balancing(xv, yv)
             except np.linalg.LinAlgError:
                 notes.append("X is not positive definite; no re-balancing")
                 break
             plant = _transform(plant, t)
     # the controller's input y and output u are untouched by the state transformations
-    return SgcSolution(candidates=candidates, solver_gamma=best[0], gamma_min=gamma_min * sigma, status=best[1],
-                       coupling_condition=best[2])
+    return SgcSolution(candidates=candidates, solver_gamma=solver_gamma, gamma_min=gamma_min * sigma,
+                       status=last_status, coupling_condition=cond)
 
 
 def _raise_stage1_failure(status: str):
@@ -272,9 +286,10 @@ def _raise_stage1_failure(status: str):
                       solver="CLARABEL", status=status)
 
 
-def _explicit_controller(plant: GeneralizedPlant, xv, yv, ahv, bhv, chv, dhv, notes) -> StateSpaceMatrices:
+def _explicit_controller(plant: GeneralizedPlant, v: _LmiVariables, notes) -> StateSpaceMatrices:
     """SGC 1997 inverse change of variables with M N' = I - X Y split by an SVD (balanced factors)."""
     a, b1, b2, c1, c2, d11, d12, d21 = _matrices(plant)
+    xv, yv, ahv, bhv, chv, dhv = v.x, v.y, v.ah, v.bh, v.ch, v.dh
     n = a.shape[0]
     u, s, vt = np.linalg.svd(np.eye(n) - xv @ yv)
     m_mat = u * np.sqrt(s)[None, :]

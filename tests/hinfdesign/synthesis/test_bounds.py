@@ -126,3 +126,25 @@ def test_a_numerically_singular_pick_matrix_falls_back_to_single_points(monkeypa
     monkeypatch.setattr(bounds, "pick_bound", singular)
     bound = bounds.lower_bound(mixed_sensitivity_problem("(s-3)/(s-1)", w1=W_A))
     assert bound.value == pytest.approx(abs(_w_a(3.0)), rel=1e-12)
+
+
+def test_control_block_bound_at_an_rhp_pole():
+    # G = 1/(s - 1), W2 = 1: ||C S|| >= 1/|G_s(1)| = 2 with G_s = 1/(s + 1) (module docstring), and C = 2
+    # reaches it: C S = 2 (s - 1)/(s + 1) is all-pass times 2, certified independently here.
+    from hinfdesign.synthesis.result import certify
+    import control
+    problem = mixed_sensitivity_problem("1/(s-1)", w2="1", omega0=1.0)
+    bound = lower_bound(problem)
+    assert bound.value == pytest.approx(2.0, rel=PICK_RTOL) and "W2 C S" in bound.source
+    assert certify(problem, control.ss([], [], [], [[2.0]])).gamma == pytest.approx(2.0, rel=1e-9)
+    # G = (s + 2)/((s - 1)(s - 3)), W2 = (s + 1)/(s + 10): B_p = (s - 1)(s - 3)/((s + 1)(s + 3)), so
+    # G_s = (s + 2)/((s + 1)(s + 3)); H(p) = W2(p)/G_s(p) at p = 1, 3, then the two-point Pick determinant.
+    def w2(s):
+        return (s + 1) / (s + 10)
+    g_s = {1.0: (1 + 2) / ((1 + 1) * (1 + 3)), 3.0: (3 + 2) / ((3 + 1) * (3 + 3))}
+    a, b = w2(1.0) / g_s[1.0], w2(3.0) / g_s[3.0]
+    z1, z2 = 1.0, 3.0
+    k = 4 * z1 * z2 / (z1 + z2) ** 2
+    expected = math.sqrt(max(np.roots([1 - k, -(a * a + b * b) + 2 * k * a * b, a * a * b * b * (1 - k)]).real))
+    two = lower_bound(mixed_sensitivity_problem("(s+2)/((s-1)*(s-3))", w2="(s+1)/(s+10)", omega0=1.0))
+    assert two.value == pytest.approx(expected, rel=PICK_RTOL) and not two.exact
