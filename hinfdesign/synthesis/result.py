@@ -32,6 +32,7 @@ import control
 import numpy as np
 
 from hinfdesign.numerics.coprime import realize_common_denominator
+from hinfdesign.synthesis.bounds import lower_bound
 from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem, stacked_response
 from hinfdesign.numerics.norms import hinf_norm
 
@@ -347,7 +348,6 @@ def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, 
         controller = control.ss(controller)
     cert = certify(problem, controller)
     reduced, cert_reduced = _performance_preserving_reduction(problem, controller, cert, reduction_rtol)
-    from hinfdesign.synthesis.bounds import lower_bound
     bound = lower_bound(problem)
     lower, source = bound.value, bound.source
     return SynthesisResult(method=method, problem=problem, controller=controller, order=int(controller.nstates),
