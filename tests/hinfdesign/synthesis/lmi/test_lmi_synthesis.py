@@ -3,7 +3,8 @@
 import pytest
 
 from hinfdesign.errors import InvalidArgumentError
-from hinfdesign.synthesis.lmi.design import generalized_plant, lmi_synthesis
+from hinfdesign.synthesis.generalized_plant import generalized_plant
+from hinfdesign.synthesis.lmi.design import lmi_synthesis
 from hinfdesign.synthesis.problem import paper_problem
 
 
@@ -83,3 +84,58 @@ def test_mixed_sensitivity_lmi_and_youla_bracket_the_optimum():
     # agreement of the two certified designs: measured 0.5 %; 3 % is the bracket width measured above
     assert lmi.gamma == pytest.approx(youla.gamma, rel=3e-2)
     assert min(lmi.gamma, youla.gamma) <= shifted_min * 1.03
+
+
+def test_biproper_plant_by_loop_shifting_approaches_the_interpolation_optimum():
+    # G = (s - 2)/(s + 3), W1 = (s/2 + 1)/(s + 1e-3): S(2) = 1 at the RHP zero, so every stabilising controller
+    # has ||W1 S|| >= |W1(2)| = 2/2.001, the optimum (one interpolation point: W1 S = W1(2) is optimal;
+    # hinfdesign.synthesis.bounds). The LMI designs on the loop-shifted plant (D22 = 0).
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    problem = mixed_sensitivity_problem("(s-2)/(s+3)", w1="(s/2+1)/(s+1e-3)", omega0=1.0)
+    result = lmi_synthesis(problem)
+    optimum = 2.0 / 2.001
+    assert result.closed_loop_stable
+    assert result.options["loop_shift_d22"] != 0.0
+    assert optimum * (1 - 1e-12) <= result.gamma
+    # measured 2.6e-4 above (the fine back-off candidate of hinfdesign.synthesis.lmi.sgc); the reference
+    # suite's acceptance for the LMI is 1e-3
+    assert result.gamma <= optimum * (1 + 1e-3)
+
+
+def test_no_stabilising_reconstruction_raises_a_solver_error_with_the_lmi_status(monkeypatch):
+    # A zero controller leaves G = 1/(s - 1) unstable: the certificate says so, and lmi_synthesis must raise
+    # rather than return it with gamma = inf.
+    import numpy as np
+    from hinfdesign.errors import SolverError
+    from hinfdesign.synthesis.generalized_plant import StateSpaceMatrices
+    from hinfdesign.synthesis.lmi import design, sgc
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    zero = StateSpaceMatrices(a=np.zeros((0, 0)), b=np.zeros((0, 1)), c=np.zeros((1, 0)), d=np.zeros((1, 1)))
+
+    def fake_solve(plant, backoff, notes, variable_bound=None):
+        return sgc.SgcSolution(candidates={"zero": zero}, solver_gamma=1.0, gamma_min=1.0, status="optimal",
+                               coupling_condition=1.0)
+    monkeypatch.setattr(design, "solve_sgc", fake_solve)
+    problem = mixed_sensitivity_problem("1/(s-1)", w1="0.5", omega0=1.0)
+    with pytest.raises(SolverError, match="no reconstructed controller stabilises") as info:
+        lmi_synthesis(problem)
+    assert info.value.status == "optimal"
+
+
+def test_fast_unstable_reconstruction_mode_is_residualised_not_returned():
+    # RobustAndOptimalControl.jl's DC-servo S/KS example (test/test_hinf_design.jl, the plant's poles shifted off
+    # the axis): at omega0 = 10 rad/s the explicit reconstruction has a pole at +1.3e7 rad/s (I - X Y nearly
+    # singular), which made the certified gamma inf. Residualised (hinfdesign.synthesis.parasitic), the returned
+    # controller stabilises (certificate and python-control's feedback poles) and certifies within 1e-3 of the
+    # LMI's own minimum (nothing is shifted: no imaginary-axis weight pole). That minimum is the full-order
+    # optimum only to Clarabel's accuracy on this badly conditioned LMI: measured 3e-6 above the certified value.
+    import control
+    import numpy as np
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    problem = mixed_sensitivity_problem("11.2/(s^2+0.12001*s+1.2e-6)", w1="(s/1.5+20)/(s+2e-7)", w2="1",
+                                        omega0=10.0)
+    result = lmi_synthesis(problem)
+    loop = control.feedback(control.ss(problem.plant) * result.controller, 1)
+    assert result.closed_loop_stable and np.max(loop.poles().real) < 0
+    optimum = result.options["solver_gamma_min"]
+    assert result.gamma == pytest.approx(optimum, rel=1e-3)
