@@ -5,11 +5,11 @@
 1. ``"closed_form"`` -- no limits and no preload: Eq. 8 (weighted, any n),
    Eq. 9 and the 1-norm form for ``n = 1`` (:mod:`allocation.closed_forms`);
 2. ``"nullspace"`` -- ``m = n + 1``: the exact vectorised solver
-   (:mod:`allocation.nullspace_solver`); samples it leaves (saturated with
+   (:mod:`allocation.solvers.nullspace`); samples it leaves (saturated with
    ``n >= 2`` or with a minimum preload) go to DAQP, and ``method`` then reads
    ``"nullspace+daqp"``;
-3. ``"daqp"`` -- anything else (:mod:`allocation.dense_solver`);
-4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.cvxpy_reference`),
+3. ``"daqp"`` -- anything else (:mod:`allocation.solvers.dense`);
+4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.solvers.reference`),
    only on request.
 
 The lexicographic problem every path solves is stated in
@@ -37,7 +37,7 @@ SATURATION_TOL = 1e-7
 ACTIVE_TOL = 1e-9
 
 
-def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
+def allocate(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
              previous=None, rate_limit=None, dt=None, method="auto") -> AllocationResult:
     """Actuator forces producing the joint torques ``tau = J^T f`` (Eq. 6) under limits.
 
@@ -47,6 +47,15 @@ def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=No
         Jacobian(s) ``rho_dot = J gamma_dot`` (Eq. 5; Eq. 7 for the paper's joint).
     tau : array_like, shape (), (n,), (N,) or (N, n)
         Demanded joint torque(s).
+    batch : bool, optional
+        Whether the first axis of ``J`` and ``tau`` is a batch of problems:
+        ``True`` reads ``J (N, m)`` / ``(N, m, n)`` with ``tau (N,)`` / ``(N, n)``,
+        ``False`` reads ``J (m,)`` / ``(m, n)`` with ``tau ()`` / ``(n,)``. ``None``
+        infers it where the shapes allow one reading only; a square 2-D ``J``
+        with ``tau`` of its length (two samples of a two-actuator joint, or one
+        two-torque problem) is then refused, so pass ``batch`` wherever the batch
+        size varies (trajectories, chunks). :mod:`allocation.problem` states
+        the shapes.
     norm : {"2", "inf", "1"}
         Objective: least (weighted) 2-norm (Eq. 8), infinity-norm (Eq. 9) or 1-norm.
     fmin, fmax : scalar or array_like (m,) or (N, m), optional
@@ -72,13 +81,13 @@ def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=No
     Raises
     ------
     InvalidArgumentError
-        Mismatched shapes, NaN, a rank-deficient ``J^T``, ``fmin > fmax``,
+        Mismatched or ambiguous shapes, NaN, a rank-deficient ``J^T``, ``fmin > fmax``,
         non-positive weights, or a method that does not apply.
     SolverError
         A numerical solver failed; carries its status.
     """
     method = require_choice("method", method, METHODS)
-    problem = build_problem(J, tau, norm=norm, fmin=fmin, fmax=fmax, preload=preload, weights=weights,
+    problem = build_problem(J, tau, batch=batch, norm=norm, fmin=fmin, fmax=fmax, preload=preload, weights=weights,
                             priority=priority, previous=previous, rate_limit=rate_limit, dt=dt)
     return solve_problem(problem, method=method)
 

@@ -12,10 +12,17 @@ in R^n (Eq. 6). In lexicographic order:
    1: ``sum w_i |f_i|``) is least;
 5. ties of the infinity- and 1-norm go to the least 2-norm ``||f||_2``.
 
-Shapes: ``J`` is ``(m,)`` (one joint), ``(m, n)``, ``(N, m)`` (a batch of one
-joint) or ``(N, m, n)``; ``tau`` is ``()``, ``(n,)``, ``(N,)`` or ``(N, n)``
-to match. A 2-D ``J`` is ``(m, n)`` when ``tau`` has length ``J.shape[1]``,
-otherwise ``(N, m)``; pass ``(N, m, 1)`` to remove the doubt. A single zero
+Shapes and the batch axis: one problem is ``J`` of shape ``(m,)`` (one joint)
+or ``(m, n)`` with ``tau`` of shape ``()`` or ``(n,)``; a batch of ``N`` problems
+is ``J`` of shape ``(N, m)`` (one joint each) or ``(N, m, n)`` with ``tau`` of
+shape ``(N,)`` or ``(N, n)``. A 2-D ``J`` with a 1-D ``tau`` reads both ways when
+``J`` is square and ``tau`` has its length (``(2, 2)`` with ``(2,)`` is one
+two-joint problem or two one-joint problems), so the keyword ``batch`` says
+which: ``batch=True`` makes the first axis the batch, ``batch=False`` makes
+``J`` a single problem. Left ``None``, the batch axis is inferred from shapes
+that admit one reading only, and the ambiguous shapes are refused with an
+:class:`~hinfdesign.errors.InvalidArgumentError`; code whose batch size varies
+(trajectories, Monte Carlo chunks) should always pass ``batch``. A single zero
 entry ``j_i`` is legitimate (the paper's ``j1 = 0`` at ``gamma = 0``); a sample
 whose ``J^T`` is rank deficient (for ``n = 1``, a zero ``J``) is rejected.
 """
@@ -146,13 +153,20 @@ class AllocationResult:
         return f"AllocationResult({self.norm}-norm by {self.method}: {head}; {tail})"
 
 
-def build_problem(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
-                  previous=None, rate_limit=None, dt=None) -> AllocationProblem:
-    """Validate the arguments of :func:`allocation.allocate` into an :class:`AllocationProblem`."""
+def build_problem(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload=None, weights=None,
+                  priority=None, previous=None, rate_limit=None, dt=None) -> AllocationProblem:
+    """Validate the arguments of :func:`allocation.allocate` into an :class:`AllocationProblem`.
+
+    ``batch`` (``True``, ``False`` or ``None``) says whether the first axis of
+    ``J`` and ``tau`` is a batch axis; ``None`` infers it where the shapes admit
+    one reading only (module docstring, "Shapes and the batch axis").
+    """
     norm = require_choice("norm", str(norm), NORMS)
+    if batch is not None and not isinstance(batch, (bool, np.bool_)):
+        raise InvalidArgumentError("batch", batch, "True (first axis is the batch), False (one problem) or None")
     j = require_finite_array("J", J, ndim=(1, 2, 3))
     t = require_finite_array("tau", tau, ndim=(0, 1, 2))
-    j3, t2, batched = _shapes(j, t, J, tau)
+    j3, t2, batched = _shapes(j, t, J, tau, None if batch is None else bool(batch))
     size, m, n = j3.shape
     if m < n:
         raise InvalidArgumentError("J", J, f"at least as many actuators as joints (m >= n), got m={m}, n={n}")
@@ -180,25 +194,40 @@ def build_problem(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weigh
                              batched=batched, tau_shape=t.shape, force_shape=force_shape)
 
 
-def _shapes(j, t, J, tau):
-    if j.ndim == 1:
-        if t.size != 1 or t.ndim > 1:
-            raise InvalidArgumentError("tau", tau, "a scalar torque for J of shape (m,)")
-        return j[None, :, None], t.reshape(1, 1), False
-    if j.ndim == 2:
-        if t.ndim == 1 and t.shape[0] == j.shape[1]:
-            return j[None], t[None], False                       # (m, n), tau (n,)
-        if t.ndim == 1 and t.shape[0] == j.shape[0]:
-            return j[:, :, None], t[:, None], True                # (N, m), tau (N,)
-        if t.ndim == 0 and j.shape[1] == 1:
-            return j[None], t.reshape(1, 1), False
-        raise InvalidArgumentError("tau", tau, f"shape ({j.shape[1]},) for J (m, n) = {j.shape} or "
-                                               f"({j.shape[0]},) for a batch J (N, m)")
-    if t.ndim == 1 and j.shape[2] == 1 and t.shape[0] == j.shape[0]:
-        t = t[:, None]
-    if t.shape != (j.shape[0], j.shape[2]):
-        raise InvalidArgumentError("tau", tau, f"shape ({j.shape[0]}, {j.shape[2]}) for J of shape {j.shape}")
-    return j, t, True
+def _shapes(j, t, J, tau, batch):
+    """``(J (N, m, n), tau (N, n), batched)`` for the shapes of the module docstring."""
+    if batch is None:
+        batch = _infer_batch(j, t, J, tau)
+    if not batch:
+        if j.ndim == 1 and t.shape in ((), (1,)):
+            return j[None, :, None], t.reshape(1, 1), False       # (m,), tau () or (1,)
+        if j.ndim == 2 and t.shape == (j.shape[1],):
+            return j[None], t[None], False                        # (m, n), tau (n,)
+        if j.ndim == 2 and t.ndim == 0 and j.shape[1] == 1:
+            return j[None], t.reshape(1, 1), False                # (m, 1), tau ()
+        raise InvalidArgumentError("tau", tau, f"shape () for J of shape (m,), or (n,) for J of shape (m, n), "
+                                               f"with batch=False; got tau {t.shape} for J {j.shape}")
+    if j.ndim == 2 and t.shape == (j.shape[0],):
+        return j[:, :, None], t[:, None], True                    # (N, m), tau (N,)
+    if j.ndim == 3 and t.shape == (j.shape[0], j.shape[2]):
+        return j, t, True                                         # (N, m, n), tau (N, n)
+    if j.ndim == 3 and j.shape[2] == 1 and t.shape == (j.shape[0],):
+        return j, t[:, None], True                                # (N, m, 1), tau (N,)
+    raise InvalidArgumentError("tau", tau, f"shape (N,) for J of shape (N, m), or (N, n) for J of shape "
+                                           f"(N, m, n), with batch=True; got tau {t.shape} for J {j.shape}")
+
+
+def _infer_batch(j, t, J, tau) -> bool:
+    """The batch axis of shapes that admit one reading; ambiguous shapes are refused."""
+    if j.ndim != 2:
+        return j.ndim == 3
+    single = t.shape == (j.shape[1],) or (t.ndim == 0 and j.shape[1] == 1)
+    several = t.shape == (j.shape[0],)
+    if single and several:
+        raise InvalidArgumentError("batch", None, f"True or False: J of shape {j.shape} with tau of shape "
+                                                  f"{t.shape} is either one problem with {j.shape[1]} torques "
+                                                  f"or {j.shape[0]} problems with one torque each")
+    return several
 
 
 def _check_rank(j3: np.ndarray, J) -> None:

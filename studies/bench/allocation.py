@@ -38,9 +38,9 @@ def run(*, batch: int = 1_000_000, small: int = 200, repeats: int = 3, seed: int
     J = DEFAULT_GEOMETRY.jacobian(gamma)
     tau = rng.uniform(-45.0, 45.0, size=batch)   # some beyond the 25..41 N m capacity: saturated
     box = {"fmin": -FMAX, "fmax": FMAX}
-    big = build_problem(J, tau, **box)
+    big = build_problem(J, tau, batch=True, **box)
     small_n = min(small, batch)
-    small = build_problem(J[:small_n], tau[:small_n], **box)
+    small = build_problem(J[:small_n], tau[:small_n], batch=True, **box)
     grid = {}  # random J ~ N(0, 1), tau ~ N(0, 1), box [-1, 1]: some samples saturated
     for m, n in GRID:
         rng_mn = np.random.default_rng(seed + 1 + 10 * m + n)
@@ -53,7 +53,7 @@ def run(*, batch: int = 1_000_000, small: int = 200, repeats: int = 3, seed: int
     resolve = cvxpy_resolve(2, 1, FMAX)
     timings = time_side_by_side({
         "nullspace m=2 (solver)": lambda: solve_nullspace(big),
-        "allocate m=2 (validation+solver)": lambda: allocate(J, tau, **box),
+        "allocate m=2 (validation+solver)": lambda: allocate(J, tau, batch=True, **box),
         "daqp m=2": lambda: solve_dense(small),
         **{name: (lambda q=q: solve_dense(q)) for name, q in grid.items()},
         "cvxpy re-solve m=2": lambda: resolve(J[:ref_n], tau[:ref_n]),
@@ -81,7 +81,7 @@ def run(*, batch: int = 1_000_000, small: int = 200, repeats: int = 3, seed: int
             "speedup_vs_cvxpy": {name: rate / ref_rate for name, rate in per_s.items()},
             "us_per_allocation": {name: 1e6 / rate for name, rate in per_s.items()},
             "worst_relative_disagreement_with_clarabel": disagreement,
-            "saturated_fraction": float(np.mean(allocate(J[:10000], tau[:10000], **box).saturated))}
+            "saturated_fraction": float(np.mean(allocate(J[:10000], tau[:10000], batch=True, **box).saturated))}
 
 
 def cvxpy_resolve(m: int, n: int, fmax: float):

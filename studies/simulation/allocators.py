@@ -67,7 +67,7 @@ class Allocator:
             return closed_forms.two_norm_with_preload(J, tau, np.full(tau.shape, self.preload))
         allocate = _general_allocate()
         limit = self.force_limit
-        return allocate(J, tau, norm="2", fmin=-limit, fmax=limit,
+        return allocate(J, tau, batch=True, norm="2", fmin=-limit, fmax=limit,
                         preload=self.preload if self.preload else None).forces
 
     def pairwise(self, j: np.ndarray, tau: np.ndarray) -> np.ndarray:

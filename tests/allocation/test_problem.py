@@ -11,7 +11,11 @@ J2 = np.array([0.03, -0.04])
 
 @pytest.mark.parametrize("kwargs, name", [
     ({"J": np.ones((3, 2)), "tau": np.ones(4)}, "tau"),                     # mismatched shapes
-    ({"J": [[0.0, 0.0], [0.03, 0.04]], "tau": [1.0, 2.0]}, "J"),            # an all-zero J sample
+    ({"J": [[0.0, 0.0], [0.03, 0.04]], "tau": [1.0, 2.0], "batch": True}, "J"),  # an all-zero J sample
+    ({"J": [[0.01, 0.0], [0.03, 0.04]], "tau": [1.0, 2.0]}, "batch"),       # (2, 2) with (2,): ambiguous
+    ({"J": np.ones((3, 2)), "tau": np.ones(3), "batch": False}, "tau"),     # a batch's shapes, batch=False
+    ({"J": np.ones((3, 2)), "tau": np.ones(2), "batch": True}, "tau"),      # one problem's shapes, batch=True
+    ({"batch": "yes"}, "batch"),
     ({"J": [[1.0, 2.0], [2.0, 4.0], [3.0, 6.0]], "tau": [1.0, 1.0]}, "J"),  # rank-deficient J^T, n = 2
     ({"fmin": 5.0, "fmax": 1.0}, "fmin"),
     ({"J": [np.nan, 0.04]}, "J"),

@@ -58,8 +58,8 @@ def run(args) -> dict:
                    "saturated": res.saturated, "method": f"blend {args.blend:g}", "solver": res.method}
     else:
         method = "daqp" if args.method in ("qp", "lp") else "auto"
-        res = allocate(J, tau, norm=_NORM[args.method], fmin=args.fmin, fmax=args.fmax, preload=args.preload,
-                       method=method)
+        res = allocate(J, tau, batch=bool(args.angles), norm=_NORM[args.method], fmin=args.fmin, fmax=args.fmax,
+                       preload=args.preload, method=method)
         payload = {"forces": res.forces, "torque": res.torque, "torque_error": res.torque_error,
                    "saturated": res.saturated, "method": args.method, "solver": res.method, "active": res.active}
         if res.preload is not None:

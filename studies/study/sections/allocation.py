@@ -140,11 +140,11 @@ def _limited_allocation(jac, capacity, fmax, context):
     except ImportError:
         return None
     demand = 1.2 * capacity
-    result = allocate(jac, demand, norm="inf", fmin=-fmax, fmax=fmax)
+    result = allocate(jac, demand, batch=True, norm="inf", fmin=-fmax, fmax=fmax)
     achieved = np.asarray(result.torque, dtype=float).reshape(capacity.shape)
     # The Clarabel reference on every 10th angle certifies the fast answer independently.
     sub = slice(None, None, 10)
-    reference = allocate(jac[sub], demand[sub], norm="inf", fmin=-fmax, fmax=fmax, method="cvxpy")
+    reference = allocate(jac[sub], demand[sub], batch=True, norm="inf", fmin=-fmax, fmax=fmax, method="cvxpy")
     reference_torque = np.asarray(reference.torque, dtype=float).reshape(capacity[sub].shape)
     return {"achieved": achieved, "method": str(np.atleast_1d(result.method)[0]),
             "all_saturated": bool(np.all(result.saturated)),
@@ -160,8 +160,8 @@ def _bounded_forces(jac, capacity, settings):
     except ImportError:
         return None
     limits = {"fmin": -settings.force_limit_N, "fmax": settings.force_limit_N, "preload": settings.preload_N}
-    within = allocate(jac, np.full(capacity.shape, settings.torque_Nm), **limits)
-    beyond = allocate(jac, 1.2 * capacity, **limits)
+    within = allocate(jac, np.full(capacity.shape, settings.torque_Nm), batch=True, **limits)
+    beyond = allocate(jac, 1.2 * capacity, batch=True, **limits)
     return {"within": np.asarray(within.forces), "beyond": np.asarray(beyond.forces)}
 
 

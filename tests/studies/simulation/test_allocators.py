@@ -43,3 +43,30 @@ def test_qp_respects_limits_when_available(batch):
 def test_unknown_allocation():
     with pytest.raises(InvalidArgumentError, match="allocation"):
         make_allocator("three-norm")
+
+
+@pytest.mark.parametrize("size", [1, 2, 3])
+def test_qp_equals_the_two_norm_within_the_limits_at_every_batch_size(size):
+    # Within +-510 N the least 2-norm QP is Eq. 8 itself (no bound active): a batch of two
+    # (J of shape (2, 2)) must not be read as one two-torque problem.
+    J = DEFAULT_GEOMETRY.jacobian(np.linspace(-0.5, 1.5, size))
+    tau = np.linspace(-10.0, 12.0, size)
+    want = closed_forms.min_two_norm_forces(J, tau)
+    alloc = make_allocator("qp")
+    np.testing.assert_allclose(alloc(J, tau), want, rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(alloc.pairwise(J.T, tau).T, want, rtol=1e-10, atol=1e-9)
+
+
+@pytest.mark.parametrize("samples", [3, 4, 5])
+def test_monte_carlo_chunks_of_every_remainder_agree_between_qp_and_two_norm(samples):
+    # chunk_size 3: last chunks of 3, 1 and 2 samples. The experiment stays far inside +-510 N, so the
+    # QP allocation is Eq. 8 and every metric equals the two-norm run's (same seed, same noise).
+    from studies.montecarlo.campaign import monte_carlo
+    from studies.simulation.trajectories import experiment_trajectory
+
+    kw = dict(samples=samples, trajectory=experiment_trajectory(), duration=0.5, chunk_size=3, progress=False)
+    two = monte_carlo(("hinf",), allocator=make_allocator("two-norm"), **kw).metrics["hinf"]
+    qp = monte_carlo(("hinf",), allocator=make_allocator("qp"), **kw).metrics["hinf"]
+    assert np.all(np.max(qp["peak_forces_N"], axis=1) < 510.0)
+    np.testing.assert_allclose(qp["rms_error_rad"], two["rms_error_rad"], rtol=1e-9)
+    np.testing.assert_allclose(qp["peak_forces_N"], two["peak_forces_N"], rtol=1e-9)
