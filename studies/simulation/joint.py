@@ -2,11 +2,11 @@ r"""Batched closed-loop simulation of the nonlinear joint (Boulet and Hayward, S
 
 The plant, per batch member (one Python loop over time, arrays over the batch):
 
-    I gamma_ddot = J(gamma)^T f + w - F_c tanh(gamma_dot / v_c) - b gamma_dot,
+    I gamma_ddot = J(gamma)^T f + w - F_c sgn(gamma_dot) - b gamma_dot,
 
 with the true kinematics J(gamma) of Eqs. 1-7 (:class:`allocation.kinematics.JointGeometry`),
-a constant disturbance torque w and optional Coulomb (smoothed over v_c = 1 mrad/s)
-and viscous friction. Each actuator force f_i follows :mod:`studies.actuators`.
+a constant disturbance torque w and optional Coulomb friction with stiction and viscous
+friction. Each actuator force f_i follows :mod:`studies.simulation.actuators`.
 
 The controller, at the sample rate (:mod:`studies.discretize`):
 
@@ -20,7 +20,10 @@ The commanded forces are held over the sample; the joint is advanced with the
 actuators' exact mean and double-integral forces (:mod:`studies.actuators`), J
 being evaluated at the true angle at the start of each of ``substeps`` physics
 steps, so that with ideal actuators and no friction the double integrator is
-integrated exactly under zero-order hold.
+integrated exactly under zero-order hold. Friction is integrated exactly for the
+step's mean applied torque (:mod:`studies.simulation.friction`): passive and stable
+for any friction, the velocity never reversed by friction, and a joint at rest
+stays at rest while the applied torque does not exceed the Coulomb level.
 
 Divergence verdict. A run *diverges* when the angle leaves the valid range
 (psi - pi, pi) (the mechanism's ends), becomes non-finite, or the tracking error
@@ -55,12 +58,11 @@ from hinfdesign.validation import require_positive
 from studies.simulation.actuators import HydraulicActuator
 from studies.simulation.allocators import Allocator
 from studies.simulation.discretize import discretize_controller
+from studies.simulation.friction import friction_step, step_functions
 from studies.simulation.trajectories import TrajectorySamples, check_within_range
 
-__all__ = ["JointParameters", "TrackingMetrics", "SimulationResult", "simulate", "FRICTION_VELOCITY"]
+__all__ = ["JointParameters", "TrackingMetrics", "SimulationResult", "simulate"]
 
-#: Velocity scale of the smoothed Coulomb friction tanh(v / v_c), rad/s.
-FRICTION_VELOCITY = 1e-3
 _GROWTH_FACTOR = 2.0
 _GROWTH_FLOOR_RAD = 1e-3
 _LIMIT_CYCLE_SATURATION = 0.5
@@ -265,6 +267,8 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
         a_1, b_1, c_1 = const(ad[0, 0]), const(bd[0, 0]), const(cd[0, 0])
         xc = np.zeros(nb)
     act_coeffs = actuator.omega_h_coefficients(h, bw_scale)
+    if frictional:
+        friction_coeffs = step_functions(p.viscous_friction / p.inertia, h)
     j_true, rho = arms(gamma)
     for k in range(steps):
         gamma_k, force_k = gamma, force
@@ -292,11 +296,15 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
             act = actuator.advance(force, f_cmd, h, act_coeffs)
             t_mean = j_true[0] * act.mean[0] + j_true[1] * act.mean[1] + disturbance
             t_double = j_true[0] * act.double[0] + j_true[1] * act.double[1] + disturbance
-            if frictional:
-                drag = p.coulomb_friction * np.tanh(omega / FRICTION_VELOCITY) + p.viscous_friction * omega
-                t_mean, t_double = t_mean - drag, t_double - drag
-            gamma = gamma + h_ * omega + half_h2 * t_double * inv_inertia
-            omega = omega + h_ * t_mean * inv_inertia
+            if frictional:  # exact for the mean torque; the double integral's excess moves a sliding joint
+                slide = friction_step(omega, t_mean, p.inertia, p.viscous_friction, p.coulomb_friction, h,
+                                      friction_coeffs)
+                excess = half_h2 * (t_double - t_mean) * inv_inertia
+                gamma = gamma + slide.displacement + np.where(slide.stuck, 0.0, excess)
+                omega = slide.omega
+            else:
+                gamma = gamma + h_ * omega + half_h2 * t_double * inv_inertia
+                omega = omega + h_ * t_mean * inv_inertia
             force = act.final
         sat = act.saturated[0] | act.saturated[1]
         if record:

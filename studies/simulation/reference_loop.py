@@ -7,6 +7,12 @@ continuous state space, the velocity estimate by z' = omega_f (gamma - z),
 v = z', no sampling and no sensor noise. States: gamma, gamma_dot, f_1, f_2,
 the controller's states, z. The difference from the sampled loop is the
 discretisation (Tustin at the sample rate and the zero-order hold).
+
+Friction, when asked: viscous ``b gamma_dot`` as in the sampled loop, and the
+Coulomb friction with stiction regularised as ``F_c tanh(gamma_dot / v_c)``
+(with a small ``v_c`` the joint creeps at most ``v_c |T| / F_c`` where the
+stiction model holds it); the regularised equation is stiff, so it is then
+integrated by LSODA instead of RK45.
 """
 
 from __future__ import annotations
@@ -22,8 +28,13 @@ __all__ = ["reference_simulation"]
 
 def reference_simulation(controller, inertia: float, trajectory, *, duration: float, rate_hz: float = 1000.0,
                          velocity_filter_hz: float | None = None, force_limit: float = 510.0,
-                         rtol: float = 1e-6, atol: float = 1e-9):
-    """Integrate the continuous loop; return (time at rate_hz, gamma) as arrays."""
+                         rtol: float = 1e-6, atol: float = 1e-9, viscous: float = 0.0, coulomb: float = 0.0,
+                         coulomb_velocity: float = 1e-6):
+    """Integrate the continuous loop; return (time at rate_hz, gamma) as arrays.
+
+    ``viscous`` (N m s/rad) and ``coulomb`` (N m) add friction, the latter regularised
+    over ``coulomb_velocity`` (rad/s; module docstring).
+    """
     from scipy.integrate import solve_ivp
     from scipy.signal import tf2ss
 
@@ -56,7 +67,8 @@ def reference_simulation(controller, inertia: float, trajectory, *, duration: fl
             target = min(max(cmd, -force_limit), force_limit)
             w = 2 * math.pi * float(HydraulicActuator.bandwidth_hz(target))
             dy[2 + i] = w * (target - f)
-        dy[0], dy[1], dy[4] = omega, (j1 * f1 + j2 * f2) / inertia, v_est
+        drag = viscous * omega + (coulomb * math.tanh(omega / coulomb_velocity) if coulomb else 0.0)
+        dy[0], dy[1], dy[4] = omega, (j1 * f1 + j2 * f2 - drag) / inertia, v_est
         if n:
             dy[5:] = a @ xc + b[:, 0] * e
         return dy
@@ -65,5 +77,6 @@ def reference_simulation(controller, inertia: float, trajectory, *, duration: fl
     y0 = np.zeros(5 + n)
     y0[0], y0[1], y0[4] = ref0.position[0], ref0.velocity[0], ref0.position[0]
     t_eval = np.arange(int(round(duration * rate_hz))) / rate_hz
-    sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, rtol=rtol, atol=atol, max_step=1.0 / rate_hz)
+    sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, t_eval=t_eval, rtol=rtol, atol=atol, max_step=1.0 / rate_hz,
+                    method="LSODA" if coulomb else "RK45")
     return sol.t, sol.y[0]
