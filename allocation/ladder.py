@@ -1,4 +1,4 @@
-"""``allocate``: one entry point over the solver ladder (issue 3).
+"""``allocate``: one entry point over the solver ladder.
 
 ``method="auto"`` picks the fastest exact path that applies:
 
@@ -11,6 +11,12 @@
 3. ``"daqp"`` -- anything else (:mod:`allocation.solvers.dense`);
 4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.solvers.reference`),
    only on request.
+
+Every path solves the problem in the unit-sized, power-of-two scaled units of
+:mod:`allocation.scaling`, so that the solvers' tolerances mean the same for a
+Jacobian in metres, in millimetres or at 1e200; a sample DAQP fails on (an
+iteration limit on badly conditioned data) is answered by the Clarabel
+reference, and ``method`` then ends in ``"+clarabel"``.
 
 The lexicographic problem every path solves is stated in
 :mod:`allocation.problem`.
@@ -25,6 +31,7 @@ from hinfdesign.validation import require_choice
 
 from allocation import closed_forms
 from allocation.problem import AllocationProblem, AllocationResult, build_problem
+from allocation.scaling import sample_torque, scale_problem
 
 __all__ = ["allocate", "METHODS", "SATURATION_TOL", "closed_form_applies"]
 
@@ -100,36 +107,56 @@ def closed_form_applies(problem: AllocationProblem) -> bool:
 
 
 def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> AllocationResult:
-    """Solve a validated problem with ``method`` and assemble the result."""
+    """Solve a validated problem with ``method`` in scaled units (:mod:`allocation.scaling`) and assemble the result.
+
+    Raises
+    ------
+    InvalidArgumentError
+        A method that does not apply, or (``tau``) forces beyond the float range.
+    """
     if method == "auto":
         method = ("closed_form" if closed_form_applies(problem)
                   else "nullspace" if problem.m == problem.n + 1 else "daqp")
+    if method == "closed_form" and not closed_form_applies(problem):
+        raise InvalidArgumentError("method", method, "used without limits or preload, and for the inf- or "
+                                                     "1-norm with n = 1 and diagonal weights")
+    scaled, force_scale = scale_problem(problem)
+    forces, label = _solve_scaled(scaled, method)
+    with np.errstate(over="ignore", invalid="ignore"):
+        forces = forces * force_scale[:, None]
+    if not np.all(np.isfinite(forces)):
+        k = int(np.argmax(~np.all(np.isfinite(forces), axis=1)))
+        raise InvalidArgumentError("tau", sample_torque(problem, k),
+                                   f"torques whose forces fit in a float (|f| <= {np.finfo(float).max:.3g} N); "
+                                   f"sample {k} needs more on an actuator without a limit")
+    return finish(problem, forces, label, force_scale=force_scale)
+
+
+def _solve_scaled(problem: AllocationProblem, method: str) -> tuple[np.ndarray, str]:
+    """Forces ``(N, m)`` of a scaled problem by ``method``, and the label of the solver(s) that answered."""
     if method == "closed_form":
-        if not closed_form_applies(problem):
-            raise InvalidArgumentError("method", method, "used without limits or preload, and for the inf- or "
-                                                         "1-norm with n = 1 and diagonal weights")
-        return finish(problem, _closed_form(problem), "closed_form")
+        return _closed_form(problem), "closed_form"
     if method == "nullspace":
         from allocation.solvers.nullspace import solve_nullspace
 
         sol = solve_nullspace(problem)
         forces, label = sol.forces, "nullspace"
         if not np.all(sol.solved):
-            from allocation.solvers.dense import solve_dense
+            from allocation.solvers.dense import solve_dense_or_reference
 
             rest = ~sol.solved
             forces = forces.copy()
-            forces[rest] = solve_dense(problem.subset(rest))
-            label = "nullspace+daqp"
-        return finish(problem, forces, label)
+            forces[rest], fallback = solve_dense_or_reference(problem.subset(rest))
+            label = "nullspace+daqp" + ("+clarabel" if fallback else "")
+        return forces, label
     if method == "daqp":
-        from allocation.solvers.dense import solve_dense
+        from allocation.solvers.dense import solve_dense_or_reference
 
-        return finish(problem, solve_dense(problem), "daqp")
+        forces, fallback = solve_dense_or_reference(problem)
+        return forces, "daqp" + ("+clarabel" if fallback else "")
     from allocation.solvers.reference import solve_reference
 
-    forces, _ = solve_reference(problem)
-    return finish(problem, forces, "cvxpy/clarabel")
+    return solve_reference(problem)[0], "cvxpy/clarabel"
 
 
 def _closed_form(problem: AllocationProblem) -> np.ndarray:
@@ -144,20 +171,29 @@ def _closed_form(problem: AllocationProblem) -> np.ndarray:
     return form(J[:, :, 0] / scale, tau[:, 0]) / scale
 
 
-def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal") -> AllocationResult:
-    """Achieved torque, error, saturation, active bounds and preload of ``forces`` (N, m)."""
+def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal", *,
+           force_scale: np.ndarray | None = None) -> AllocationResult:
+    """Achieved torque, error, saturation, active bounds and preload of ``forces`` (N, m).
+
+    The tolerances ``SATURATION_TOL`` and ``ACTIVE_TOL`` are relative to ``1 + |x|`` in the
+    scaled units of :mod:`allocation.scaling` (forces over ``force_scale``, torques over
+    ``force_scale max|J|``); without ``force_scale``, in the problem's own units.
+    """
+    s_f = np.ones(problem.size) if force_scale is None else force_scale
+    s_t = s_f * (np.max(np.abs(problem.J), axis=(1, 2)) if force_scale is not None else 1.0)
     torque = np.einsum("kij,ki->kj", problem.J, forces)
     error = torque - problem.tau
-    scale = 1.0 + np.max(np.abs(problem.tau), axis=1)
+    scale = s_t + np.max(np.abs(problem.tau), axis=1)
     saturated = np.max(np.abs(error), axis=1) > SATURATION_TOL * scale
     active = np.zeros(forces.shape, dtype=np.int8)
+    f_unit = s_f[:, None]
     with np.errstate(invalid="ignore"):  # -inf + inf where a bound is absent: NaN, never active
-        active[forces <= problem.fmin + ACTIVE_TOL * (1.0 + np.abs(problem.fmin))] = -1
-        active[forces >= problem.fmax - ACTIVE_TOL * (1.0 + np.abs(problem.fmax))] = 1
+        active[forces <= problem.fmin + ACTIVE_TOL * (f_unit + np.abs(problem.fmin))] = -1
+        active[forces >= problem.fmax - ACTIVE_TOL * (f_unit + np.abs(problem.fmax))] = 1
     achieved = met = None
     if problem.has_preload:
         achieved = np.einsum("ki,ki->k", problem.preload_direction, forces)
-        want, slack = problem.preload_force, SATURATION_TOL * (1.0 + np.abs(problem.preload_force))
+        want, slack = problem.preload_force, SATURATION_TOL * (s_f + np.abs(problem.preload_force))
         met = np.abs(achieved - want) <= slack if problem.preload_exact else achieved >= want - slack
         saturated = saturated | ~met
     if not problem.batched:

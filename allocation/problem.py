@@ -23,8 +23,11 @@ which: ``batch=True`` makes the first axis the batch, ``batch=False`` makes
 that admit one reading only, and the ambiguous shapes are refused with an
 :class:`~hinfdesign.errors.InvalidArgumentError`; code whose batch size varies
 (trajectories, Monte Carlo chunks) should always pass ``batch``. A single zero
-entry ``j_i`` is legitimate (the paper's ``j1 = 0`` at ``gamma = 0``); a sample
-whose ``J^T`` is rank deficient (for ``n = 1``, a zero ``J``) is rejected.
+entry ``j_i`` is legitimate (the paper's ``j1 = 0`` at ``gamma = 0``), and entries
+of round-off size next to the largest of their sample are made exactly zero
+(:func:`allocation.scaling.zero_roundoff_arms`); a sample whose ``J^T`` is rank
+deficient (for ``n = 1``, a zero ``J``) is rejected, and so is complex input
+(its imaginary part would be dropped).
 """
 
 from __future__ import annotations
@@ -35,6 +38,8 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_choice, require_finite_array, require_positive
+
+from allocation.scaling import zero_roundoff_arms
 
 __all__ = ["NORMS", "Preload", "AllocationProblem", "AllocationResult", "build_problem", "reachable_preload"]
 
@@ -164,12 +169,15 @@ def build_problem(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload
     norm = require_choice("norm", str(norm), NORMS)
     if batch is not None and not isinstance(batch, (bool, np.bool_)):
         raise InvalidArgumentError("batch", batch, "True (first axis is the batch), False (one problem) or None")
+    _require_real(J=J, tau=tau, fmin=fmin, fmax=fmax, weights=weights, priority=priority, previous=previous,
+                  rate_limit=rate_limit, preload=preload.force if isinstance(preload, Preload) else preload)
     j = require_finite_array("J", J, ndim=(1, 2, 3))
     t = require_finite_array("tau", tau, ndim=(0, 1, 2))
     j3, t2, batched = _shapes(j, t, J, tau, None if batch is None else bool(batch))
     size, m, n = j3.shape
     if m < n:
         raise InvalidArgumentError("J", J, f"at least as many actuators as joints (m >= n), got m={m}, n={n}")
+    j3 = zero_roundoff_arms(j3)
     _check_rank(j3, J)
     force_shape = (size, m) if batched else (m,)
 
@@ -192,6 +200,22 @@ def build_problem(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload
     return AllocationProblem(J=j3, tau=t2, norm=norm, fmin=lo, fmax=hi, weights=w, priority=p,
                              preload_force=force, preload_direction=direction, preload_exact=exact,
                              batched=batched, tau_shape=t.shape, force_shape=force_shape)
+
+
+def _require_real(**values) -> None:
+    """Refuse complex input: converting it to float would drop the imaginary part silently."""
+    for name, value in values.items():
+        if value is not None and _has_complex(value):
+            raise InvalidArgumentError(name, value, "real numbers (a complex value has no meaning as a force, "
+                                                    "torque or moment arm)")
+
+
+def _has_complex(value) -> bool:
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError):
+        return False
+    return bool(np.iscomplexobj(arr) or (arr.dtype == object and any(isinstance(v, complex) for v in arr.ravel())))
 
 
 def _shapes(j, t, J, tau, batch):
@@ -231,11 +255,11 @@ def _infer_batch(j, t, J, tau) -> bool:
 
 
 def _check_rank(j3: np.ndarray, J) -> None:
+    big = np.max(np.abs(j3), axis=(1, 2))
     if j3.shape[2] == 1:
-        norm = np.sqrt(np.einsum("kij,kij->k", j3, j3))
-        bad = norm == 0.0
-    else:
-        sv = np.linalg.svd(j3, compute_uv=False)
+        bad = big == 0.0
+    else:  # singular values of J / max|J|: no overflow or underflow at any scale
+        sv = np.linalg.svd(j3 / np.where(big > 0, big, 1.0)[:, None, None], compute_uv=False)
         bad = sv[:, -1] <= RANK_TOL * sv[:, 0]
     if np.any(bad):
         k = int(np.argmax(bad))
@@ -305,7 +329,8 @@ def _preload(preload, j3, size, m, n):
             raise InvalidArgumentError("preload", preload, "a Preload with a direction when m > n + 1 "
                                                            "(the nullspace of J^T has dimension m - n)")
         from allocation.closed_forms import nullspace_direction
-        return force, nullspace_direction(j3), bool(spec.exact)
+        unit = j3 / np.max(np.abs(j3), axis=(1, 2))[:, None, None]   # the same direction, at any scale
+        return force, nullspace_direction(unit), bool(spec.exact)
     d = require_finite_array("preload.direction", spec.direction, ndim=(1, 2))
     try:
         d = np.array(np.broadcast_to(d, (size, m)), dtype=float)
@@ -315,8 +340,9 @@ def _preload(preload, j3, size, m, n):
     if np.any(length == 0):
         raise InvalidArgumentError("preload.direction", spec.direction, "a non-zero vector")
     d = d / length[:, None]
-    leak = np.linalg.norm(np.einsum("kij,ki->kj", j3, d), axis=1)
-    if np.any(leak > NULLSPACE_TOL * np.linalg.norm(j3, axis=(1, 2))):
+    unit = j3 / np.max(np.abs(j3), axis=(1, 2))[:, None, None]       # |J^T d| <= tol ||J||, at any scale
+    leak = np.linalg.norm(np.einsum("kij,ki->kj", unit, d), axis=1)
+    if np.any(leak > NULLSPACE_TOL * np.linalg.norm(unit, axis=(1, 2))):
         raise InvalidArgumentError("preload.direction", spec.direction, "a vector in the nullspace of J^T")
     return force, d, bool(spec.exact)
 

@@ -69,6 +69,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hinfdesign.errors import SolverError
+
 from allocation.solvers.daqp_call import DAQP_SETTINGS, DAQP_STATUS, NO_BOUND as _INF, STEP1_DEFERRED, call_daqp
 from allocation.solvers.dense_face import FACE_RANK, POINT_CERTIFICATE, clearly_full_column_rank, row_basis
 from allocation.solvers.dense_screen import (EQUALITY as _EQUALITY, PRELOAD_EXTREME, SCREEN_TOL,
@@ -76,7 +78,7 @@ from allocation.solvers.dense_screen import (EQUALITY as _EQUALITY, PRELOAD_EXTR
 from allocation.solvers.dense_tiebreak import FACE_DUAL, least_two_norm, least_two_norm_split
 from allocation.problem import AllocationProblem, reachable_preload
 
-__all__ = ["solve_dense", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
+__all__ = ["solve_dense", "solve_dense_or_reference", "FACE_DUAL", "LEAST_ERROR_DUAL", "FACE_RANK", "POINT_CERTIFICATE", "SCREEN_TOL",
            "PRELOAD_EXTREME", "STEP1_DEFERRED", "DAQP_SETTINGS", "DAQP_STATUS"]
 
 # A least-error multiplier above this, relative to the largest, fixes its bound
@@ -89,19 +91,43 @@ CHUNK = 1024
 
 
 def solve_dense(problem: AllocationProblem) -> np.ndarray:
-    """Forces ``(N, m)`` solving every sample of ``problem``."""
+    """Forces ``(N, m)`` solving every sample of ``problem``; :class:`SolverError` if DAQP fails on one."""
+    return _solve(problem, fallback=False)[0]
+
+
+def solve_dense_or_reference(problem: AllocationProblem) -> tuple[np.ndarray, int]:
+    """Forces ``(N, m)`` by DAQP, the samples it fails on by the Clarabel reference; and how many those were.
+
+    :func:`allocation.solvers.reference.solve_reference` solves the same lexicographic
+    problem (about 1 ms a sample), so a DAQP failure (an iteration limit or cycling on
+    badly scaled data) never fails a solvable problem; a Clarabel failure still raises.
+    """
+    return _solve(problem, fallback=True)
+
+
+def _solve(problem: AllocationProblem, *, fallback: bool) -> tuple[np.ndarray, int]:
     import daqp
 
     route, vertex = screen(problem)
     route = route.tolist()  # Python ints: the per-sample loop compares them
     out = np.empty((problem.size, problem.m))
+    failed = np.zeros(problem.size, dtype=bool)
     solver = _Sample(problem, daqp.solve)
     for start in range(0, problem.size, CHUNK):
         stop = min(problem.size, start + CHUNK)
         solver.load(start, stop)
         for k in range(start, stop):
-            out[k] = solver.solve(k, route[k], vertex)
-    return np.clip(out, problem.fmin, problem.fmax)
+            try:
+                out[k] = solver.solve(k, route[k], vertex)
+            except SolverError:
+                if not fallback:
+                    raise
+                failed[k] = True
+    if failed.any():
+        from allocation.solvers.reference import solve_reference
+
+        out[failed] = solve_reference(problem.subset(failed))[0]
+    return np.clip(out, problem.fmin, problem.fmax), int(failed.sum())
 
 
 class _Sample:

@@ -2,6 +2,7 @@
 
     python tests/allocation/fuzz_reference.py --kind random --start 0 --count 2500
     python tests/allocation/fuzz_reference.py --kind hard --start 0 --count 1500
+    python tests/allocation/fuzz_reference.py --kind random --scale 1000    # J and tau in milli-units
 
 Each case is 4 samples. ``random``: m 2..8, n 1..3, every norm, limits on or
 off, demands 0.3 / 1 / 3 (some saturated), no / minimum / exact preload
@@ -31,10 +32,11 @@ from tests.allocation.cases import (ERROR_ROUNDOFF, REFERENCE_TOL, assert_within
 from hinfdesign.errors import InvalidArgumentError, SolverError  # noqa: E402
 
 
-def agree(res, ref, weights):
+def agree(res, ref, weights, torque_unit=1.0):
+    """``res`` as good as ``ref`` (module docstring); torque errors compared in units of ``torque_unit``."""
     f, g = np.atleast_2d(res.forces), np.atleast_2d(ref.forces)
     scale = 1.0 + np.max(np.abs(g))
-    err = lambda r: np.linalg.norm(np.reshape(r.torque_error, (len(f), -1)), axis=1)  # noqa: E731
+    err = lambda r: np.linalg.norm(np.reshape(r.torque_error, (len(f), -1)), axis=1) / torque_unit  # noqa: E731
     ef, eg = err(res), err(ref)
     off = np.max(np.abs(f - g), axis=1) > REFERENCE_TOL * scale
     if np.any(off):
@@ -113,12 +115,14 @@ def main(argv=None) -> int:
     parser.add_argument("--kind", choices=["random", "hard"], default="random")
     parser.add_argument("--start", type=int, default=0)
     parser.add_argument("--count", type=int, default=500)
+    parser.add_argument("--scale", type=float, default=1.0, help="multiply J and tau by this (same forces)")
     args = parser.parse_args(argv)
     build = random_case if args.kind == "random" else hard_case
     failures = no_reference = invalid = 0
     for seed in range(args.start, args.start + args.count):
         try:
             J, tau, kw = build(seed)
+            J, tau = J * args.scale, tau * args.scale
             ref = allocate(J, tau, method="cvxpy", **kw)
         except InvalidArgumentError:
             invalid += 1  # a rank-deficient J from the zeroed entries
@@ -135,13 +139,13 @@ def main(argv=None) -> int:
                     with np.errstate(invalid="ignore"):  # inf * 0 in the relative tolerance of an absent bound
                         assert_within_limits(res, kw["fmin"], kw["fmax"])
                 if ref is not None:
-                    agree(res, ref, kw["weights"])
+                    agree(res, ref, kw["weights"], args.scale)
             if ref is None and len(outs) == 2:
-                agree(outs[1], outs[0], kw["weights"])
+                agree(outs[1], outs[0], kw["weights"], args.scale)
         except Exception as exc:  # report every kind of failure with its seed, then go on
             failures += 1
             print(f"FAIL seed {seed} ({args.kind}): {type(exc).__name__}: {str(exc)[:300]}", flush=True)
-    print(f"{args.kind} {args.start}..{args.start + args.count}: {failures} failures, {no_reference} without a "
+    print(f"{args.kind} x{args.scale:g} {args.start}..{args.start + args.count}: {failures} failures, {no_reference} without a "
           f"reference (Clarabel failed), {invalid} invalid")
     return 1 if failures else 0
 

@@ -16,6 +16,10 @@ J2 = np.array([0.03, -0.04])
     ({"J": np.ones((3, 2)), "tau": np.ones(3), "batch": False}, "tau"),     # a batch's shapes, batch=False
     ({"J": np.ones((3, 2)), "tau": np.ones(2), "batch": True}, "tau"),      # one problem's shapes, batch=True
     ({"batch": "yes"}, "batch"),
+    ({"J": [0.03 + 0.01j, -0.04]}, "J"),                                     # complex: imaginary part dropped
+    ({"J": np.array([0.03, -0.04], dtype=complex)}, "J"),
+    ({"tau": 1.0 + 2.0j}, "tau"),
+    ({"fmax": [510.0 + 1j, 510.0]}, "fmax"),
     ({"J": [[1.0, 2.0], [2.0, 4.0], [3.0, 6.0]], "tau": [1.0, 1.0]}, "J"),  # rank-deficient J^T, n = 2
     ({"fmin": 5.0, "fmax": 1.0}, "fmin"),
     ({"J": [np.nan, 0.04]}, "J"),
@@ -52,13 +56,21 @@ def test_str_is_readable():
     assert "3 allocations" in str(batch) and "1 saturated" in str(batch)
 
 
-def test_daqp_failure_reported_with_its_status(monkeypatch):
+def test_daqp_failure_reported_with_its_status_and_answered_by_clarabel(monkeypatch):
     import daqp
 
+    from allocation import build_problem
+    from allocation.solvers.dense import solve_dense
+
+    J, tau = np.array([[0.03, -0.04, 0.02]]), [1.0]
+    reference = allocate(J, tau, fmin=-510, fmax=510, method="cvxpy")
     monkeypatch.setattr(daqp, "solve", lambda *a, **k: (np.zeros(2), 0.0, -4, {}))
     with pytest.raises(SolverError) as err:
-        allocate(np.array([[0.03, -0.04, 0.02]]), [1.0], fmin=-510, fmax=510, method="daqp")
+        solve_dense(build_problem(J, tau, fmin=-510, fmax=510))
     assert err.value.solver == "daqp" and err.value.status == "iteration limit"
+    res = allocate(J, tau, fmin=-510, fmax=510, method="daqp")    # the ladder falls back to the reference
+    assert res.method == "daqp+clarabel"
+    np.testing.assert_array_equal(res.forces, reference.forces)
 
 
 def test_clarabel_failure_reported_with_its_status(monkeypatch):

@@ -201,9 +201,11 @@ def test_locked_actuator_with_an_exact_preload(tau, saturated):
     # then fixes f2 = (110 - 80) / 0.6 = 50, so J^T f = 3 - 2 = 1 N m is the only torque. Three equalities
     # on two forces: DAQP refused them ("overdetermined initial active set") when tau != 1.
     kw = {"fmin": [100.0, -510.0], "fmax": [100.0, 510.0], "preload": Preload(-110.0, exact=True, direction=[-0.8, -0.6])}
-    for method in ("nullspace", "daqp"):
+    # DAQP's proximal iterations on the singular least-error Hessian (saturated) stop within ~1e-10
+    # relative of the point in the unit-scaled problem (allocation.scaling); measured 3e-10
+    for method, rtol in (("nullspace", 1e-12), ("daqp", 1e-9)):
         res = allocate([0.03, -0.04], tau, method=method, **kw)
-        np.testing.assert_allclose(res.forces, [100.0, 50.0], rtol=1e-12)
+        np.testing.assert_allclose(res.forces, [100.0, 50.0], rtol=rtol)
         assert res.saturated == saturated and res.preload_met
 
 

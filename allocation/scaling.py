@@ -1,0 +1,102 @@
+r"""Per-sample scaling of an allocation problem to unit size, and back.
+
+Every solver of :mod:`allocation.solvers` has tolerances of the form
+``tol (1 + |x|)``: meaningful for data of order one, not for a Jacobian in
+millimetres (``|J|`` ~ 50) or in metres at 1e200, nor for torques near the
+largest float. Each sample ``k`` is therefore solved in the units
+
+    J~ = J / s_J,   f~ = f / s_F,   tau~ = tau / (s_F s_J),   bounds~ = bounds / s_F,   F~ = F / s_F,
+
+with ``s_J`` the power of two just above ``max |J_k|`` and ``s_F`` that just above
+the force scale: the largest finite ``|bound|`` or preload, or else
+``max |tau_k| / max |J_k|`` (the size of the minimum 2-norm forces). Powers of two
+make the change of units exact in floating point (no round-off is added, and a
+problem multiplied by powers of two is solved to the same bits). The problem of :mod:`allocation.problem` is invariant under
+this change: ``J~^T f~ = tau~`` is ``J^T f = tau`` divided by ``s_F s_J``, the box
+and preload are divided by ``s_F``, the torque error by ``s_F s_J`` for every
+axis alike (so ``priority`` keeps its meaning), every norm of ``f`` by ``s_F``
+(weights unchanged), and the preload direction, a unit vector of
+``null(J^T) = null(J~^T)``, is unchanged. The forces are ``f = s_F f~``.
+
+Two limits of the floating-point range are checked here: forces of size
+``max|tau| / max|J|`` that do not fit in a float (refused, naming ``tau``) and
+moment arms of round-off size next to the largest (``|J_ki| <= ARM_ROUNDOFF
+max|J_k|``), which are zero up to the round-off of the kinematics (``sin(pi)``
+is 1.2e-16, not 0) and are set to zero so that no norm puts a finite force on
+an actuator that produces no torque.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hinfdesign.errors import InvalidArgumentError
+
+__all__ = ["ARM_ROUNDOFF", "scale_problem", "sample_torque", "zero_roundoff_arms"]
+
+#: Moment arms at most this times the largest of their sample are round-off: 64 ulps.
+ARM_ROUNDOFF = 64 * np.finfo(float).eps
+_LARGEST = np.finfo(float).max
+
+
+def zero_roundoff_arms(j3: np.ndarray) -> np.ndarray:
+    """``J (N, m, n)`` with the entries of round-off size (module docstring) set to exactly zero."""
+    big = np.max(np.abs(j3), axis=(1, 2), keepdims=True)
+    small = np.abs(j3) <= ARM_ROUNDOFF * big
+    if not np.any(small & (j3 != 0)):
+        return j3
+    return np.where(small, 0.0, j3)
+
+
+def _power_of_two(x: np.ndarray) -> np.ndarray:
+    """``2^e`` with ``x / 2^e`` in [0.5, 1) (in [0.5, 2) near the largest float; ``x > 0`` finite)."""
+    return np.ldexp(1.0, np.minimum(np.frexp(x)[1], 1023))
+
+
+def sample_torque(problem, k: int):
+    """The torque of sample ``k`` as the user gave it (a float for one joint), for error messages."""
+    return float(problem.tau[k, 0]) if problem.n == 1 else problem.tau[k]
+
+
+def scale_problem(problem):
+    """``(scaled problem, s_F (N,))`` of the module docstring; refuses forces beyond the float range.
+
+    Raises
+    ------
+    InvalidArgumentError
+        (``tau``) where the minimum 2-norm forces ``|tau| / |J|`` of an unlimited sample exceed
+        the largest float, so that no answer is representable.
+    """
+    from dataclasses import replace
+
+    j_max = np.max(np.abs(problem.J), axis=(1, 2))                     # > 0: J^T has full rank
+    s_j = _power_of_two(j_max)
+    bounds = np.abs(np.concatenate([problem.fmin, problem.fmax], axis=1))
+    bounds = np.where(np.isfinite(bounds), bounds, 0.0)
+    s_f = np.max(bounds, axis=1)
+    if problem.preload_force is not None:
+        s_f = np.maximum(s_f, np.abs(problem.preload_force))
+    t_max = np.max(np.abs(problem.tau), axis=1)
+    free = s_f == 0.0
+    if np.any(free):
+        with np.errstate(over="ignore"):
+            natural = t_max / j_max
+        if np.any(free & ~np.isfinite(natural)):
+            k = int(np.argmax(free & ~np.isfinite(natural)))
+            raise InvalidArgumentError("tau", sample_torque(problem, k),
+                                       f"torques whose forces fit in a float: |tau| / max|J| <= {_LARGEST:.3g} "
+                                       f"without force limits (max|J| = {j_max[k]:.3g})")
+        with np.errstate(over="ignore"):
+            s_f = np.where(free, np.where(natural > 0, natural, 1.0 / j_max), s_f)
+    s_f = _power_of_two(np.minimum(s_f, _LARGEST))
+    with np.errstate(over="ignore", under="ignore"):
+        tau = problem.tau / s_f[:, None] / s_j[:, None]               # two exact divisions: no overflow of s_F s_J
+    if not np.all(np.isfinite(tau)):
+        k = int(np.argmax(~np.all(np.isfinite(tau), axis=1)))
+        raise InvalidArgumentError("tau", sample_torque(problem, k),
+                                   f"torques within {_LARGEST:.3g} times the force limits times max|J| "
+                                   f"({s_f[k]:.3g} N x {j_max[k]:.3g} m)")
+    scaled = replace(problem, J=problem.J / s_j[:, None, None], tau=tau, fmin=problem.fmin / s_f[:, None],
+                     fmax=problem.fmax / s_f[:, None],
+                     preload_force=None if problem.preload_force is None else problem.preload_force / s_f)
+    return scaled, s_f
