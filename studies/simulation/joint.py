@@ -59,7 +59,7 @@ from studies.simulation.actuators import HydraulicActuator
 from studies.simulation.allocators import Allocator
 from studies.simulation.discretize import discretize_controller
 from studies.simulation.friction import friction_step, step_functions
-from studies.simulation.trajectories import TrajectorySamples, check_within_range
+from studies.simulation.trajectories import TrajectorySamples, check_sampled, check_within_range
 
 __all__ = ["JointParameters", "TrackingMetrics", "SimulationResult", "simulate"]
 
@@ -205,6 +205,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     if steps < 2:
         raise InvalidArgumentError("duration", duration, f"at least two samples at {rate_hz:g} Hz")
     time = np.arange(steps) * dt
+    check_sampled(trajectory, rate_hz)
     ref = trajectory.sample(time)
     check_within_range(ref, geometry)
     excursion = float(np.ptp(ref.position))

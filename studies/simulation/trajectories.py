@@ -49,9 +49,13 @@ __all__ = [
     "load_csv_trajectory",
     "make_trajectory",
     "check_within_range",
+    "check_sampled",
+    "ALIASED_FRACTION",
 ]
 
 TRAJECTORY_NAMES = ("step", "quintic", "sine", "experiment", "csv")
+#: A tabulated trajectory is refused when this fraction of its RMS variation lies above the Nyquist frequency.
+ALIASED_FRACTION = 0.01
 #: psi/2 of the default geometry: mid range.
 DEFAULT_CENTER = DEFAULT_GEOMETRY.psi / 2.0
 
@@ -287,3 +291,41 @@ def check_within_range(samples: TrajectorySamples, geometry: JointGeometry = DEF
         raise InvalidArgumentError("trajectory", f"angles {lo:.4g}..{hi:.4g} rad",
                                    f"angles within the joint's valid range [{low + margin:.4g}, "
                                    f"{high - margin:.4g}] rad ({margin:g} rad inside psi - pi .. pi)")
+
+
+def check_sampled(trajectory, rate_hz: float) -> None:
+    """Raise unless the controller's samples at ``rate_hz`` represent ``trajectory`` without aliasing.
+
+    Shannon's sampling theorem: content at or above the Nyquist frequency ``rate_hz / 2``
+    folds onto lower frequencies, so the loop would track another motion. A sine is
+    refused (naming ``frequency``) at or above it. A tabulated trajectory is refused
+    (naming ``rate_hz``) when more than ``ALIASED_FRACTION`` of its RMS variation lies
+    above it: its spline, sampled at 8 times its own finest row interval (at most 2^20
+    points), minus the straight line between its ends, Hann-windowed, and split by
+    frequency with the FFT (Parseval). The other trajectories are smooth or, for the
+    step, not fed forward.
+    """
+    nyquist = 0.5 * rate_hz
+    if isinstance(trajectory, SineTrajectory):
+        if trajectory.frequency >= nyquist:
+            raise InvalidArgumentError("frequency", trajectory.frequency,
+                                       f"below the Nyquist frequency {nyquist:g} Hz of the {rate_hz:g} Hz "
+                                       "controller rate (a faster sine aliases)")
+        return
+    if not isinstance(trajectory, TabulatedTrajectory):
+        return
+    t = trajectory.time
+    span = float(t[-1] - t[0])
+    points = int(min(2**20, max(64, math.ceil(8 * span / float(np.min(np.diff(t)))))))
+    grid = np.linspace(t[0], t[-1], points)
+    angle = trajectory.sample(grid).position
+    angle = (angle - np.linspace(angle[0], angle[-1], points)) * np.hanning(points)
+    power = np.abs(np.fft.rfft(angle)) ** 2
+    freq = np.fft.rfftfreq(points, d=span / (points - 1))
+    total = float(power[1:].sum())
+    above = float(power[freq >= nyquist].sum())
+    if total > 0 and math.sqrt(above / total) > ALIASED_FRACTION:
+        raise InvalidArgumentError("rate_hz", rate_hz,
+                                   f"a rate whose Nyquist frequency ({nyquist:g} Hz) is above the content of "
+                                   f"{trajectory}: {100 * math.sqrt(above / total):.3g} % of its RMS variation "
+                                   "lies above it and would alias")
