@@ -31,7 +31,7 @@ from hinfdesign.validation import require_choice
 
 from allocation import closed_forms
 from allocation.problem import AllocationProblem, AllocationResult, build_problem
-from allocation.scaling import sample_torque, scale_problem
+from allocation.scaling import row_max_abs, sample_torque, scale_problem
 
 __all__ = ["allocate", "METHODS", "SATURATION_TOL", "closed_form_applies"]
 
@@ -120,7 +120,7 @@ def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> Alloca
     if method == "closed_form" and not closed_form_applies(problem):
         raise InvalidArgumentError("method", method, "used without limits or preload, and for the inf- or "
                                                      "1-norm with n = 1 and diagonal weights")
-    scaled, force_scale = scale_problem(problem)
+    scaled, force_scale, j_max = scale_problem(problem)
     forces, label = _solve_scaled(scaled, method)
     with np.errstate(over="ignore", invalid="ignore"):
         forces = forces * force_scale[:, None]
@@ -129,7 +129,7 @@ def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> Alloca
         raise InvalidArgumentError("tau", sample_torque(problem, k),
                                    f"torques whose forces fit in a float (|f| <= {np.finfo(float).max:.3g} N); "
                                    f"sample {k} needs more on an actuator without a limit")
-    return finish(problem, forces, label, force_scale=force_scale)
+    return finish(problem, forces, label, force_scale=force_scale, torque_scale=force_scale * j_max)
 
 
 def _solve_scaled(problem: AllocationProblem, method: str) -> tuple[np.ndarray, str]:
@@ -172,19 +172,19 @@ def _closed_form(problem: AllocationProblem) -> np.ndarray:
 
 
 def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal", *,
-           force_scale: np.ndarray | None = None) -> AllocationResult:
+           force_scale: np.ndarray | None = None, torque_scale: np.ndarray | None = None) -> AllocationResult:
     """Achieved torque, error, saturation, active bounds and preload of ``forces`` (N, m).
 
-    The tolerances ``SATURATION_TOL`` and ``ACTIVE_TOL`` are relative to ``1 + |x|`` in the
-    scaled units of :mod:`allocation.scaling` (forces over ``force_scale``, torques over
-    ``force_scale max|J|``); without ``force_scale``, in the problem's own units.
+    The tolerances ``SATURATION_TOL`` and ``ACTIVE_TOL`` are relative to ``1 + |x|`` in units
+    of ``force_scale`` and ``torque_scale`` (N,) (those of :mod:`allocation.scaling`: the
+    force scale and it times max|J|); without them, in the problem's own units.
     """
     s_f = np.ones(problem.size) if force_scale is None else force_scale
-    s_t = s_f * (np.max(np.abs(problem.J), axis=(1, 2)) if force_scale is not None else 1.0)
+    s_t = np.ones(problem.size) if torque_scale is None else torque_scale
     torque = np.einsum("kij,ki->kj", problem.J, forces)
     error = torque - problem.tau
-    scale = s_t + np.max(np.abs(problem.tau), axis=1)
-    saturated = np.max(np.abs(error), axis=1) > SATURATION_TOL * scale
+    scale = s_t + row_max_abs(problem.tau)
+    saturated = row_max_abs(error) > SATURATION_TOL * scale
     active = np.zeros(forces.shape, dtype=np.int8)
     f_unit = s_f[:, None]
     with np.errstate(invalid="ignore"):  # -inf + inf where a bound is absent: NaN, never active

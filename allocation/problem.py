@@ -39,7 +39,7 @@ import numpy as np
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_choice, require_finite_array, require_positive
 
-from allocation.scaling import zero_roundoff_arms
+from allocation.scaling import row_max_abs, zero_roundoff_arms
 
 __all__ = ["NORMS", "Preload", "AllocationProblem", "AllocationResult", "build_problem", "reachable_preload"]
 
@@ -177,8 +177,8 @@ def build_problem(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload
     size, m, n = j3.shape
     if m < n:
         raise InvalidArgumentError("J", J, f"at least as many actuators as joints (m >= n), got m={m}, n={n}")
-    j3 = zero_roundoff_arms(j3)
-    _check_rank(j3, J)
+    j3, j_max = zero_roundoff_arms(j3)
+    _check_rank(j3, J, j_max)
     force_shape = (size, m) if batched else (m,)
 
     lo = _bound("fmin", fmin, size, m, -np.inf)
@@ -254,8 +254,7 @@ def _infer_batch(j, t, J, tau) -> bool:
     return several
 
 
-def _check_rank(j3: np.ndarray, J) -> None:
-    big = np.max(np.abs(j3), axis=(1, 2))
+def _check_rank(j3: np.ndarray, J, big: np.ndarray) -> None:
     if j3.shape[2] == 1:
         bad = big == 0.0
     else:  # singular values of J / max|J|: no overflow or underflow at any scale
@@ -329,7 +328,7 @@ def _preload(preload, j3, size, m, n):
             raise InvalidArgumentError("preload", preload, "a Preload with a direction when m > n + 1 "
                                                            "(the nullspace of J^T has dimension m - n)")
         from allocation.closed_forms import nullspace_direction
-        unit = j3 / np.max(np.abs(j3), axis=(1, 2))[:, None, None]   # the same direction, at any scale
+        unit = j3 / row_max_abs(j3)[:, None, None]                   # the same direction, at any scale
         return force, nullspace_direction(unit), bool(spec.exact)
     d = require_finite_array("preload.direction", spec.direction, ndim=(1, 2))
     try:
@@ -340,7 +339,7 @@ def _preload(preload, j3, size, m, n):
     if np.any(length == 0):
         raise InvalidArgumentError("preload.direction", spec.direction, "a non-zero vector")
     d = d / length[:, None]
-    unit = j3 / np.max(np.abs(j3), axis=(1, 2))[:, None, None]       # |J^T d| <= tol ||J||, at any scale
+    unit = j3 / row_max_abs(j3)[:, None, None]                       # |J^T d| <= tol ||J||, at any scale
     leak = np.linalg.norm(np.einsum("kij,ki->kj", unit, d), axis=1)
     if np.any(leak > NULLSPACE_TOL * np.linalg.norm(unit, axis=(1, 2))):
         raise InvalidArgumentError("preload.direction", spec.direction, "a vector in the nullspace of J^T")

@@ -32,20 +32,39 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 
-__all__ = ["ARM_ROUNDOFF", "scale_problem", "sample_torque", "zero_roundoff_arms"]
+__all__ = ["ARM_ROUNDOFF", "row_max_abs", "scale_problem", "sample_torque", "zero_roundoff_arms"]
 
 #: Moment arms at most this times the largest of their sample are round-off: 64 ulps.
 ARM_ROUNDOFF = 64 * np.finfo(float).eps
 _LARGEST = np.finfo(float).max
 
 
-def zero_roundoff_arms(j3: np.ndarray) -> np.ndarray:
-    """``J (N, m, n)`` with the entries of round-off size (module docstring) set to exactly zero."""
-    big = np.max(np.abs(j3), axis=(1, 2), keepdims=True)
-    small = np.abs(j3) <= ARM_ROUNDOFF * big
+def row_max_abs(a: np.ndarray, *, finite: bool = False) -> np.ndarray:
+    """``max |a[k]|`` over all but the first axis (over the finite entries only, 0 if none, with ``finite``).
+
+    A loop over the few trailing entries: numpy's reductions over short trailing axes
+    cost ~15 times more than elementwise maxima of the columns.
+    """
+    flat = a.reshape(a.shape[0], -1)
+    if flat.shape[1] > 16:
+        mags = np.abs(flat)
+        return np.max(np.where(np.isfinite(mags), mags, 0.0) if finite else mags, axis=1)
+    out = np.zeros(flat.shape[0])
+    for c in range(flat.shape[1]):
+        mag = np.abs(flat[:, c])
+        if finite:
+            mag = np.where(mag < np.inf, mag, 0.0)
+        np.maximum(out, mag, out=out)
+    return out
+
+
+def zero_roundoff_arms(j3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``J (N, m, n)`` with the entries of round-off size (module docstring) set to exactly zero, and max|J_k|."""
+    big = row_max_abs(j3)
+    small = np.abs(j3) <= (ARM_ROUNDOFF * big)[:, None, None]
     if not np.any(small & (j3 != 0)):
-        return j3
-    return np.where(small, 0.0, j3)
+        return j3, big
+    return np.where(small, 0.0, j3), big
 
 
 def _power_of_two(x: np.ndarray) -> np.ndarray:
@@ -59,7 +78,7 @@ def sample_torque(problem, k: int):
 
 
 def scale_problem(problem):
-    """``(scaled problem, s_F (N,))`` of the module docstring; refuses forces beyond the float range.
+    """``(scaled problem, s_F (N,), max|J_k| (N,))`` of the module docstring; refuses forces beyond the float range.
 
     Raises
     ------
@@ -69,14 +88,12 @@ def scale_problem(problem):
     """
     from dataclasses import replace
 
-    j_max = np.max(np.abs(problem.J), axis=(1, 2))                     # > 0: J^T has full rank
+    j_max = row_max_abs(problem.J)                                     # > 0: J^T has full rank
     s_j = _power_of_two(j_max)
-    bounds = np.abs(np.concatenate([problem.fmin, problem.fmax], axis=1))
-    bounds = np.where(np.isfinite(bounds), bounds, 0.0)
-    s_f = np.max(bounds, axis=1)
+    s_f = np.maximum(row_max_abs(problem.fmin, finite=True), row_max_abs(problem.fmax, finite=True))
     if problem.preload_force is not None:
         s_f = np.maximum(s_f, np.abs(problem.preload_force))
-    t_max = np.max(np.abs(problem.tau), axis=1)
+    t_max = row_max_abs(problem.tau)
     free = s_f == 0.0
     if np.any(free):
         with np.errstate(over="ignore"):
@@ -99,4 +116,4 @@ def scale_problem(problem):
     scaled = replace(problem, J=problem.J / s_j[:, None, None], tau=tau, fmin=problem.fmin / s_f[:, None],
                      fmax=problem.fmax / s_f[:, None],
                      preload_force=None if problem.preload_force is None else problem.preload_force / s_f)
-    return scaled, s_f
+    return scaled, s_f, j_max
