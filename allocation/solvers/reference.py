@@ -37,6 +37,8 @@ numbers are Clarabel's, at tolerances ``CLARABEL_SETTINGS`` close to round-off
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from hinfdesign.errors import SolverError
@@ -267,7 +269,9 @@ class _Stages:
         is acceptable all the same (its constraints checked directly).
         """
         try:
-            prob.solve(solver=self.cp.CLARABEL, **settings)
+            with warnings.catch_warnings():  # the status is judged below: cvxpy's warning about it is noise
+                warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+                prob.solve(solver=self.cp.CLARABEL, **settings)
         except self.cp.error.SolverError as exc:
             raise SolverError(f"Clarabel failed on an allocation ({stage}): {exc}", solver="clarabel",
                               status="solver_error") from None
