@@ -123,3 +123,19 @@ def test_moderate_friction_agrees_with_continuous_solve_ivp():
     # (Tustin + ZOH at 1 kHz) only; measured 0.04 % in RMS and 0.18 mrad in angle
     assert res.metrics.rms_error_rad[0] == pytest.approx(np.sqrt(np.mean(e_ref**2)), rel=5e-3)
     assert np.max(np.abs(res.angle[0] - gamma)) < 5e-4
+
+
+def test_friction_only_dissipates_under_an_applied_torque():
+    # energy balance over the step: 0.5 I (omega^2 - omega_0^2) = T x - (friction's work <= 0)
+    rng = np.random.default_rng(5)
+    n = 2000
+    omega0 = rng.normal(size=n) * 10.0 ** rng.uniform(-4, 1, n)
+    torque = rng.normal(size=n) * 10.0 ** rng.uniform(-2, 3, n)
+    inertia = 10.0 ** rng.uniform(-2, 1, n)
+    viscous = np.where(rng.random(n) < 0.3, 0.0, 10.0 ** rng.uniform(-3, 4, n))
+    coulomb = np.where(rng.random(n) < 0.3, 0.0, 10.0 ** rng.uniform(-3, 4, n))
+    out = friction_step(omega0, torque, inertia, viscous, coulomb, 1e-3)
+    gain = 0.5 * inertia * (out.omega**2 - omega0**2)
+    work = torque * out.displacement
+    scale = 0.5 * inertia * np.maximum(out.omega**2, omega0**2) + np.abs(work)
+    assert np.all(gain <= work + 1e-12 * scale)
