@@ -87,7 +87,7 @@ def friction_step(omega0, torque, inertia, viscous, coulomb, h: float, coefficie
     driven = torque - sign * coulomb                   # T_s, the net constant torque while moving
     omega = omega0 * decay + driven / inertia * phi
     disp = omega0 * phi + driven / inertia * psi
-    stops = (sign != 0) & (sign * driven < 0) & (sign * omega <= 0)   # friction would reverse it within h
+    stops = (sign * driven < 0) & (sign * omega <= 0)    # moving (sign != 0), decelerated through 0 within h
     rest = sign == 0
     if np.any(stops | rest):
         disp = np.where(rest, 0.0, disp)                   # at rest from the start: moves only if it breaks away
