@@ -124,8 +124,8 @@ def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> Alloca
     forces, label = _solve_scaled(scaled, method)
     with np.errstate(over="ignore", invalid="ignore"):
         forces = forces * force_scale[:, None]
-    if not np.all(np.isfinite(forces)):
-        k = int(np.argmax(~np.all(np.isfinite(forces), axis=1)))
+    if not np.isfinite(forces).all():
+        k = int(np.argmax(~np.isfinite(forces).all(axis=1)))
         raise InvalidArgumentError("tau", sample_torque(problem, k),
                                    f"torques whose forces fit in a float (|f| <= {np.finfo(float).max:.3g} N); "
                                    f"sample {k} needs more on an actuator without a limit")

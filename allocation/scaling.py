@@ -39,32 +39,34 @@ ARM_ROUNDOFF = 64 * np.finfo(float).eps
 _LARGEST = np.finfo(float).max
 
 
-def row_max_abs(a: np.ndarray, *, finite: bool = False) -> np.ndarray:
-    """``max |a[k]|`` over all but the first axis (over the finite entries only, 0 if none, with ``finite``).
+def row_max_abs(a: np.ndarray) -> np.ndarray:
+    """``max |a[k]|`` over all but the first axis.
 
-    A loop over the few trailing entries: numpy's reductions over short trailing axes
-    cost ~15 times more than elementwise maxima of the columns.
+    On long batches a loop over the few trailing entries: numpy's reductions over short
+    trailing axes cost ~15 times more than elementwise maxima of the columns; short
+    batches take the one reduction (fewer calls).
     """
     flat = a.reshape(a.shape[0], -1)
-    if flat.shape[1] > 16:
-        mags = np.abs(flat)
-        return np.max(np.where(np.isfinite(mags), mags, 0.0) if finite else mags, axis=1)
-    out = np.zeros(flat.shape[0])
-    for c in range(flat.shape[1]):
-        mag = np.abs(flat[:, c])
-        if finite:
-            mag = np.where(mag < np.inf, mag, 0.0)
-        np.maximum(out, mag, out=out)
+    if flat.shape[1] > 16 or flat.shape[0] < 256:
+        return np.max(np.abs(flat), axis=1)
+    out = np.abs(flat[:, 0])
+    for c in range(1, flat.shape[1]):
+        np.maximum(out, np.abs(flat[:, c]), out=out)
     return out
+
+
+def _finite_row_max(bound: np.ndarray) -> np.ndarray:
+    """Largest finite ``|bound|`` per row, 0 where none is finite."""
+    mags = np.abs(bound)
+    mags[mags == np.inf] = 0.0
+    return row_max_abs(mags)
 
 
 def zero_roundoff_arms(j3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``J (N, m, n)`` with the entries of round-off size (module docstring) set to exactly zero, and max|J_k|."""
     big = row_max_abs(j3)
     small = np.abs(j3) <= (ARM_ROUNDOFF * big)[:, None, None]
-    if not np.any(small & (j3 != 0)):
-        return j3, big
-    return np.where(small, 0.0, j3), big
+    return (np.where(small, 0.0, j3) if small.any() else j3), big   # exact zeros stay zero
 
 
 def _power_of_two(x: np.ndarray) -> np.ndarray:
@@ -90,12 +92,12 @@ def scale_problem(problem):
 
     j_max = row_max_abs(problem.J)                                     # > 0: J^T has full rank
     s_j = _power_of_two(j_max)
-    s_f = np.maximum(row_max_abs(problem.fmin, finite=True), row_max_abs(problem.fmax, finite=True))
+    s_f = np.maximum(_finite_row_max(problem.fmin), _finite_row_max(problem.fmax))
     if problem.preload_force is not None:
         s_f = np.maximum(s_f, np.abs(problem.preload_force))
-    t_max = row_max_abs(problem.tau)
     free = s_f == 0.0
-    if np.any(free):
+    if free.any():
+        t_max = row_max_abs(problem.tau)
         with np.errstate(over="ignore"):
             natural = t_max / j_max
         if np.any(free & ~np.isfinite(natural)):
@@ -105,11 +107,11 @@ def scale_problem(problem):
                                        f"without force limits (max|J| = {j_max[k]:.3g})")
         with np.errstate(over="ignore"):
             s_f = np.where(free, np.where(natural > 0, natural, 1.0 / j_max), s_f)
-    s_f = _power_of_two(np.minimum(s_f, _LARGEST))
+    s_f = _power_of_two(s_f)                                           # s_f <= the largest float: finite
     with np.errstate(over="ignore", under="ignore"):
         tau = problem.tau / s_f[:, None] / s_j[:, None]               # two exact divisions: no overflow of s_F s_J
-    if not np.all(np.isfinite(tau)):
-        k = int(np.argmax(~np.all(np.isfinite(tau), axis=1)))
+    if not np.isfinite(tau).all():
+        k = int(np.argmax(~np.isfinite(tau).all(axis=1)))
         raise InvalidArgumentError("tau", sample_torque(problem, k),
                                    f"torques within {_LARGEST:.3g} times the force limits times max|J| "
                                    f"({s_f[k]:.3g} N x {j_max[k]:.3g} m)")
