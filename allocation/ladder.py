@@ -12,6 +12,12 @@
 4. ``"cvxpy"`` -- the Clarabel reference (:mod:`allocation.solvers.reference`),
    only on request.
 
+Every path solves the problem in the unit-sized, power-of-two scaled units of
+:mod:`allocation.scaling`, so that the solvers' tolerances mean the same for a
+Jacobian in metres, in millimetres or at 1e200; a sample DAQP fails on (an
+iteration limit on badly conditioned data) is answered by the Clarabel
+reference, and ``method`` then ends in ``"+clarabel"``.
+
 The lexicographic problem every path solves is stated in
 :mod:`allocation.problem`.
 """
@@ -25,6 +31,7 @@ from hinfdesign.validation import require_choice
 
 from allocation import closed_forms
 from allocation.problem import AllocationProblem, AllocationResult, build_problem
+from allocation.scaling import row_max_abs, sample_torque, scale_problem
 
 __all__ = ["allocate", "METHODS", "SATURATION_TOL", "closed_form_applies"]
 
@@ -37,7 +44,7 @@ SATURATION_TOL = 1e-7
 ACTIVE_TOL = 1e-9
 
 
-def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
+def allocate(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload=None, weights=None, priority=None,
              previous=None, rate_limit=None, dt=None, method="auto") -> AllocationResult:
     """Actuator forces producing the joint torques ``tau = J^T f`` (Eq. 6) under limits.
 
@@ -47,6 +54,15 @@ def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=No
         Jacobian(s) ``rho_dot = J gamma_dot`` (Eq. 5; Eq. 7 for the paper's joint).
     tau : array_like, shape (), (n,), (N,) or (N, n)
         Demanded joint torque(s).
+    batch : bool, optional
+        Whether the first axis of ``J`` and ``tau`` is a batch of problems:
+        ``True`` reads ``J (N, m)`` / ``(N, m, n)`` with ``tau (N,)`` / ``(N, n)``,
+        ``False`` reads ``J (m,)`` / ``(m, n)`` with ``tau ()`` / ``(n,)``. ``None``
+        infers it where the shapes allow one reading only; a square 2-D ``J``
+        with ``tau`` of its length (two samples of a two-actuator joint, or one
+        two-torque problem) is then refused, so pass ``batch`` wherever the batch
+        size varies (trajectories, chunks). :mod:`allocation.problem` states
+        the shapes.
     norm : {"2", "inf", "1"}
         Objective: least (weighted) 2-norm (Eq. 8), infinity-norm (Eq. 9) or 1-norm.
     fmin, fmax : scalar or array_like (m,) or (N, m), optional
@@ -72,13 +88,13 @@ def allocate(J, tau, *, norm="2", fmin=None, fmax=None, preload=None, weights=No
     Raises
     ------
     InvalidArgumentError
-        Mismatched shapes, NaN, a rank-deficient ``J^T``, ``fmin > fmax``,
+        Mismatched or ambiguous shapes, NaN, a rank-deficient ``J^T``, ``fmin > fmax``,
         non-positive weights, or a method that does not apply.
     SolverError
         A numerical solver failed; carries its status.
     """
     method = require_choice("method", method, METHODS)
-    problem = build_problem(J, tau, norm=norm, fmin=fmin, fmax=fmax, preload=preload, weights=weights,
+    problem = build_problem(J, tau, batch=batch, norm=norm, fmin=fmin, fmax=fmax, preload=preload, weights=weights,
                             priority=priority, previous=previous, rate_limit=rate_limit, dt=dt)
     return solve_problem(problem, method=method)
 
@@ -102,7 +118,7 @@ def closed_form_applies(problem: AllocationProblem) -> bool:
 
 
 def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> AllocationResult:
-    """Solve a validated problem with ``method`` and assemble the result.
+    """Solve a validated problem with ``method`` in scaled units (:mod:`allocation.scaling`) and assemble the result.
 
     Parameters
     ----------
@@ -118,39 +134,53 @@ def solve_problem(problem: AllocationProblem, *, method: str = "auto") -> Alloca
     Raises
     ------
     InvalidArgumentError
-        ``method="closed_form"`` on a problem it does not solve.
+        A method that does not apply, or (``tau``) forces beyond the float range.
     SolverError
         A numerical solver failed; carries its status.
     """
     if method == "auto":
         method = ("closed_form" if closed_form_applies(problem)
                   else "nullspace" if problem.m == problem.n + 1 else "daqp")
+    if method == "closed_form" and not closed_form_applies(problem):
+        raise InvalidArgumentError("method", method, "used without limits or preload, and for the inf- or "
+                                                     "1-norm with n = 1 and diagonal weights")
+    scaled, force_scale, j_max = scale_problem(problem)
+    forces, label = _solve_scaled(scaled, method)
+    with np.errstate(over="ignore", invalid="ignore"):
+        forces = forces * force_scale[:, None]
+    if not np.isfinite(forces).all():
+        k = int(np.argmax(~np.isfinite(forces).all(axis=1)))
+        raise InvalidArgumentError("tau", sample_torque(problem, k),
+                                   f"torques whose forces fit in a float (|f| <= {np.finfo(float).max:.3g} N); "
+                                   f"sample {k} needs more on an actuator without a limit")
+    return finish(problem, forces, label, force_scale=force_scale, torque_scale=force_scale * j_max)
+
+
+def _solve_scaled(problem: AllocationProblem, method: str) -> tuple[np.ndarray, str]:
+    """Forces ``(N, m)`` of a scaled problem by ``method``, and the label of the solver(s) that answered."""
     if method == "closed_form":
-        if not closed_form_applies(problem):
-            raise InvalidArgumentError("method", method, "used without limits or preload, and for the inf- or "
-                                                         "1-norm with n = 1 and diagonal weights")
-        return finish(problem, _closed_form(problem), "closed_form")
+        return _closed_form(problem), "closed_form"
     if method == "nullspace":
         from allocation.solvers.nullspace import solve_nullspace
 
         sol = solve_nullspace(problem)
         forces, label = sol.forces, "nullspace"
         if not np.all(sol.solved):
-            from allocation.solvers.dense import solve_dense
+            from allocation.solvers.dense import solve_dense_or_reference
 
             rest = ~sol.solved
             forces = forces.copy()
-            forces[rest] = solve_dense(problem.subset(rest))
-            label = "nullspace+daqp"
-        return finish(problem, forces, label)
+            forces[rest], fallback = solve_dense_or_reference(problem.subset(rest))
+            label = "nullspace+daqp" + ("+clarabel" if fallback else "")
+        return forces, label
     if method == "daqp":
-        from allocation.solvers.dense import solve_dense
+        from allocation.solvers.dense import solve_dense_or_reference
 
-        return finish(problem, solve_dense(problem), "daqp")
+        forces, fallback = solve_dense_or_reference(problem)
+        return forces, "daqp" + ("+clarabel" if fallback else "")
     from allocation.solvers.reference import solve_reference
 
-    forces = solve_reference(problem).forces
-    return finish(problem, forces, "cvxpy/clarabel")
+    return solve_reference(problem).forces, "cvxpy/clarabel"
 
 
 def _closed_form(problem: AllocationProblem) -> np.ndarray:
@@ -165,8 +195,13 @@ def _closed_form(problem: AllocationProblem) -> np.ndarray:
     return form(J[:, :, 0] / scale, tau[:, 0]) / scale
 
 
-def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal") -> AllocationResult:
+def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: str = "optimal", *,
+           force_scale: np.ndarray | None = None, torque_scale: np.ndarray | None = None) -> AllocationResult:
     """Achieved torque, error, saturation, active bounds and preload of ``forces``.
+
+    The tolerances ``SATURATION_TOL`` and ``ACTIVE_TOL`` are relative to ``1 + |x|`` in units
+    of ``force_scale`` and ``torque_scale`` (those of :mod:`allocation.scaling`: the force
+    scale and it times max|J|); without them, in the problem's own units.
 
     Parameters
     ----------
@@ -178,24 +213,29 @@ def finish(problem: AllocationProblem, forces: np.ndarray, method: str, status: 
         The solver's name, recorded in the result.
     status : str, optional
         The solver's status, recorded in the result.
+    force_scale, torque_scale : numpy.ndarray, shape (N,), optional
+        Units of the tolerances.
 
     Returns
     -------
     AllocationResult
         Unbatched (one sample) when the problem was.
     """
+    s_f = np.ones(problem.size) if force_scale is None else force_scale
+    s_t = np.ones(problem.size) if torque_scale is None else torque_scale
     torque = np.einsum("kij,ki->kj", problem.J, forces)
     error = torque - problem.tau
-    scale = 1.0 + np.max(np.abs(problem.tau), axis=1)
-    saturated = np.max(np.abs(error), axis=1) > SATURATION_TOL * scale
+    scale = s_t + row_max_abs(problem.tau)
+    saturated = row_max_abs(error) > SATURATION_TOL * scale
     active = np.zeros(forces.shape, dtype=np.int8)
+    f_unit = s_f[:, None]
     with np.errstate(invalid="ignore"):  # -inf + inf where a bound is absent: NaN, never active
-        active[forces <= problem.fmin + ACTIVE_TOL * (1.0 + np.abs(problem.fmin))] = -1
-        active[forces >= problem.fmax - ACTIVE_TOL * (1.0 + np.abs(problem.fmax))] = 1
+        active[forces <= problem.fmin + ACTIVE_TOL * (f_unit + np.abs(problem.fmin))] = -1
+        active[forces >= problem.fmax - ACTIVE_TOL * (f_unit + np.abs(problem.fmax))] = 1
     achieved = met = None
     if problem.has_preload:
         achieved = np.einsum("ki,ki->k", problem.preload_direction, forces)
-        want, slack = problem.preload_force, SATURATION_TOL * (1.0 + np.abs(problem.preload_force))
+        want, slack = problem.preload_force, SATURATION_TOL * (s_f + np.abs(problem.preload_force))
         met = np.abs(achieved - want) <= slack if problem.preload_exact else achieved >= want - slack
         saturated = saturated | ~met
     if not problem.batched:

@@ -43,6 +43,7 @@ directly; infeasible is stage 2's verdict; anything else raises
 from __future__ import annotations
 
 from dataclasses import dataclass
+import warnings
 
 import numpy as np
 
@@ -300,7 +301,9 @@ class _Stages:
         is acceptable all the same (its constraints checked directly).
         """
         try:
-            prob.solve(solver=self.cp.CLARABEL, **settings)
+            with warnings.catch_warnings():  # the status is judged below: cvxpy's warning about it is noise
+                warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+                prob.solve(solver=self.cp.CLARABEL, **settings)
         except self.cp.error.SolverError as exc:
             raise SolverError(f"Clarabel failed on an allocation ({stage}): {exc}", solver="clarabel",
                               status="solver_error") from None
