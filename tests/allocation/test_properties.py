@@ -34,7 +34,8 @@ def _check(J, tau, kw, force_unit, torque_unit):
     """
     fast = allocate(J, tau, batch=True, **kw)
     problem = build_problem(J, tau, batch=True, **kw)
-    g, short = solve_reference(problem)
+    reference = solve_reference(problem)
+    g, short = reference.forces, reference.saturated
     f, g = fast.forces / force_unit, g / force_unit
     scale = 1.0 + np.max(np.abs(g))
     off = np.max(np.abs(f - g), axis=1) > REFERENCE_TOL * scale
