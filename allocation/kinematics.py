@@ -155,6 +155,12 @@ class JointGeometry:
                                                   f"{self.max_length:g}] m")
         return arr
 
+    def describe(self) -> str:
+        """The geometry in words, for reports and terminals."""
+        low, high = self.angle_range
+        return (f"separating angle psi = {math.degrees(self.psi):.6g} deg, crank r = {self.crank:g} m, shortest "
+                f"actuator length k = {self.min_length:g} m; valid angles {low:.4g} to {high:.4g} rad")
+
     def __str__(self) -> str:
         low, high = self.angle_range
         return (f"JointGeometry(psi={math.degrees(self.psi):.6g} deg, r={self.crank:g} m, k={self.min_length:g} m; "

@@ -34,6 +34,8 @@ from hinfdesign.validation import require_finite_array, require_positive
 
 __all__ = [
     "LoopAnalysis",
+    "LoopMargins",
+    "loop_margins",
     "LoopResponse",
     "stable_gain_intervals",
     "stable_inertia_ratios",
@@ -46,16 +48,13 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class LoopAnalysis:
-    """Margins and peaks of the loop C(s)/(I s^2) for one true inertia I.
+class LoopMargins:
+    """The margins, peaks and closed-loop poles of a loop, with their dB forms and JSON entries.
 
     Gain margins are factors on the loop gain: the loop stays stable for every
     factor in (gain_margin_lower, gain_margin); ``inf`` / 0 where there is no limit.
     """
 
-    controller: str
-    inertia: float
-    inertia_est: float
     stable: bool
     gain_margin: float
     gain_margin_lower: float
@@ -65,7 +64,6 @@ class LoopAnalysis:
     peak_sensitivity_rad_s: float
     peak_complementary: float
     closed_loop_poles: tuple[complex, ...]
-    stable_inertia_ratios: tuple[tuple[float, float], ...]
 
     @property
     def gain_margin_db(self) -> float:
@@ -75,17 +73,31 @@ class LoopAnalysis:
     def gain_margin_lower_db(self) -> float:
         return _db(self.gain_margin_lower)
 
+    def margins_dict(self) -> dict:
+        return {"stable": self.stable, "gain_margin": self.gain_margin, "gain_margin_db": self.gain_margin_db,
+                "gain_margin_lower": self.gain_margin_lower, "gain_margin_lower_db": self.gain_margin_lower_db,
+                "phase_margin_deg": self.phase_margin_deg, "crossover_rad_s": self.crossover_rad_s,
+                "peak_sensitivity": self.peak_sensitivity, "peak_sensitivity_rad_s": self.peak_sensitivity_rad_s,
+                "peak_complementary": self.peak_complementary,
+                "closed_loop_poles": [complex(p) for p in self.closed_loop_poles]}
+
+
+@dataclass(frozen=True)
+class LoopAnalysis(LoopMargins):
+    """Margins and peaks of the loop C(s)/(I s^2) for one true inertia I.
+
+    Gain margins are factors on the loop gain: the loop stays stable for every
+    factor in (gain_margin_lower, gain_margin); ``inf`` / 0 where there is no limit.
+    """
+
+    controller: str
+    inertia: float
+    inertia_est: float
+    stable_inertia_ratios: tuple[tuple[float, float], ...]
+
     def to_dict(self) -> dict:
-        return {
-            "controller": self.controller, "inertia": self.inertia, "inertia_est": self.inertia_est,
-            "stable": self.stable, "gain_margin": self.gain_margin, "gain_margin_db": self.gain_margin_db,
-            "gain_margin_lower": self.gain_margin_lower, "gain_margin_lower_db": self.gain_margin_lower_db,
-            "phase_margin_deg": self.phase_margin_deg, "crossover_rad_s": self.crossover_rad_s,
-            "peak_sensitivity": self.peak_sensitivity, "peak_sensitivity_rad_s": self.peak_sensitivity_rad_s,
-            "peak_complementary": self.peak_complementary,
-            "closed_loop_poles": [complex(p) for p in self.closed_loop_poles],
-            "stable_inertia_ratios": [list(iv) for iv in self.stable_inertia_ratios],
-        }
+        return {"controller": self.controller, "inertia": self.inertia, "inertia_est": self.inertia_est,
+                **self.margins_dict(), "stable_inertia_ratios": [list(iv) for iv in self.stable_inertia_ratios]}
 
     def __str__(self) -> str:
         ratios = ", ".join(f"({lo:.6g}, {hi:.6g})" for lo, hi in self.stable_inertia_ratios) or "none"
@@ -213,6 +225,30 @@ def loop_response(controller, inertia: float, omega) -> LoopResponse:
     return LoopResponse(omega=omega, loop=loop, sensitivity=1.0 / (1.0 + loop), complementary=loop / (1.0 + loop))
 
 
+def loop_margins(p, q) -> dict:
+    """The :class:`LoopMargins` fields of the loop L = q/p (chi = p + q, S = p/chi, T = q/chi), exactly.
+
+    Gain margins from :func:`stable_gain_intervals`, the phase margin from
+    :func:`phase_margin`, the peaks of |S| and |T| certified by :func:`hinf_norm`
+    (inf when the loop is unstable).
+    """
+    chi = trim(np.polyadd(p, q))
+    stable = is_hurwitz(chi)
+    upper, lower = math.nan, math.nan
+    for lo, hi in stable_gain_intervals(p, q):
+        if lo < 1.0 < hi:
+            lower, upper = lo, hi
+    pm, crossover = phase_margin(q, p)
+    if stable:
+        s_cert, t_cert = hinf_norm(control.tf(p, chi)), hinf_norm(control.tf(q, chi))
+        peak_s, peak_s_w, peak_t = s_cert.value, s_cert.peak_frequency, t_cert.value
+    else:
+        peak_s, peak_s_w, peak_t = math.inf, math.nan, math.inf
+    return {"stable": stable, "gain_margin": upper, "gain_margin_lower": lower, "phase_margin_deg": pm,
+            "crossover_rad_s": crossover, "peak_sensitivity": peak_s, "peak_sensitivity_rad_s": peak_s_w,
+            "peak_complementary": peak_t, "closed_loop_poles": tuple(complex(z) for z in np.roots(chi))}
+
+
 def analyze_loop(controller: JointController, *, inertia: float | None = None) -> LoopAnalysis:
     """Analyse ``controller`` on the true inertia ``inertia`` (default: its own I_hat).
 
@@ -220,26 +256,9 @@ def analyze_loop(controller: JointController, *, inertia: float | None = None) -
     and the exact stable set of inertia ratios.
     """
     inertia = controller.inertia_est if inertia is None else require_positive("inertia", inertia)
-    chi, p, q = closed_loop_polynomial(controller, inertia)
-    poles = np.roots(chi)
-    stable = is_hurwitz(chi)
-    gain_intervals = stable_gain_intervals(p, q)
-    upper, lower = math.nan, math.nan
-    for lo, hi in gain_intervals:
-        if lo < 1.0 < hi:
-            lower, upper = lo, hi
-    pm, crossover = phase_margin(q, p)
-    if stable:
-        sens, comp = sensitivity_functions(controller, inertia)
-        s_cert, t_cert = hinf_norm(sens), hinf_norm(comp)
-        peak_s, peak_s_w, peak_t = s_cert.value, s_cert.peak_frequency, t_cert.value
-    else:
-        peak_s, peak_s_w, peak_t = math.inf, math.nan, math.inf
+    _, p, q = closed_loop_polynomial(controller, inertia)
     return LoopAnalysis(controller=controller.name, inertia=inertia, inertia_est=controller.inertia_est,
-                        stable=stable, gain_margin=upper, gain_margin_lower=lower, phase_margin_deg=pm,
-                        crossover_rad_s=crossover, peak_sensitivity=peak_s, peak_sensitivity_rad_s=peak_s_w,
-                        peak_complementary=peak_t, closed_loop_poles=tuple(complex(z) for z in poles),
-                        stable_inertia_ratios=stable_inertia_ratios(controller))
+                        **loop_margins(p, q),                         stable_inertia_ratios=stable_inertia_ratios(controller))
 
 
 def _feedback(controller):

@@ -55,8 +55,11 @@ def _fmt(value) -> str:
     return f"{value:.4g}"
 
 
-def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
-    """Compare the controllers ``names`` of the study ``config`` (module docstring)."""
+def compare_designs(config, *, names=None, scenarios=None, progress: bool | None = False) -> DesignComparison:
+    """Compare the controllers ``names`` of the study ``config`` (module docstring).
+
+    ``progress``: a bar on stderr over the simulations (None: only on a terminal).
+    """
     import numpy as np
 
     from hinfdesign.analysis import analyze_loop
@@ -66,6 +69,7 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
     from studies.simulation.allocators import Allocator
     from studies.simulation.scenarios import get_scenario
     from studies.simulation.joint import JointParameters, simulate
+    from studies.montecarlo.executors import progress_bar
     from studies.study.runner import build_controller
     from studies.study.config import study_trajectory
 
@@ -80,6 +84,7 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
     trajectory = study_trajectory(config)
     actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()
     designs = {}
+    bar = progress_bar(len(names) * len(scenario_objs), description="compare", enabled=progress)
     for name in names:
         nominal = build_controller(specs[name], config.inertia.estimate)
         analysis = analyze_loop(nominal, inertia=config.inertia.nominal)
@@ -94,6 +99,8 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
                               actuator=actuator, allocator=Allocator(config.simulation.allocation),
                               seed=config.study.seed, record=False)
             record["tracking"][label] = result.metrics.run(0)
+            bar.update(1)
         designs[name] = record
+    bar.close()
     return DesignComparison(designs=designs, scenarios={k: v.to_dict() for k, v in scenario_objs.items()},
                             trajectory=str(trajectory))

@@ -47,11 +47,22 @@ class RobustStudy:
 
     def __str__(self) -> str:
         lines = [f"robust design ({self.method}{'/' + self.structure if self.structure else ''}) for I in "
-                 f"[{self.inertia_range[0]:g}, {self.inertia_range[1]:g}]: worst case "
-                 f"{self.design['worst_case_gamma']:.6g} at I = {self.design['worst_case_inertia']:.4g}"]
-        for name, record in self.baselines.items():
-            lines.append(f"  baseline {name}: worst case {record['worst_case_gamma']:.6g} at I = "
-                         f"{record['worst_case_inertia']:.4g}")
+                 f"[{self.inertia_range[0]:g}, {self.inertia_range[1]:g}], against the paper's lead and PID "
+                 f"designed for the geometric mean:"]
+        header = ("controller", "order", "I_hat", "nominal gamma", "worst-case gamma", "at I", "stable I/I_hat",
+                  "worst RMS (mrad)")
+        rows = [header]
+        for name, record in (("design", self.design["controller"]), *self.baselines.items()):
+            tracking = record.get("tracking") or {}
+            worst = tracking.get("worst_rms_error_rad")
+            ratios = " u ".join(f"({lo:.4g}, {hi:.4g})" for lo, hi in record["stable_inertia_ratios"])
+            rows.append((name, "-" if record.get("order") is None else str(record["order"]),
+                         f"{record['inertia_est']:.4g}", f"{record['gamma_nominal']:.6g}",
+                         f"{record['worst_case_gamma']:.6g}", f"{record['worst_case_inertia']:.4g}", ratios,
+                         "-" if worst is None else f"{1e3 * worst:.4g}"))
+        widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
+        lines += ["  " + "  ".join(c.ljust(w) if i in (0, 6) else c.rjust(w) for i, (c, w) in
+                                   enumerate(zip(row, widths))) for row in rows]
         return "\n".join(lines)
 
 
@@ -104,8 +115,12 @@ def _tracking(controller, inertia_range, points: int) -> dict:
 
 def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead", omega_a: float = 15.0,
                  max_control_sensitivity: float | None = None, starts: int = 4, basis_size: int = 16,
-                 simulate_points: int = 5) -> RobustStudy:
-    """Design for the range by ``method`` and compare with the paper's lead and PID (module docstring)."""
+                 simulate_points: int = 5, progress: bool | None = False) -> RobustStudy:
+    """Design for the range by ``method`` and compare with the paper's lead and PID (module docstring).
+
+    ``progress``: a bar on stderr over the four steps (design, its record, two baselines); None: on a terminal.
+    """
+    from studies.montecarlo.executors import progress_bar
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.robust.robust_youla import robust_youla_design
     from hinfdesign.robust.robustness import InertiaRange
@@ -116,6 +131,7 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
     rng = InertiaRange.of(inertia_range)
     method = require_choice("method", method, METHODS)
     weight = sensitivity_weight(omega_a)
+    bar = progress_bar(4, description=f"robust {method}: design", enabled=progress)
     if method == "youla":
         result = robust_youla_design(rng, omega_a=omega_a, max_control_sensitivity=max_control_sensitivity,
                                      basis_size=basis_size)
@@ -125,10 +141,14 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
         result = structured_design(rng, structure=structure, omega_a=omega_a, starts=starts,
                                    max_control_sensitivity=max_control_sensitivity)
         details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
+    bar.update(1)
+    bar.set_description(f"robust {method}: analysis")
     design = {"controller": controller_record(result.controller, rng, weight=weight,
                                               simulate_points=simulate_points)}
     design.update({k: design["controller"][k] for k in ("gamma_nominal", "worst_case_gamma", "worst_case_inertia",
                                                          "stable_inertia_ratios", "robustly_stable")})
+    bar.update(1)
+    bar.set_description(f"robust {method}: baselines")
     i_hat = rng.geometric_mean
     baselines = {}
     controllers = {"design": result.controller}
@@ -138,5 +158,7 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
         record = controller_record(baseline, rng, weight=weight, simulate_points=simulate_points)
         record["designed_for"] = f"I_hat = sqrt({rng.minimum:g} * {rng.maximum:g}) = {i_hat:.6g}"
         baselines[label] = record
+        bar.update(1)
+    bar.close()
     return RobustStudy(method=method, structure=structure, inertia_range=(rng.minimum, rng.maximum),
                        design=design, baselines=baselines, details=details, controllers=controllers)

@@ -24,6 +24,7 @@ gamma is the larger of (2) and (3); a warning is issued when they disagree.
 
 from __future__ import annotations
 
+import copyreg
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -42,6 +43,15 @@ from hinfdesign.numerics.polynomials import tf_coefficients
 from hinfdesign.numerics.reduction import ReducedSystem, balanced_realization, reduce_controller
 
 __all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "finish_result"]
+
+
+def _reduce_state_space(system):
+    """Pickle a ``control.StateSpace`` by its matrices and sample time (its update functions are lambdas)."""
+    return control.ss, (system.A, system.B, system.C, system.D, system.dt)
+
+
+# Results carry StateSpace controllers; this lets them pickle (multiprocessing, caches).
+copyreg.pickle(control.StateSpace, _reduce_state_space)
 
 # Relative disagreement between the Hamiltonian and the pointwise grid that triggers a warning.
 _CROSS_CHECK_RTOL = 1e-6

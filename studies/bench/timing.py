@@ -2,18 +2,51 @@
 
 Benchmarks run the same work through several implementations in one process,
 interleaving the repetitions so that machine noise hits them alike, and report
-medians and ratios (see ``jointdesign bench``).
+medians and ratios (see ``jointdesign bench``). Inside :func:`progress`, each
+timed call advances a bar on stderr (shown only on a terminal unless enabled).
 """
 
 from __future__ import annotations
 
+import contextlib
 import time
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
-__all__ = ["Timing", "time_calls", "time_side_by_side"]
+__all__ = ["Timing", "time_calls", "time_side_by_side", "progress"]
+
+# The bar of the benchmark being run (None outside ``progress``).
+_BAR: ContextVar = ContextVar("bench_progress_bar", default=None)
+
+
+@contextlib.contextmanager
+def progress(description: str, *, enabled: bool | None = None):
+    """Within this block, every timed call advances one bar (``enabled=None``: only on a terminal)."""
+    from studies.montecarlo.executors import progress_bar
+
+    bar = progress_bar(0, description=description, enabled=enabled)
+    token = _BAR.set(bar)
+    try:
+        yield bar
+    finally:
+        _BAR.reset(token)
+        bar.close()
+
+
+def _announce(calls: int, names) -> None:
+    bar = _BAR.get()
+    if bar is not None:
+        bar.total = (bar.total or 0) + calls
+        bar.set_postfix_str(", ".join(names), refresh=True)
+
+
+def _tick() -> None:
+    bar = _BAR.get()
+    if bar is not None:
+        bar.update(1)
 
 
 @dataclass(frozen=True)
@@ -47,12 +80,15 @@ class Timing:
 
 def time_calls(name: str, fn: Callable[[], object], *, repeats: int = 5, items_per_call: int = 1) -> Timing:
     """Time ``fn()`` ``repeats`` times (after one warm-up call) and return the median."""
+    _announce(repeats + 1, [name])
     fn()
+    _tick()
     samples = []
     for _ in range(repeats):
         start = time.perf_counter()
         fn()
         samples.append(time.perf_counter() - start)
+        _tick()
     return _timing(name, samples, items_per_call)
 
 
@@ -60,14 +96,17 @@ def time_side_by_side(candidates: dict[str, Callable[[], object]], *, repeats: i
                       items_per_call: dict[str, int] | None = None) -> dict[str, Timing]:
     """Time several callables doing the same work, interleaving their repetitions."""
     items_per_call = items_per_call or {}
+    _announce((repeats + 1) * len(candidates), candidates)
     for fn in candidates.values():
         fn()
+        _tick()
     samples: dict[str, list[float]] = {name: [] for name in candidates}
     for _ in range(repeats):
         for name, fn in candidates.items():
             start = time.perf_counter()
             fn()
             samples[name].append(time.perf_counter() - start)
+            _tick()
     return {name: _timing(name, s, items_per_call.get(name, 1)) for name, s in samples.items()}
 
 

@@ -2,7 +2,10 @@
 
 Each subcommand lives in its own module of :mod:`studies.cli.commands` that exposes ``register(subparsers)``;
 the subparser it adds sets ``handler``, a function ``args -> dict`` returning
-the JSON payload, or a result object with ``to_dict()`` (JSON) and ``__str__`` (text).
+the JSON payload, or a result object with ``to_dict()`` (JSON) and ``__str__`` (text),
+and may set ``text``, a function ``(payload, args) -> str`` giving the readable form
+(built from :mod:`studies.cli.text`); without it a payload is shown by
+:func:`studies.cli.text.render`. Warnings are printed as one line each on stderr.
 
 Exit status: 0 on success, 1 when a design or a solve fails, 2 on bad input,
 always with one line on stderr and never a traceback (``--traceback`` shows it
@@ -14,18 +17,19 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from importlib import metadata
 
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, JointDesignError, SolverError
 
-from studies.cli.commands import (allocate, bench, compare, design, montecarlo, robust, simulate, study, sweep,
-                                  synth)
-from studies.jsonio import dumps, to_jsonable
+from studies.cli.help import HelpFormatter, examples
+from studies.cli.commands import (allocate, analyze, bench, compare, design, export, montecarlo, robust, simulate,
+                                  study, sweep, synth)
 
 __all__ = ["main", "build_parser", "CommandLineError", "COMMANDS"]
 
 # The subcommands, in the order of --help; each module's ``register`` adds its parser.
-COMMANDS = (design, allocate, bench, study, compare, simulate, sweep, montecarlo, synth, robust)
+COMMANDS = (design, synth, analyze, export, allocate, simulate, sweep, montecarlo, compare, robust, study, bench)
 
 
 class CommandLineError(InvalidArgumentError):
@@ -37,7 +41,11 @@ class CommandLineError(InvalidArgumentError):
 
 
 class _Parser(argparse.ArgumentParser):
-    """ArgumentParser that raises instead of printing usage and exiting."""
+    """ArgumentParser that raises instead of printing usage and exiting, and shows every option's default."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str):  # noqa: D401 - argparse API
         raise CommandLineError(f"{self.prog}: {message}")
@@ -54,7 +62,12 @@ def build_parser() -> argparse.ArgumentParser:
     """Return the top-level parser with every registered subcommand."""
     parser = _Parser(prog="jointdesign",
                      description="Robust control and force allocation for a redundantly actuated joint "
-                                 "(Boulet and Hayward).")
+                                 "(Boulet and Hayward). Every command prints a readable summary, or one strict "
+                                 "JSON object with --json; 'jointdesign COMMAND --help' shows its options.",
+                     epilog=examples("jointdesign paper --out report",
+                                     "jointdesign design --controller pid --inertia 0.36",
+                                     'jointdesign synth --plant "1/(s*(s+2))" --w1 "(s/2+5)/(s+0.05)" --save design.json',
+                                     "jointdesign export design.json --rate 1000 --format c > controller.h"))
     parser.add_argument("--version", action="version", version=f"jointdesign {_version()}")
     parser.add_argument("--traceback", action="store_true", help="show Python tracebacks on errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -63,27 +76,42 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _print_text(payload: dict, stream) -> None:
-    for key, value in to_jsonable(payload).items():
-        print(f"{key}: {value}", file=stream)
+def _text(payload, args) -> str:
+    """The readable form of a payload: the command's own ``text``, a result's ``__str__`` or a generic render."""
+    from studies.cli.text import render
+    from studies.jsonio import to_jsonable
+
+    formatter = getattr(args, "text", None)
+    if formatter is not None:
+        return formatter(to_jsonable(payload), args)
+    if isinstance(payload, dict):
+        return "\n".join(render(to_jsonable(payload)))
+    return str(payload)
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    text = " ".join(str(message).split())
+    print(f"jointdesign: warning: {text}", file=sys.stderr if file is None else file)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     show_traceback = "--traceback" in (sys.argv[1:] if argv is None else argv)
+    previous_showwarning = warnings.showwarning
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help(sys.stderr)
             return 2
+        if not show_traceback:
+            warnings.showwarning = _one_line_warning
         payload = args.handler(args)
         if getattr(args, "json", False):
+            from studies.jsonio import dumps
             print(dumps(payload))
-        elif isinstance(payload, dict):
-            _print_text(payload, sys.stdout)
-        else:  # a result object: its own readable form
-            print(str(payload))
+        else:
+            print(_text(payload, args))
         return 0
     except SystemExit as exc:  # --help and --version
         return int(exc.code or 0)
@@ -99,6 +127,8 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except Exception as exc:  # an internal error: still one line, exit 1
         return _fail(exc, 1, show_traceback, prefix="internal error: ")
+    finally:
+        warnings.showwarning = previous_showwarning
 
 
 def _fail(exc: BaseException, status: int, show_traceback: bool, prefix: str = "") -> int:

@@ -133,8 +133,8 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     tasks = [{"controller": name, "inertia_est": inertia_est, "trajectory": trajectory, "options": options,
               "seed": noise_seeds[i], "parameters": {k: v[s:s + chunk_size] for k, v in params.items()}}
              for name in controllers for i, s in enumerate(starts)]
-    with progress_bar(len(tasks) * chunk_size, description="montecarlo", enabled=progress) as bar:
-        sizes = [len(t["parameters"]["inertia"]) for t in tasks]
+    sizes = [len(t["parameters"]["inertia"]) for t in tasks]
+    with progress_bar(sum(sizes), description="montecarlo", enabled=progress) as bar:
         done = iter(sizes)
         outputs = executor.map(_run_chunk, tasks, progress=lambda n: bar.update(next(done, chunk_size)))
     metrics = {}

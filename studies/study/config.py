@@ -61,7 +61,8 @@ class InertiaConfig:
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """One design: kind "analytic" (Eq. 22), "pid", "pd", or "synthesis" (numerical, with method and weight)."""
+    """One design: kind "analytic" (Eq. 22), "pid", "pd", "synthesis" (numerical, with method and weight),
+    or "file" (a design saved by ``jointdesign synth --save``, read from ``file``; its feedback is fixed)."""
     name: str = ""
     kind: str = "analytic"
     omega_a: float = 15.0
@@ -70,6 +71,7 @@ class ControllerConfig:
     method: str = "youla"
     weight: str = ""
     basis: int = 32
+    file: str = ""
 
 
 @dataclass(frozen=True)
@@ -153,7 +155,7 @@ class StudyConfig:
 
 
 _CHOICES = {
-    ("controllers", "kind"): ("analytic", "pid", "pd", "synthesis"),
+    ("controllers", "kind"): ("analytic", "pid", "pd", "synthesis", "file"),
     ("controllers", "method"): ("youla", "lmi"),
     ("simulation", "actuator"): ("hydraulic", "ideal"),
     ("simulation", "allocation"): ("two-norm", "inf-norm", "qp", "preload"),

@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import importlib
 import math
-import platform
 import time
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path
 
 from hinfdesign.paper.controllers import JointController, paper_controller
@@ -21,6 +19,7 @@ from hinfdesign.paper.servo import pd_design, servo_pid_design
 
 from studies.montecarlo.executors import progress_bar
 from studies.jsonio import dumps, to_jsonable
+from studies.versions import package_versions
 from studies.study.report_model import Paragraph, SectionResult
 from studies.study.report_writer import write_report
 from studies.study.config import ControllerConfig, StudyConfig, config_to_dict
@@ -28,7 +27,6 @@ from studies.study.config import ControllerConfig, StudyConfig, config_to_dict
 __all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_controllers", "split_timings",
            "TIMING_KEYS"]
 
-_PACKAGES = ("jointdesign", "numpy", "scipy", "control", "cvxpy", "clarabel", "matplotlib", "daqp")
 
 
 @dataclass
@@ -79,6 +77,9 @@ def build_controller(spec: ControllerConfig, inertia_est: float) -> JointControl
         design = pd_design(poles=_pid_poles(spec.pole_scale_rad_s, spec.zeta, with_integrator=False),
                            inertia_est=inertia_est)
         controller = JointController("pd", design.controller, inertia_est, design=design)
+    elif spec.kind == "file":
+        from studies.design_file import load_design
+        controller = load_design(spec.file).joint_controller(inertia_est)
     else:
         from studies.study.synthesis import synthesised_controller
         controller = synthesised_controller(spec, inertia_est)
@@ -90,16 +91,10 @@ def build_controllers(config: StudyConfig) -> dict[str, JointController]:
 
 
 def _versions() -> dict[str, str]:
-    out = {"python": platform.python_version()}
-    for name in _PACKAGES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            out[name] = "not installed"
-    return out
+    return package_versions()
 
 
-def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, progress: bool = True) -> StudyRun:
+def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, progress: bool | None = None) -> StudyRun:
     """Run every section the study names and write report.md, report.html and results.json."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

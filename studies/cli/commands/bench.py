@@ -12,7 +12,7 @@ import importlib
 from dataclasses import dataclass
 
 from studies.cli.arguments import inertia_range, positive_float, positive_int
-from studies.jsonio import to_jsonable
+from studies.cli.help import examples
 
 __all__ = ["register", "BENCHMARKS", "BenchReport"]
 
@@ -20,8 +20,8 @@ __all__ = ["register", "BENCHMARKS", "BenchReport"]
 def _allocation_arguments(parser) -> None:
     parser.add_argument("--batch", type=positive_int, default=1_000_000, help="samples for the vectorised solvers")
     parser.add_argument("--small", type=positive_int, default=200, help="samples for the per-sample solvers")
-    parser.add_argument("--repeats", type=positive_int, default=3)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--repeats", type=positive_int, default=3, help="timed repetitions of each solver")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the random angles and torques")
 
 
 def _sim_arguments(parser) -> None:
@@ -34,16 +34,18 @@ def _sim_arguments(parser) -> None:
 
 
 def _synth_arguments(parser) -> None:
-    parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S")
-    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
-    parser.add_argument("--repeats", type=positive_int, default=3)
+    parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S", help="weight corner of Eq. 20")
+    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT",
+                        help="inertia estimate of the plant")
+    parser.add_argument("--repeats", type=positive_int, default=3, help="timed repetitions of each method")
     parser.add_argument("--table", action="store_true", help="also compute the convergence table")
 
 
 def _robust_arguments(parser) -> None:
-    parser.add_argument("--inertia-range", type=inertia_range, default=None, metavar="A:B", help="true inertias (default 0.2:1.5)")
-    parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S")
-    parser.add_argument("--repeats", type=positive_int, default=3)
+    parser.add_argument("--inertia-range", type=inertia_range, default=None, metavar="A:B",
+                        help="true inertias (default 0.2:1.5)")
+    parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S", help="weight corner of Eq. 20")
+    parser.add_argument("--repeats", type=positive_int, default=3, help="timed repetitions of each method")
     parser.add_argument("--starts", type=positive_int, default=4, help="starts of the structured searches")
 
 
@@ -60,14 +62,21 @@ BENCHMARKS = {
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser("bench", help="benchmarks, side by side with a reference")
+    parser = subparsers.add_parser(
+        "bench", help="benchmarks, side by side with a reference",
+        description="Time this package's implementations side by side with a reference in the same run "
+                    "(interleaved repetitions, medians) and report ratios. A bar on stderr counts the timed calls.",
+        epilog=examples("jointdesign bench allocation --batch 100000", "jointdesign bench synth --json",
+                        "jointdesign bench sim --cases single --repeats 1"))
     targets = parser.add_subparsers(dest="target", metavar="TARGET", parser_class=type(parser))
     targets.required = True
     for target, (module_name, add_arguments, summary) in BENCHMARKS.items():
-        sub = targets.add_parser(target, help=summary)
+        sub = targets.add_parser(target, help=summary, description=f"Benchmark: {summary}.",
+                                 epilog=examples(f"jointdesign bench {target}", f"jointdesign bench {target} --json"))
         sub.add_argument("--json", action="store_true", help="print one strict JSON object on stdout")
+        sub.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
         add_arguments(sub)
-        sub.set_defaults(handler=_handler(module_name, add_arguments))
+        sub.set_defaults(handler=_handler(target, module_name, add_arguments))
 
 
 @dataclass(frozen=True)
@@ -80,38 +89,22 @@ class BenchReport:
         return self.payload
 
     def __str__(self) -> str:
-        lines = []
-        for key, value in to_jsonable(self.payload).items():
-            if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-                lines.append(f"{key}:")
-                lines.extend(_table(value))
-            else:
-                lines.append(f"{key}: {value}")
-        return "\n".join(lines)
+        from studies.cli.text import render
+        from studies.jsonio import to_jsonable
+
+        return "\n".join(render(to_jsonable(self.payload)))
 
 
-def _cell(value) -> str:
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return str(value)
-
-
-def _table(records: list[dict]) -> list[str]:
-    columns = list(dict.fromkeys(k for r in records for k in r if not isinstance(r[k], (dict, list))))
-    cells = [[_cell(r.get(c, "")) for c in columns] for r in records]
-    widths = [max(len(c), *(len(row[i]) for row in cells)) for i, c in enumerate(columns)]
-    out = ["  " + "  ".join(c.ljust(w) for c, w in zip(columns, widths))]
-    out += ["  " + "  ".join(v.ljust(w) for v, w in zip(row, widths)) for row in cells]
-    return out
-
-
-def _handler(module_name: str, add_arguments):
+def _handler(target: str, module_name: str, add_arguments):
     """The handler of one target: its options read from the parsed arguments and passed to ``run`` by keyword."""
     probe = argparse.ArgumentParser(add_help=False)
     add_arguments(probe)
     names = [action.dest for action in probe._actions]
 
     def handler(args):
+        from studies.bench.timing import progress
+
         module = importlib.import_module(module_name)
-        return BenchReport(module.run(**{name: getattr(args, name) for name in names}))
+        with progress(f"bench {target}", enabled=False if args.no_progress else None):
+            return BenchReport(module.run(**{name: getattr(args, name) for name in names}))
     return handler

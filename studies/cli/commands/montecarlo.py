@@ -1,17 +1,14 @@
-"""``jointdesign montecarlo``: distributions of the tracking metrics over uncertain joints.
-
-Example: ``jointdesign montecarlo --samples 2000 --executor process --json``;
-``--executor dask --scheduler tcp://HOST:8786`` runs on a Dask cluster (extra ``jointdesign[dask]``).
-"""
+"""``jointdesign montecarlo``: distributions of the tracking metrics over uncertain joints."""
 
 from __future__ import annotations
 
 import argparse
 
 from studies.cli.arguments import add_json_flag, finite_float, positive_float, positive_int
+from studies.cli.help import examples
 from studies.cli.simulation_options import add_simulation_arguments, simulation_options
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "text"]
 
 # Below this many samples the process pool's start-up costs more than it saves.
 _PROCESS_DEFAULT_FROM = 200
@@ -25,27 +22,42 @@ def _controllers(text: str) -> list[str]:
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser("montecarlo", help="Monte Carlo over inertia, actuator bandwidth, friction, noise")
+    parser = subparsers.add_parser(
+        "montecarlo", help="Monte Carlo over inertia, actuator bandwidth, friction, noise",
+        description="Simulate the nonlinear joint for random joints (inertia ratio log-uniform, actuator "
+                    "bandwidth, Coulomb and viscous friction, sensor noise, all seeded) under each controller, "
+                    "and report the distributions of the tracking error and forces. Runs serially, on local "
+                    "processes or on a Dask cluster (extra jointdesign[dask]).",
+        epilog=examples("jointdesign montecarlo --samples 200", "jointdesign montecarlo --samples 2000 --executor "
+                        "process --out mc/",
+                        "jointdesign montecarlo --samples 5000 --executor dask --scheduler tcp://HOST:8786"))
     parser.add_argument("--samples", type=positive_int, required=True, help="number of random joints")
-    parser.add_argument("--controllers", type=_controllers, default=["hinf", "pid"])
-    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
-    parser.add_argument("--ratio-min", type=positive_float, default=0.5, help="least I / I_hat (log-uniform)")
-    parser.add_argument("--ratio-max", type=positive_float, default=2.0, help="largest I / I_hat")
-    parser.add_argument("--bandwidth-spread", type=finite_float, default=0.2,
+    parser.add_argument("--controllers", type=_controllers, default=["hinf", "pid"],
+                        help="comma-separated paper controllers: hinf,pid,pd")
+    parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT",
+                        help="inertia estimate the controllers are designed for")
+    parser.add_argument("--ratio-min", type=positive_float, default=0.5, metavar="RATIO",
+                        help="least I / I_hat (log-uniform)")
+    parser.add_argument("--ratio-max", type=positive_float, default=2.0, metavar="RATIO", help="largest I / I_hat")
+    parser.add_argument("--bandwidth-spread", type=finite_float, default=0.2, metavar="FRACTION",
                         help="actuator bandwidth factor uniform in 1 +- this")
-    parser.add_argument("--coulomb-max", type=finite_float, default=1.0, metavar="NM")
-    parser.add_argument("--viscous-max", type=finite_float, default=0.5, metavar="NMS")
-    parser.add_argument("--noise-max", type=finite_float, default=1e-5, metavar="M")
+    parser.add_argument("--coulomb-max", type=finite_float, default=1.0, metavar="NM",
+                        help="Coulomb friction uniform in [0, this] N m")
+    parser.add_argument("--viscous-max", type=finite_float, default=0.5, metavar="NMS",
+                        help="viscous friction uniform in [0, this] N m s/rad")
+    parser.add_argument("--noise-max", type=finite_float, default=1e-5, metavar="M",
+                        help="length-sensor noise standard deviation uniform in [0, this] m")
     parser.add_argument("--executor", choices=("serial", "process", "dask"), default=None,
-                        help=f"default: process from {_PROCESS_DEFAULT_FROM} samples, else serial")
+                        help=f"where the runs go (default: process from {_PROCESS_DEFAULT_FROM} samples, else serial)")
     parser.add_argument("--workers", type=positive_int, default=None, help="processes (process, local dask)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address")
-    parser.add_argument("--chunk-size", type=positive_int, default=50, help="joints per task (results depend on it)")
+    parser.add_argument("--chunk-size", type=positive_int, default=50,
+                        help="joints per task (the noise seeds, hence the results, depend on it)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_simulation_arguments(parser, single=False)
     parser.add_argument("--out", default=None, metavar="DIR", help="write samples.csv and montecarlo.png")
     add_json_flag(parser)
-    parser.set_defaults(handler=run)
+    parser.set_defaults(handler=run, text=text)
 
 
 def run(args) -> dict:
@@ -69,6 +81,30 @@ def run(args) -> dict:
     if args.out is not None:
         payload["files"] = _write(result, Path(args.out))
     return payload
+
+
+
+def text(payload: dict, args) -> str:
+    """Per controller: stable fraction, verdicts and the 5/50/95 % quantiles; the samples go to --out."""
+    from studies.cli import text as fmt
+
+    summary = payload["summary"]
+    quantiles = next(iter(summary.values()))["quantiles"]
+    q = "/".join(f"{100 * v:g}" for v in quantiles)
+    rows = []
+    for name, entry in summary.items():
+        verdicts = ", ".join(f"{k} {v}" for k, v in entry["verdicts"].items())
+        rows.append([name, f"{fmt.number(100 * entry['stable_fraction'], 3)} %", verdicts,
+                     " / ".join(fmt.number(v, 3, scale=1e3) for v in entry["rms_error_rad_quantiles"]),
+                     " / ".join(fmt.number(v, 3, scale=1e3) for v in entry["max_error_rad_quantiles"]),
+                     " / ".join(fmt.number(v, 3) for v in entry["peak_force_N_quantiles"])])
+    lines = [f"{payload['samples']} random joints (seed {payload['seed']}, {payload['executor']}), "
+             f"{fmt.number(payload['duration_s'])} s of {payload['trajectory']}",
+             *fmt.table(rows, ["controller", "stable", "verdicts", f"RMS error (mrad, {q} %)",
+                               f"max error (mrad, {q} %)", f"peak force (N, {q} %)"])]
+    lines.append("files: " + ", ".join(payload["files"]) if payload.get("files")
+                 else "the samples: --out DIR writes samples.csv and montecarlo.png")
+    return "\n".join(fmt.clip(line) for line in lines)
 
 
 def _write(result, out) -> list[str]:

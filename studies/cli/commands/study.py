@@ -2,27 +2,38 @@
 
 from __future__ import annotations
 
-import sys
-
 from studies.cli.arguments import add_json_flag
+from studies.cli.help import examples
 
-__all__ = ["register"]
+__all__ = ["register", "text"]
 
 
 def register(subparsers) -> None:
-    paper = subparsers.add_parser("paper", help="reproduce the paper: report.html, report.md and results.json")
-    paper.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
+    paper = subparsers.add_parser(
+        "paper", help="reproduce the paper: report.html, report.md and results.json",
+        description="Run the paper study (studies/paper.toml): kinematics, allocation, loops, synthesis, sweeps, "
+                    "simulated experiments, Monte Carlo and robust designs; write report.html (self-contained), "
+                    "report.md with its figures and CSV data, and results.json with every claim of the paper "
+                    "tested in numbers.",
+        epilog=examples("jointdesign paper", "jointdesign paper --out paper-report --quick",
+                        "jointdesign paper --json --no-progress"))
+    paper.add_argument("--out", default="paper-report", metavar="DIR", help="output folder")
     paper.add_argument("--quick", action="store_true", help="smaller grids and fewer runs, for a first look")
     paper.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_json_flag(paper)
-    paper.set_defaults(handler=_run_paper)
-    run = subparsers.add_parser("run", help="run a study file (TOML), e.g. a copy of studies/paper.toml")
-    run.add_argument("study", metavar="STUDY.toml")
-    run.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
+    paper.set_defaults(handler=_run_paper, text=text)
+    run = subparsers.add_parser(
+        "run", help="run a study file (TOML), e.g. a copy of studies/paper.toml",
+        description="Run your own study file (a copy of studies/paper.toml with your geometry, inertias, "
+                    "controllers, allocators, sweeps and Monte Carlo settings) and write its report. An invalid "
+                    "file gets a one-line error naming the key and its line.",
+        epilog=examples("jointdesign run my_study.toml", "jointdesign run my_study.toml --out my-report --quick"))
+    run.add_argument("study", metavar="STUDY.toml", help="the study file")
+    run.add_argument("--out", default="study-report", metavar="DIR", help="output folder")
     run.add_argument("--quick", action="store_true", help="apply the file's [quick] overrides")
     run.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_json_flag(run)
-    run.set_defaults(handler=_run_file)
+    run.set_defaults(handler=_run_file, text=text)
 
 
 def _run_paper(args) -> dict:
@@ -38,9 +49,23 @@ def _execute(path, args, source: str | None = None) -> dict:
     from studies.study.config import load_study
     from studies.study.runner import run_study
     config = load_study(path, quick=args.quick, source=source)
-    study = run_study(config, args.out, quick=args.quick, progress=not args.no_progress)
-    print(str(study), file=sys.stderr)
+    study = run_study(config, args.out, quick=args.quick, progress=False if args.no_progress else None)
     return {"out": str(study.out_dir), "report_html": str(study.out_dir / "report.html"),
             "report_md": str(study.out_dir / "report.md"), "results_json": str(study.out_dir / "results.json"),
             "seconds": study.seconds,
             "claims": [{"id": c.id, "holds": c.holds, "reason": c.reason} for c in study.claims]}
+
+
+def text(payload: dict, args) -> str:
+    """Where the report went, "N of M claims hold", and a short table of the claims."""
+    from studies.cli import text as fmt
+
+    claims = payload["claims"]
+    held = sum(bool(c["holds"]) for c in claims)
+    lines = [f"{held} of {len(claims)} claims hold ({fmt.number(payload['seconds'], 3)} s)",
+             *fmt.table([[c["id"], "holds" if c["holds"] else "does NOT hold",
+                          fmt.clip(c["reason"])[:100] + ("..." if len(c["reason"]) > 100 else "")] for c in claims],
+                        ["claim", "verdict", "why (in numbers; full text in the report)"]),
+             *fmt.fields([("report", payload["report_html"]), ("markdown", payload["report_md"]),
+                          ("results", payload["results_json"])])]
+    return "\n".join(lines)

@@ -1,40 +1,45 @@
-"""``jointdesign synth``: numerical H-infinity synthesis on the paper's problem (or user weights), certified.
-
-Examples::
-
-    jointdesign synth --method youla --omega-a 15 --json
-    jointdesign synth --method lmi --epsilon 1e-3
-    jointdesign synth --method youla --w2 "1e-4*(s/300+1)/(s/3000+1)"
-"""
+"""``jointdesign synth``: H-infinity synthesis on the paper's problem or your own plant and weights, certified."""
 
 from __future__ import annotations
 
 from studies.cli.arguments import add_json_flag, positive_float, positive_int
+from studies.cli.help import examples
 
-__all__ = ["register", "run", "METHODS"]
+__all__ = ["register", "run", "text", "METHODS"]
 
-METHODS = ("analytic", "youla", "lmi", "riccati")
+METHODS = ("auto", "analytic", "youla", "lmi", "riccati")
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser("synth", help="numerical H-infinity synthesis (Youla, LMI, Riccati), certified")
-    parser.add_argument("--method", choices=METHODS, default="youla",
-                        help="analytic: Eq. 22; youla: Laguerre-basis convex program on the exact problem; "
-                             "lmi: full-order Gahinet-Apkarian LMI with epsilon-shift; riccati: control.hinfsyn "
-                             "on the regularised problem (comparison only)")
+    parser = subparsers.add_parser(
+        "synth", help="H-infinity synthesis (closed form, Youla, LMI, Riccati), certified",
+        description="Minimise ||[W1 S; W2 C S; W3 T]||_inf for the plant G (default the joint's 1/(I_hat s^2)) "
+                    "and report the controller with its certified gamma, the lower bound on the optimum and the "
+                    "closed loop. Plant and weights are expressions in s, parsed without eval.",
+        epilog=examples("jointdesign synth", "jointdesign synth --method youla --basis 16 --json",
+                        'jointdesign synth --plant "1/(s*(s+2))" --w1 "(s/2+5)/(s+0.05)" --basis-pole 20 '
+                        "--save design.json",
+                        'jointdesign synth --method youla --w2 "1e-4*(s/300+1)/(s/3000+1)"'))
+    parser.add_argument("--method", choices=METHODS, default="auto",
+                        help="auto: the closed form where it applies, else youla; analytic: Eq. 22; youla: "
+                             "Laguerre-basis convex program on the exact problem; lmi: full-order Gahinet-Apkarian "
+                             "LMI with epsilon-shift; riccati: control.hinfsyn on the regularised problem "
+                             "(comparison only)")
+    parser.add_argument("--plant", default=None, metavar="EXPR",
+                        help="plant G(s) as an expression in s, e.g. '1/(s*(s+2))' (default 1/(I_hat s^2), Eq. 11)")
     parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S",
-                        help="weight corner omega_a of Eq. 20 (default 15)")
+                        help="weight corner omega_a of Eq. 20")
     parser.add_argument("--b-ratio", type=positive_float, default=3.0, metavar="B/OMEGA_A",
-                        help="weight pole b as a multiple of omega_a (default 3, the closed-form case)")
+                        help="weight pole b as a multiple of omega_a (3 is the closed-form case)")
     parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT",
-                        help="inertia estimate of G = 1/(I_hat s^2) (default 0.71)")
+                        help="inertia estimate of G = 1/(I_hat s^2) (without --plant)")
     parser.add_argument("--w1", default=None, metavar="EXPR",
-                        help="weight on S as an expression in s (default Eq. 20 from --omega-a and --b-ratio)")
+                        help="weight on S as an expression in s (default: Eq. 20 from --omega-a and --b-ratio)")
     parser.add_argument("--w2", default=None, metavar="EXPR", help="weight on C S (control effort), e.g. "
                         "'1e-4*(s/300+1)/(s/3000+1)'")
     parser.add_argument("--w3", default=None, metavar="EXPR", help="weight on T (robustness / actuator roll-off)")
     parser.add_argument("--basis", type=positive_int, default=16, metavar="N",
-                        help="youla: number of Laguerre functions (default 16)")
+                        help="youla: number of Laguerre functions")
     parser.add_argument("--basis-pole", type=positive_float, default=None, metavar="RAD_S",
                         help="youla: Laguerre pole (default: the problem's frequency scale)")
     parser.add_argument("--formulation", choices=("socp", "kyp"), default="socp",
@@ -45,11 +50,14 @@ def register(subparsers) -> None:
     parser.add_argument("--backoff", type=float, default=None, metavar="REL",
                         help="lmi: relative gamma back-off for conditioning (default 1e-2)")
     parser.add_argument("--rho", type=positive_float, default=1e-3, metavar="RHO",
-                        help="riccati: control penalty regularising D12 (default 1e-3)")
+                        help="riccati: control penalty regularising D12")
     parser.add_argument("--timeout", type=positive_float, default=30.0, metavar="S",
-                        help="riccati: time limit for control.hinfsyn in a subprocess (default 30 s)")
+                        help="riccati: time limit in seconds for control.hinfsyn in a subprocess")
+    parser.add_argument("--save", default=None, metavar="DESIGN.json",
+                        help="write the certified design (plant, weights, controller, gamma, certificate) here; "
+                             "use it with --controller-file and 'jointdesign export'")
     add_json_flag(parser)
-    parser.set_defaults(handler=run)
+    parser.set_defaults(handler=run, text=text)
 
 
 def build_problem(args):
@@ -57,12 +65,17 @@ def build_problem(args):
     from hinfdesign.paper.plant import joint_plant
 
     b = args.b_ratio * args.omega_a
-    if args.w1 is None:
+    if args.w1 is None and args.plant is None:
         problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=args.w2, w3=args.w3)
     else:
-        problem = mixed_sensitivity_problem(joint_plant(args.inertia_est), w1=args.w1, w2=args.w2, w3=args.w3,
-                                            label="user weights")
-    closed_form = args.w1 is None and args.w2 is None and args.w3 is None and abs(args.b_ratio - 3.0) <= 1e-12
+        from hinfdesign.paper.weights import sensitivity_weight
+
+        plant = joint_plant(args.inertia_est) if args.plant is None else args.plant
+        w1 = sensitivity_weight(args.omega_a, b) if args.w1 is None else args.w1
+        problem = mixed_sensitivity_problem(plant, w1=w1, w2=args.w2, w3=args.w3,
+                                            label="user plant" if args.plant is not None else "user weights")
+    closed_form = (args.w1 is None and args.plant is None and args.w2 is None and args.w3 is None
+                   and abs(args.b_ratio - 3.0) <= 1e-12)
     return problem, (3.0 / args.omega_a**2 if closed_form else None)
 
 
@@ -74,10 +87,13 @@ def _synthesize(args):
     from hinfdesign.synthesis.registry import synthesize
 
     problem, gamma_analytic = build_problem(args)
-    if args.method == "analytic" and args.w1 is not None:
-        raise InvalidArgumentError("method", "analytic", "used with the Eq. 20 weight only (no --w1/--w2/--w3); "
+    if args.method == "analytic" and (args.w1 is not None or args.plant is not None):
+        raise InvalidArgumentError("method", "analytic", "used with the Eq. 20 weight only (no --plant/--w1/--w2/--w3); "
                                    "use --method youla for other weights")
-    options = {"youla": {"formulation": args.formulation, "basis_size": args.basis, "basis_pole": args.basis_pole},
+    youla = {"formulation": args.formulation, "basis_size": args.basis, "basis_pole": args.basis_pole}
+    if args.method == "auto" and problem.paper is not None and abs(args.b_ratio - 3.0) <= 1e-12:
+        youla = {}  # the closed form: it takes no options
+    options = {"youla": youla, "auto": youla,
                "lmi": {"epsilon": args.epsilon, "backoff": args.backoff},
                "riccati": {"epsilon": args.epsilon, "rho": args.rho, "timeout": args.timeout}}.get(args.method, {})
     started = time.perf_counter()
@@ -88,7 +104,8 @@ def _synthesize(args):
 def run(args) -> dict:
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
-    payload = {"method": args.method if args.method != "youla" else f"youla-{args.formulation}",
+    method = {"youla": f"youla-{args.formulation}", "auto": result.method}.get(args.method, args.method)
+    payload = {"method": method,
                "gamma": result.gamma, "gamma_lower": result.gamma_lower if result.gamma_lower > 0 else None,
                "gamma_analytic": gamma_analytic,
                "gamma_excess": None if gamma_analytic is None else result.gamma / gamma_analytic - 1.0,
@@ -102,4 +119,41 @@ def run(args) -> dict:
                "solve_seconds": result.solve_seconds, "seconds": seconds,
                "options": full["options"], "history": full["history"], "notes": full["notes"],
                "summary": str(result)}
+    if args.save is not None:
+        from studies.design_file import save_design
+
+        expressions = {"plant": args.plant, "w1": args.w1, "w2": args.w2, "w3": args.w3}
+        payload["saved"] = str(save_design(result, args.save, expressions=expressions))
     return payload
+
+
+def text(payload: dict, args) -> str:
+    """Gamma against its bounds, the controllers, the closed loop and the solver, in a few lines."""
+    from studies.cli import text as fmt
+
+    lower = payload["gamma_lower"]
+    bound = payload["gamma_analytic"] if payload["gamma_analytic"] is not None else lower
+    gap = "" if bound in (None, 0) else f" ({fmt.number(payload['gamma'] / bound - 1, 2)} above the " \
+        f"{'closed-form optimum' if payload['gamma_analytic'] is not None else 'lower bound'})"
+    controller, reduced = payload["controller"], payload["controller_reduced"]
+    rows = [("method", f"{payload['method']} ({payload['solver']} {payload['solver_status']}, "
+                       f"{fmt.number(payload['seconds'], 2)} s)"),
+            ("certified gamma", f"{fmt.number(payload['gamma'], 7)}{gap}"),
+            ("lower bound", fmt.number(lower, 7) if lower is not None else "none"),
+            ("closed-form gamma*", fmt.number(payload["gamma_analytic"], 7)
+             if payload["gamma_analytic"] is not None else None),
+            ("peak at", fmt.number(payload["peak_frequency"], unit="rad/s")),
+            ("closed loop", ("stable" if payload["closed_loop_stable"] else "UNSTABLE")
+             + f", poles {fmt.poles(payload['closed_loop_poles'])}"),
+            ("controller", _controller(controller)),
+            ("reduced", f"gamma {fmt.number(payload['gamma_reduced'], 7)}, {_controller(reduced)}"),
+            ("notes", "; ".join(payload["notes"]) if payload["notes"] else None),
+            ("saved", payload.get("saved"))]
+    return "\n".join(fmt.fields(rows))
+
+
+def _controller(record: dict) -> str:
+    from studies.cli import text as fmt
+
+    tf = fmt.transfer_function(record["num"], record["den"])
+    return tf if tf.startswith("order") else f"order {record['order']}: {tf}"

@@ -86,7 +86,7 @@ def run(config, context) -> SectionResult:
     figure = save_figure(fig, context.out_dir, "kinematics",
                          "Joint geometry, actuator lengths (Eqs. 1-2) and Jacobian (Eq. 7) over the valid range",
                          {"gamma_rad": gamma, "rho1_m": rho1, "rho2_m": rho2, "j1_m": jac[:, 0], "j2_m": jac[:, 1]})
-    text = Paragraph(f"Geometry: {geometry}. Valid angle range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg "
+    text = Paragraph(f"Geometry: {geometry.describe()}. Valid angle range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg "
                      "(where the sensor-redundancy rule inverts Eqs. 1-2; derived in allocation/kinematics.py).")
     return SectionResult(name="kinematics", title="Kinematics (Section 3)", blocks=(text, figure), claims=(claim,),
                          data={"angle_range_rad": [lo, hi], "round_trip_error_rad": round_trip,

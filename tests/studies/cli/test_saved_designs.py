@@ -1,0 +1,74 @@
+"""End to end: synth --save -> design/analyze/simulate/sweep --controller-file -> export --format c, compiled."""
+
+import json
+import shutil
+import subprocess
+
+import control
+import numpy as np
+import pytest
+
+from studies.cli.main import main
+
+
+def _json(capsys, *argv):
+    status = main([*argv, "--json"])
+    captured = capsys.readouterr()
+    assert status == 0, captured.err
+    return json.loads(captured.out)
+
+
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    path = tmp_path_factory.mktemp("design") / "lead.json"
+    assert main(["synth", "--method", "analytic", "--save", str(path)]) == 0
+    return path
+
+
+def test_saved_lead_analyses_like_the_paper_controller(capsys, saved):
+    """The saved Eq. 22 controller on the joint: phase margin atan(4/3) = 53.13 deg at omega_a = 15 (Sec. 4)."""
+    out = _json(capsys, "design", "--controller-file", str(saved))
+    assert out["phase_margin_deg"] == pytest.approx(np.degrees(np.arctan(4 / 3)), rel=1e-9)
+    assert out["crossover_rad_s"] == pytest.approx(15.0, rel=1e-9)
+    general = _json(capsys, "analyze", "--controller-file", str(saved))
+    assert general["phase_margin_deg"] == pytest.approx(out["phase_margin_deg"], rel=1e-12)
+
+
+def test_saved_design_simulates_and_sweeps_like_the_paper_controller(capsys, saved):
+    argv = ["--trajectory", "sine", "--amplitude", "0.1", "--duration", "0.5", "--actuator", "ideal"]
+    ours = _json(capsys, "simulate", "--controller-file", str(saved), *argv)
+    paper = _json(capsys, "simulate", "--controller", "hinf", *argv)
+    assert ours["rms_error_rad"] == pytest.approx(paper["rms_error_rad"], rel=1e-6)
+    sweep = _json(capsys, "sweep", "--controllers", "hinf", "--controller-file", str(saved), "--points", "5",
+                  "--frequencies", "50")
+    assert sweep["controllers"]["lead"]["stable_inertia_ratios"] == sweep["controllers"]["hinf"]["stable_inertia_ratios"]
+
+
+def test_export_json_matches_c2d(capsys, saved, tmp_path):
+    out = tmp_path / "lead_tustin.json"
+    _json(capsys, "export", str(saved), "--rate", "500", "--format", "json", "--out", str(out))
+    record = json.loads(out.read_text())
+    stored = json.loads(saved.read_text())["controller"]
+    continuous = control.ss(*(stored[k] for k in ("A", "B", "C", "D")))
+    reference = control.tf(control.c2d(continuous, 1 / 500, "tustin"))
+    den = np.squeeze(reference.den[0][0])
+    assert np.allclose(record["b"], np.squeeze(reference.num[0][0]) / den[0], rtol=1e-9, atol=0)
+    assert np.allclose(record["a"], den / den[0], rtol=1e-9, atol=1e-15)
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
+def test_exported_header_compiles(capsys, saved, tmp_path):
+    header = tmp_path / "lead.h"
+    assert main(["export", str(saved), "--rate", "1000", "--format", "c", "--out", str(header)]) == 0
+    (tmp_path / "main.c").write_text('#include "lead.h"\nint main(void)\n{\n    lead_state s;\n    lead_reset(&s);\n'
+                                     "    return lead_step(&s, 0.0) == 0.0 ? 0 : 1;\n}\n")
+    subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", "-o", str(tmp_path / "drv"), str(tmp_path / "main.c")],
+                   check=True, capture_output=True)
+    assert subprocess.run([str(tmp_path / "drv")]).returncode == 0
+
+
+def test_own_plant_comes_near_its_optimum(capsys):
+    """W1(inf) = 1/2 bounds the optimum from below (S(inf) = 1, strictly proper plant); the design comes within 5 %."""
+    out = _json(capsys, "synth", "--plant", "1/(s*(s+2))", "--w1", "(s/2+5)/(s+0.05)", "--basis-pole", "20")
+    assert out["gamma_lower"] == pytest.approx(0.5, rel=1e-12)
+    assert 0.5 <= out["gamma"] <= 0.5 * 1.05
