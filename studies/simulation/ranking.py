@@ -56,7 +56,7 @@ from dataclasses import dataclass
 from hinfdesign.paper.controllers import paper_controller
 
 from studies.simulation.actuators import HydraulicActuator, IdealActuator
-from studies.simulation.scenarios import PAPER_SCENARIOS, get_scenario
+from studies.simulation.scenarios import PAPER_SCENARIOS, study_scenario
 from studies.simulation.joint import JointParameters, simulate
 from studies.simulation.trajectories import experiment_trajectory
 
@@ -148,11 +148,14 @@ class TrackingComparison:
 
 
 def tracking_comparison(*, scenarios=PAPER_SCENARIOS, effects=tuple(EFFECTS), duration: float | None = None,
-                        seed: int = 0) -> TrackingComparison:
-    """Simulate hinf and pid in each scenario under each effect (module docstring) and compare."""
+                        seed: int = 0, estimate: float = 0.71) -> TrackingComparison:
+    """Simulate hinf and pid in each scenario under each effect (module docstring) and compare.
+
+    ``estimate``: the study's inertia estimate, to which the scenarios are scaled (:func:`study_scenario`).
+    """
     rows = []
     for name in scenarios:
-        scenario = get_scenario(name)
+        scenario = study_scenario(name, estimate)
         controllers = {c: paper_controller(c, inertia_est=scenario.inertia_est) for c in ("hinf", "pid")}
         for effect in effects:
             actuator, rate, move, noise, coulomb, viscous = EFFECTS[effect]

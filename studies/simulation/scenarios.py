@@ -11,7 +11,9 @@ the hats were lost. Two readings exist and both are provided:
   underestimate;
 - ``underestimated``: I_hat = 0.2 with I = 0.71 (I/I_hat = 3.55, loop gain 0.282), unambiguous.
 
-``nominal`` (I = I_hat = 0.71) is the reference case. Every scenario uses the
+``nominal`` (I = I_hat = 0.71) is the reference case. A study with another
+estimate runs the same experiments scaled to it (:func:`study_scenario`: every
+inertia times estimate / 0.71, so each I/I_hat is the paper's). Every scenario uses the
 minimum 2-norm allocation (Section 5) and the experiment-like motion of
 :func:`studies.trajectories.experiment_trajectory`; every report of a scenario
 carries its ``reading``.
@@ -23,7 +25,10 @@ from dataclasses import dataclass
 
 from hinfdesign.validation import require_choice
 
-__all__ = ["Scenario", "SCENARIOS", "PAPER_SCENARIOS", "get_scenario"]
+__all__ = ["Scenario", "SCENARIOS", "PAPER_SCENARIOS", "get_scenario", "study_scenario"]
+
+#: The estimate Section 5's inertias are quoted for.
+_PAPER_ESTIMATE = 0.71
 
 
 @dataclass(frozen=True)
@@ -68,3 +73,21 @@ PAPER_SCENARIOS = ("overestimated", "overestimated-swapped", "underestimated")
 def get_scenario(name: str) -> Scenario:
     """Return the scenario ``name`` (one of :data:`SCENARIOS`)."""
     return SCENARIOS[require_choice("scenario", name, tuple(SCENARIOS))]
+
+
+def study_scenario(name: str, estimate: float = _PAPER_ESTIMATE) -> Scenario:
+    """The scenario ``name`` for a study whose inertia estimate is ``estimate`` (module docstring).
+
+    For the paper's estimate 0.71 it is :func:`get_scenario`'s; otherwise every
+    inertia is scaled by estimate / 0.71, which keeps the paper's ratio I/I_hat.
+    """
+    from hinfdesign.validation import require_positive
+
+    scenario = get_scenario(name)
+    estimate = require_positive("estimate", estimate)
+    if estimate == _PAPER_ESTIMATE:
+        return scenario
+    k = estimate / _PAPER_ESTIMATE
+    return Scenario(scenario.name, scenario.inertia * k, scenario.inertia_est * k,
+                    f"{scenario.reading}; scaled to the study's estimate {estimate:g}: I = {scenario.inertia * k:.4g}, "
+                    f"I_hat = {scenario.inertia_est * k:.4g} (same I/I_hat)", scenario.allocation, scenario.trajectory)

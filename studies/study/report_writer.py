@@ -17,9 +17,11 @@ from studies.study.report_model import FigureRef, Paragraph, SectionResult, Tabl
 __all__ = ["write_report", "format_value"]
 
 _CSS = """body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1150px;margin:2em auto;
-padding:0 1em;line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.92em}
-th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:break-word}
-td:last-child{overflow-wrap:anywhere;min-width:14em}td:first-child{min-width:9em}th{background:#eee}
+padding:0 1em;line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.92em;
+width:100%;table-layout:auto}.wide{display:block;max-width:100%;overflow-x:auto}
+th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:anywhere;
+word-break:break-word;hyphens:auto}th{background:#eee}
+@media (max-width:900px){body{font-size:0.9em}th,td{padding:2px 4px}}
 .holds{color:#176f2c;font-weight:bold}.fails{color:#b00020;font-weight:bold}figure{margin:1.5em 0}
 img{max-width:100%}figcaption{font-size:0.9em;color:#444}code{background:#f4f4f4;padding:0 3px}"""
 
@@ -42,9 +44,16 @@ def format_value(value) -> str:
 
 def write_report(out_dir: Path, *, title: str, preamble: list[Paragraph | Table], sections: list[SectionResult],
                  results: dict) -> dict[str, Path]:
-    """Write the three files into ``out_dir`` and return their paths."""
+    """Write the three files into ``out_dir`` and return their paths.
+
+    The report opens with "N of M claims hold" and the claims that do not.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     claims = [c for s in sections for c in s.claims]
+    failed = [c.id for c in claims if not c.holds]
+    summary = Paragraph(f"**{len(claims) - len(failed)} of {len(claims)} claims hold**"
+                        + (f"; not holding: {', '.join(failed)}." if failed else "."))
+    preamble = [summary, *preamble]
     claims_table = Table(headers=("claim", "paper", "the paper says", "holds", "why, in numbers", "measured"),
                          rows=tuple((c.id, c.source, c.statement, c.holds, c.reason, format_value(c.measured))
                                     for c in claims),
@@ -73,14 +82,19 @@ def _md_block(block) -> list[str]:
         return [block.text, ""]
     if isinstance(block, Table):
         out = [f"*{block.caption}*", ""] if block.caption else []
-        out.append("| " + " | ".join(block.headers) + " |")
+        out.append("| " + " | ".join(_md_cell(h) for h in block.headers) + " |")
         out.append("|" + "---|" * len(block.headers))
         for row in block.rows:
-            out.append("| " + " | ".join(format_value(v).replace("|", "\\|") for v in row) + " |")
+            out.append("| " + " | ".join(_md_cell(format_value(v)) for v in row) + " |")
         return out + [""]
     if isinstance(block, FigureRef):
         return [f"![{block.caption}]({block.png})", "", f"*{block.caption}* (data: `{block.csv}`)", ""]
     raise TypeError(type(block).__name__)
+
+
+def _md_cell(text: str) -> str:
+    """A table cell for Markdown: pipes escaped, line breaks as spaces."""
+    return " ".join(str(text).split()).replace("|", "\\|")
 
 
 def _html(title: str, preamble, body, out_dir: Path) -> str:
@@ -102,7 +116,7 @@ def _html_block(block, out_dir: Path) -> str:
         head = "".join(f"<th>{html.escape(h)}</th>" for h in block.headers)
         rows = "".join("<tr>" + "".join(_html_cell(v) for v in row) + "</tr>" for row in block.rows)
         caption = f"<caption>{html.escape(block.caption)}</caption>" if block.caption else ""
-        return f"<table>{caption}<tr>{head}</tr>{rows}</table>"
+        return f"<div class='wide'><table>{caption}<tr>{head}</tr>{rows}</table></div>"
     if isinstance(block, FigureRef):
         data = base64.b64encode((out_dir / block.png).read_bytes()).decode("ascii")
         return (f"<figure><img alt='{html.escape(block.caption)}' src='data:image/png;base64,{data}'>"
@@ -118,6 +132,9 @@ def _html_cell(value) -> str:
 
 
 def _inline(text: str) -> str:
+    """Markdown's inline code and bold in HTML."""
     escaped = html.escape(text)
     pieces = escaped.split("`")
-    return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(pieces))
+    out = "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(pieces))
+    bold = out.split("**")
+    return "".join(f"<strong>{p}</strong>" if i % 2 else p for i, p in enumerate(bold))

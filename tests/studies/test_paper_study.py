@@ -122,3 +122,83 @@ def test_compare_puts_designs_side_by_side(capsys):
 def test_compare_rejects_unknown_controller(capsys):
     assert main(["compare", "--controllers", "hinf,nope"]) == 2
     assert "controllers=" in capsys.readouterr().err
+
+
+def _cells(row: str) -> int:
+    """Cells of a Markdown table row: the pipes that are not escaped, less one."""
+    return len(re.findall(r"(?<!\\)\|", row)) - 1
+
+
+def test_markdown_tables_have_as_many_cells_in_every_row_as_in_the_header(paper_run):
+    _, out = paper_run
+    lines = (out / "report.md").read_text().splitlines()
+    tables, current = [], []
+    for line in lines + [""]:
+        if line.startswith("|"):
+            current.append(line)
+        elif current:
+            tables.append(current)
+            current = []
+    assert len(tables) >= 5
+    for table in tables:
+        assert {_cells(row) for row in table} == {_cells(table[0])}, table[0]
+
+
+def test_report_opens_with_the_claim_count(paper_run):
+    _, out = paper_run
+    claims = json.loads((out / "results.json").read_text())["claims"]
+    held = sum(c["holds"] for c in claims)
+    markdown = (out / "report.md").read_text()
+    first = next(line for line in markdown.splitlines()[1:] if line.strip())
+    assert first.startswith(f"**{held} of {len(claims)} claims hold**")
+    assert "JointGeometry(" not in markdown
+
+
+CUSTOM_STUDY = """
+[study]
+sections = ["loops", "simulation"]
+[inertia]
+estimate = 0.5
+nominal = 0.71
+[[controllers]]
+name = "hinf"
+kind = "analytic"
+[[controllers]]
+name = "pid"
+kind = "pid"
+[[controllers]]
+name = "lead20"
+kind = "analytic"
+omega_a = 20.0
+[simulation]
+scenarios = ["overestimated", "underestimated"]
+effects = ["ideal"]
+"""
+
+
+def _lead_phase_margin_deg(omega_a: float, gain: float) -> float:
+    """Eq. 22 is C = I_hat omega_a (s + omega_a/3) / (s/(3 omega_a) + 1); on the true inertia I the loop is
+    g omega_a (s + omega_a/3) / (s^2 (s/(3 omega_a) + 1)) with g = I_hat/I. Its crossover solves
+    g omega_a |jw + omega_a/3| = w^2 |jw/(3 omega_a) + 1| and PM = atan(3 w/omega_a) - atan(w/(3 omega_a))."""
+    import math
+
+    from scipy.optimize import brentq
+
+    def gap(w):
+        return gain * omega_a * math.hypot(w, omega_a / 3) - w**2 * math.hypot(w / (3 * omega_a), 1.0)
+
+    w = brentq(gap, 1e-3 * omega_a, 1e3 * omega_a, xtol=1e-14, rtol=1e-15)
+    return math.degrees(math.atan(3 * w / omega_a) - math.atan(w / (3 * omega_a)))
+
+
+def test_claims_of_a_custom_study_are_computed_from_it(tmp_path):
+    run = run_study(parse_study(CUSTOM_STUDY, source="custom.toml"), tmp_path, progress=False)
+    claims = {c.id: c for c in run.claims}
+    margin = claims["hinf_margins"]
+    assert margin.measured["phase_margin_deg"] == pytest.approx(_lead_phase_margin_deg(15.0, 0.5 / 0.71), rel=1e-9)
+    assert "= atan(4/3)" not in margin.reason and "I_hat = 0.5" in margin.reason
+    simulation = run.results["sections"]["simulation"]
+    over = simulation["scenarios"]["overestimated"]
+    assert over["inertia_est"] == 0.5 and over["inertia"] == pytest.approx(0.36 * 0.5 / 0.71, rel=1e-12)
+    assert {"overestimated/lead20", "overestimated/pid-no-ff"} <= set(simulation["runs"])
+    assert f"I_hat = {0.2 * 0.5 / 0.71:.3g}" in claims["pid_underestimated_deteriorates"].statement

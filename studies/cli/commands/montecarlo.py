@@ -136,6 +136,8 @@ def _write(result, out) -> list[str]:
     ax.set_xscale("log")
     ax.set_xlabel("RMS tracking error (rad)")
     ax.set_ylabel("runs (-)")
+    from matplotlib.ticker import MaxNLocator
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.legend(loc="best")
     fig.tight_layout()
     png = out / "montecarlo.png"

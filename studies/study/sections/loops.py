@@ -48,10 +48,11 @@ def run(config, context) -> SectionResult:
     ax.legend()
     fig4 = save_figure(fig, context.out_dir, "figure4_sensitivity", "Sensitivity magnitudes |S| (Figure 4)",
                        {"omega_rad_s": omega, **{f"abs_S_{n}": np.abs(r.sensitivity) for n, r in responses.items()}})
+    phases = {n: _phase_deg(r.loop) for n, r in responses.items()}
     fig, axes = new_figure(2, 1, width=7.0, height=6.0, sharex=True)
     for name, resp in responses.items():
         axes[0, 0].loglog(omega, np.abs(resp.loop), label=name)
-        axes[1, 0].semilogx(omega, np.degrees(np.unwrap(np.angle(resp.loop))), label=name)
+        axes[1, 0].semilogx(omega, phases[name], label=name)
     axes[0, 0].axhline(1.0, color="0.5", lw=0.8)
     axes[1, 0].axhline(-180.0, color="0.5", lw=0.8)
     axes[0, 0].set_ylabel("|L(j omega)|")
@@ -62,13 +63,22 @@ def run(config, context) -> SectionResult:
     bode = save_figure(fig, context.out_dir, "bode_loops", "Bode plots of the loops",
                        {"omega_rad_s": omega,
                         **{f"abs_L_{n}": np.abs(r.loop) for n, r in responses.items()},
-                        **{f"arg_L_deg_{n}": np.degrees(np.unwrap(np.angle(r.loop))) for n, r in responses.items()}})
+                        **{f"arg_L_deg_{n}": phases[n] for n in responses}})
     claims = _claims(analyses, responses, omega, config)
     text = Paragraph("Margins are exact: gain margins from the imaginary-axis crossings of the characteristic "
                      "polynomial, phase margins at the exact crossovers, peaks certified by a Hamiltonian test "
                      "(hinfdesign/analysis.py, hinfdesign/norms.py).")
     return SectionResult(name="loops", title="Loop analysis (Section 4)", blocks=(text, table, fig4, bode),
                          claims=claims, data={n: a.to_dict() for n, a in analyses.items()})
+
+
+def _phase_deg(loop: np.ndarray) -> np.ndarray:
+    """arg L in degrees, unwrapped along the grid, on the branch where the phase at the crossover lies in
+    [-360, 0): the branch the phase margin is read on (PM = 180 + arg L(j w_c)), so a loop with an integrator
+    is drawn from -270 deg, not +90."""
+    phase = np.degrees(np.unwrap(np.angle(loop)))
+    crossover = int(np.argmin(np.abs(np.log(np.abs(loop)))))
+    return phase - 360.0 * math.floor((phase[crossover] + 360.0) / 360.0)
 
 
 def _claims(analyses, responses, omega, config) -> tuple[Claim, ...]:
@@ -88,14 +98,19 @@ def _claims(analyses, responses, omega, config) -> tuple[Claim, ...]:
     if hinf is not None:
         ok = _HINF_PM_RANGE[0] < hinf.phase_margin_deg <= _HINF_PM_RANGE[1] and hinf.gain_margin == math.inf \
             and hinf.gain_margin_lower == 0.0
+        # Eq. 22 on the inertia it was designed for (I = I_hat) crosses over at omega_a with a phase margin of
+        # exactly atan(4/3) (Sec. 4.2); a true inertia other than the estimate moves both.
+        exact = math.isclose(hinf.phase_margin_deg, math.degrees(math.atan(4.0 / 3.0)), rel_tol=1e-9)
+        where = (f"= atan(4/3) at crossover omega_a = {hinf.crossover_rad_s:.4g} rad/s (Eq. 22 with I = I_hat)"
+                 if exact else f"at crossover {hinf.crossover_rad_s:.4g} rad/s (I = {hinf.inertia:g} against "
+                               f"I_hat = {hinf.inertia_est:g}: not Eq. 22's atan(4/3) at omega_a)")
         claims.append(Claim(
             id="hinf_margins", source="Section 4.2",
             statement="The H-infinity (lead) loop has a phase margin a little more than 50 deg and an infinite "
                       "gain margin.",
             measured={"phase_margin_deg": hinf.phase_margin_deg, "gain_margin_upper_db": hinf.gain_margin_db,
                       "gain_margin_lower_db": hinf.gain_margin_lower_db, "crossover_rad_s": hinf.crossover_rad_s},
-            holds=ok, reason=f"phase margin {hinf.phase_margin_deg:.3f} deg = atan(4/3) at crossover omega_a = "
-                             f"{hinf.crossover_rad_s:.4g} rad/s; stable for every gain factor in "
+            holds=ok, reason=f"phase margin {hinf.phase_margin_deg:.3f} deg {where}; stable for every gain factor in "
                              f"({hinf.gain_margin_lower:g}, {hinf.gain_margin:g})"))
     if {"hinf", "pid", "pd"} <= responses.keys() and hinf is not None:
         band = omega <= hinf.crossover_rad_s

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from studies.montecarlo.executors import make_executor
 from studies.study.figures import new_figure, save_figure
@@ -34,6 +35,7 @@ def run(config, context) -> SectionResult:
         columns[f"stable_{name}"] = stable
     axes[0, 0].set_xlabel("log10 RMS tracking error (rad)")
     axes[0, 0].set_ylabel("runs")
+    axes[0, 0].yaxis.set_major_locator(MaxNLocator(integer=True))
     axes[0, 0].set_title(f"{result.samples} random joints (seed {result.seed})")
     axes[0, 0].legend()
     axes[0, 1].set_xlabel("inertia ratio I / I_hat")
