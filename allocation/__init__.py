@@ -11,6 +11,9 @@ Public names are exported lazily: ``import allocation`` loads neither python-con
 """
 
 from hinfdesign._lazy import lazy_exports
+from hinfdesign import _version
+
+__version__ = _version.__version__
 
 _EXPORTS = {
     "NORMS": "allocation.problem",

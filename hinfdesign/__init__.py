@@ -17,6 +17,9 @@ Public names are exported lazily: ``import hinfdesign`` is cheap, and each name 
 """
 
 from hinfdesign._lazy import lazy_exports
+from hinfdesign import _version
+
+__version__ = _version.__version__
 
 _EXPORTS = {
     "LoopAnalysis": "hinfdesign.analysis",

@@ -18,7 +18,6 @@ import argparse
 import os
 import sys
 import warnings
-from importlib import metadata
 
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, JointDesignError, SolverError
 
@@ -52,10 +51,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _version() -> str:
-    try:
-        return metadata.version("jointdesign")
-    except metadata.PackageNotFoundError:  # running from a source tree
-        return "0+unknown"
+    from hinfdesign._version import __version__
+    return __version__
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -31,13 +31,21 @@ __all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_c
 
 @dataclass
 class StudyContext:
-    """What sections share: output folder, flags, and a cache of computed objects."""
+    """What sections share: output folder, flags, a cache of computed objects, and the study's progress bar."""
 
     out_dir: Path
     quick: bool
     seed: int
     controllers: dict[str, JointController]
     cache: dict = field(default_factory=dict)
+    #: Whether sections may show their own bars (None: only on a terminal).
+    progress: bool | None = False
+    bar: object = field(default=None, repr=False)
+
+    def note(self, step: str) -> None:
+        """Show the step a section is at beside the study's bar."""
+        if self.bar is not None:
+            self.bar.set_postfix_str(step, refresh=True)
 
 
 @dataclass(frozen=True)
@@ -99,10 +107,11 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
-                           controllers=build_controllers(config))
-    sections: list[SectionResult] = []
     bar = progress_bar(len(config.study.sections), description="study", enabled=progress)
+    bar.set_postfix_str("designing the controllers", refresh=True)
+    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
+                           controllers=build_controllers(config), progress=progress, bar=bar)
+    sections: list[SectionResult] = []
     for name in config.study.sections:
         bar.set_description(name)
         section_start = time.perf_counter()

@@ -21,7 +21,8 @@ def run(config, context) -> SectionResult:
     executor = make_executor(settings.executor)
     result = monte_carlo(("hinf", "pid"), samples=settings.samples, trajectory=trajectory,
                          duration=trajectory.default_duration, uncertainty=uncertainty,
-                         inertia_est=config.inertia.estimate, seed=context.seed, executor=executor, progress=False)
+                         inertia_est=config.inertia.estimate, seed=context.seed, executor=executor,
+                         progress=context.progress)
     summary = result.summary()
     fig, axes = new_figure(1, 2, width=12.0, height=4.2)
     columns = {"inertia": result.parameters["inertia"]}

@@ -24,8 +24,11 @@ def run(config, context) -> SectionResult:
 
     settings = config.robust
     span = InertiaRange(settings.inertia_min, settings.inertia_max)
-    studies = {method: robust_study(span, method=method, structure=settings.structure,
-                                    simulate_points=settings.simulate_points) for method in settings.methods}
+    studies = {}
+    for method in settings.methods:
+        context.note(f"robust {method}")
+        studies[method] = robust_study(span, method=method, structure=settings.structure,
+                                       simulate_points=settings.simulate_points)
     first = next(iter(studies.values()))
     records = {f"paper {name} (I_hat = geometric mean)": record for name, record in first.baselines.items()}
     controllers = {f"paper {name} (I_hat = geometric mean)": first.controllers[name] for name in first.baselines}

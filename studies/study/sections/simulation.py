@@ -53,6 +53,7 @@ def run(config, context) -> SectionResult:
     for estimate, group in by_estimate.items():
         inertias = np.array([scenarios[n].inertia for n in group])
         for label in labels:
+            context.note(f"{', '.join(group)}: {label}")
             if label == NO_FEEDFORWARD:
                 controller = dataclasses.replace(build_controller(specs["pid"], estimate), feedforward=False)
             else:
@@ -74,6 +75,7 @@ def run(config, context) -> SectionResult:
                            "peak force (N)", "saturated fraction"), rows=tuple(rows),
                   caption=f"Experiment-like motion ({trajectory}), {settings.actuator} actuators, "
                           f"{settings.allocation} allocation, {settings.rate_hz:g} Hz")
+    context.note("effects table")
     comparison = tracking_comparison(scenarios=names, effects=settings.effects, seed=context.seed,
                                      estimate=config.inertia.estimate)
     effect_rows = tuple((r.scenario, r.effect, r.rms_hinf, r.rms_pid, r.better) for r in comparison.rows)

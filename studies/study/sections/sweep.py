@@ -17,11 +17,14 @@ def run(config, context) -> SectionResult:
     settings = config.sweep
     ratios = default_ratios(settings.points, settings.ratio_min, settings.ratio_max)
     omega = np.logspace(-3, 5, settings.frequencies)
+    context.note("linear sweeps")
     sweeps = {name: linear_sweep(c, ratios, omega=omega) for name, c in context.controllers.items()}
     sim_ratios = default_ratios(settings.simulate_points, max(settings.ratio_min, 0.05), min(settings.ratio_max, 20.0))
     trajectory = study_trajectory(config)
-    simulated = {name: simulated_sweep(c, sim_ratios, trajectory, duration=trajectory.default_duration)
-                 for name, c in context.controllers.items()}
+    simulated = {}
+    for name, c in context.controllers.items():
+        context.note(f"simulated sweep: {name}")
+        simulated[name] = simulated_sweep(c, sim_ratios, trajectory, duration=trajectory.default_duration)
     agreement = {name: bool(np.array_equal(s.stable, s.stable_by_eigenvalues)) for name, s in sweeps.items()}
 
     fig, axes = new_figure(2, 2, width=12.0, height=8.0)

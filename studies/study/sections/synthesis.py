@@ -42,12 +42,14 @@ def run(config, context) -> SectionResult:
     sizes = settings.basis_sizes
     rows, youla = [], []
     for size in sizes:
+        context.note(f"youla N = {size}")
         result, seconds = _timed(synthesize, problem, method="youla", basis_size=size, basis_pole=pole)
         youla.append(result)
         rows.append(("youla-socp", f"N = {size}", result.gamma / gamma_star - 1, result.order, result.reduced.order,
                      result.closed_loop_stable, seconds))
     lmi = []
     for eps in settings.epsilons:
+        context.note(f"lmi epsilon = {eps:g}")
         try:
             result, seconds = _timed(synthesize, problem, method="lmi", epsilon=eps)
             lmi.append((eps, result))
@@ -59,6 +61,7 @@ def run(config, context) -> SectionResult:
     if settings.riccati:
         # (epsilon = rho = 0.1 can take control.hinfsyn tens of seconds: peers.md; not in the paper run)
         for eps, rho in ((1e-2, 1e-2), (1e-3, 1e-3)):
+            context.note(f"riccati epsilon = rho = {eps:g}")
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
