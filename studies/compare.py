@@ -3,8 +3,8 @@
 For each controller of a study file (default: the paper study): exact margins
 and stable inertia ratios at the nominal inertia, and the simulated tracking
 and actuator forces in each Section 5 scenario (experiment-like motion, the
-study's actuator and allocation settings, the controller redesigned for each
-scenario's I_hat).
+study's actuator and allocation settings, the scenarios scaled to the study's
+estimate, the controller redesigned for each scenario's I_hat).
 """
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
 
     from studies.simulation.actuators import HydraulicActuator, IdealActuator
     from studies.simulation.allocators import Allocator
-    from studies.simulation.scenarios import get_scenario
+    from studies.simulation.scenarios import study_scenario
     from studies.simulation.joint import JointParameters, simulate
     from studies.montecarlo.executors import progress_bar
     from studies.study.runner import build_controller
@@ -80,20 +80,20 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
         raise InvalidArgumentError("controllers", ",".join(names),
                                    f"at least two of the study's controllers: {', '.join(specs)}")
     scenarios = list(config.simulation.scenarios) if scenarios is None else scenarios
-    scenario_objs = {name: get_scenario(name) for name in scenarios}
+    scenario_objs = {name: study_scenario(name, config.inertia.estimate) for name in scenarios}
     trajectory = study_trajectory(config)
     actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()
     designs = {}
     bar = progress_bar(len(names) * len(scenario_objs), description="compare", enabled=progress)
     for name in names:
-        nominal = build_controller(specs[name], config.inertia.estimate)
+        nominal = build_controller(specs[name], config.inertia.estimate, plant=config.plant.expression)
         analysis = analyze_loop(nominal, inertia=config.inertia.nominal)
         record = {"phase_margin_deg": analysis.phase_margin_deg, "gain_margin_db": analysis.gain_margin_db,
                   "gain_margin_lower_db": analysis.gain_margin_lower_db,
                   "crossover_rad_s": analysis.crossover_rad_s, "peak_sensitivity": analysis.peak_sensitivity,
                   "stable_inertia_ratios": [list(iv) for iv in analysis.stable_inertia_ratios], "tracking": {}}
         for label, scenario in scenario_objs.items():
-            controller = build_controller(specs[name], scenario.inertia_est)
+            controller = build_controller(specs[name], scenario.inertia_est, plant=config.plant.expression)
             result = simulate(controller, JointParameters.batch(inertia=np.array([scenario.inertia])), trajectory,
                               duration=trajectory.default_duration, rate_hz=config.simulation.rate_hz,
                               actuator=actuator, allocator=Allocator(config.simulation.allocation),

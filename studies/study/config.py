@@ -20,7 +20,7 @@ from typing import Any, get_args, get_origin, get_type_hints
 from hinfdesign.errors import InvalidArgumentError
 
 __all__ = [
-    "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "ControllerConfig",
+    "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
     "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory",
     "PAPER_STUDY_PATH",
@@ -51,6 +51,14 @@ class GeometryConfig:
     psi_deg: float = 90.0
     crank_m: float = 0.05
     min_length_m: float = 0.20
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    """The plant G(s) the study's "synthesis" controllers are designed for, as an expression in s
+    (:func:`hinfdesign.synthesis.tf_expression.parse_tf`); the loops section also gives every controller's
+    margins on it. Empty: the joint's 1/(I_hat s^2) (Eq. 11). The simulated joint is always the joint."""
+    expression: str = ""
 
 
 @dataclass(frozen=True)
@@ -141,6 +149,7 @@ class StudyConfig:
     study: StudyMeta = StudyMeta()
     geometry: GeometryConfig = GeometryConfig()
     inertia: InertiaConfig = InertiaConfig()
+    plant: PlantConfig = PlantConfig()
     controllers: tuple[ControllerConfig, ...] = (
         ControllerConfig(name="hinf", kind="analytic"), ControllerConfig(name="pid", kind="pid"),
         ControllerConfig(name="pd", kind="pd"))
@@ -211,6 +220,14 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
             if not isinstance(value, dict):
                 raise StudyFileError(f"{source}, line {_line_of(text, key)}: [{key}] must be a table")
             values[key] = _build(hints[key], value, key, source, text)
+    if "plant" in values and values["plant"].expression:
+        from hinfdesign.synthesis.tf_expression import parse_tf
+
+        try:
+            parse_tf(values["plant"].expression)
+        except InvalidArgumentError as exc:
+            raise StudyFileError(f"{source}, line {_line_of(text, 'expression', 'plant')}: plant.expression: "
+                                 f"{exc}") from None
     return StudyConfig(**values, source=source, source_text=text)
 
 

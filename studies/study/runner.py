@@ -73,8 +73,11 @@ def _pid_poles(scale: float, zeta: float, *, with_integrator: bool):
     return (*pair, complex(-scale)) if with_integrator else tuple(pair)
 
 
-def build_controller(spec: ControllerConfig, inertia_est: float) -> JointController:
-    """A :class:`JointController` from one ``[[controllers]]`` table of a study file."""
+def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str = "") -> JointController:
+    """A :class:`JointController` from one ``[[controllers]]`` table of a study file.
+
+    ``plant``: the study's ``[plant]`` expression, the plant "synthesis" controllers are designed for.
+    """
     if spec.kind == "analytic":
         controller = paper_controller("hinf", inertia_est=inertia_est, omega_a=spec.omega_a)
     elif spec.kind == "pid":
@@ -90,12 +93,13 @@ def build_controller(spec: ControllerConfig, inertia_est: float) -> JointControl
         controller = load_design(spec.file).joint_controller(inertia_est)
     else:
         from studies.study.synthesis import synthesised_controller
-        controller = synthesised_controller(spec, inertia_est)
+        controller = synthesised_controller(spec, inertia_est, plant=plant)
     return JointController(spec.name, controller.feedback, inertia_est, controller.feedforward, controller.design)
 
 
 def build_controllers(config: StudyConfig) -> dict[str, JointController]:
-    return {spec.name: build_controller(spec, config.inertia.estimate) for spec in config.controllers}
+    return {spec.name: build_controller(spec, config.inertia.estimate, plant=config.plant.expression)
+            for spec in config.controllers}
 
 
 def _versions() -> dict[str, str]:

@@ -202,3 +202,39 @@ def test_claims_of_a_custom_study_are_computed_from_it(tmp_path):
     assert over["inertia_est"] == 0.5 and over["inertia"] == pytest.approx(0.36 * 0.5 / 0.71, rel=1e-12)
     assert {"overestimated/lead20", "overestimated/pid-no-ff"} <= set(simulation["runs"])
     assert f"I_hat = {0.2 * 0.5 / 0.71:.3g}" in claims["pid_underestimated_deteriorates"].statement
+
+
+PLANT_STUDY = """
+[study]
+sections = ["loops"]
+[plant]
+expression = "1/(s*(s+2))"
+[[controllers]]
+name = "own"
+kind = "synthesis"
+method = "youla"
+weight = "(s/2+5)/(s+0.05)"
+basis = 8
+"""
+
+
+def test_a_plant_table_is_what_synthesis_controllers_are_designed_for(tmp_path):
+    from studies.study.runner import build_controllers
+
+    config = parse_study(PLANT_STUDY, source="plant.toml")
+    design = build_controllers(config)["own"].design
+    assert list(design.problem.plant.den[0][0]) == [1.0, 2.0, 0.0]
+    assert design.gamma >= design.gamma_lower == pytest.approx(0.5)  # |W1(inf)|, S(inf) = 1
+    run = run_study(config, tmp_path, progress=False)
+    loops = run.results["sections"]["loops"]
+    assert loops["study_plant"]["expression"] == "1/(s*(s+2))"
+    own = loops["study_plant"]["loops"]["own"]
+    assert own["stable"]
+    markdown = (tmp_path / "report.md").read_text()
+    assert "Exact loop margins on the study's plant G(s) = 1/(s*(s+2))" in markdown
+
+
+def test_a_bad_plant_expression_names_its_key_and_line():
+    from studies.study.config import StudyFileError
+    with pytest.raises(StudyFileError, match=r"line 2: plant.expression"):
+        parse_study("[plant]\nexpression = \"1/(s*(s+2)\"\n")

@@ -65,11 +65,30 @@ def run(config, context) -> SectionResult:
                         **{f"abs_L_{n}": np.abs(r.loop) for n, r in responses.items()},
                         **{f"arg_L_deg_{n}": phases[n] for n in responses}})
     claims = _claims(analyses, responses, omega, config)
+    extra, data = (), {n: a.to_dict() for n, a in analyses.items()}
+    if config.plant.expression:
+        extra, data["study_plant"] = _study_plant(config.plant.expression, controllers)
     text = Paragraph("Margins are exact: gain margins from the imaginary-axis crossings of the characteristic "
                      "polynomial, phase margins at the exact crossovers, peaks certified by a Hamiltonian test "
                      "(hinfdesign/analysis.py, hinfdesign/norms.py).")
-    return SectionResult(name="loops", title="Loop analysis (Section 4)", blocks=(text, table, fig4, bode),
-                         claims=claims, data={n: a.to_dict() for n, a in analyses.items()})
+    return SectionResult(name="loops", title="Loop analysis (Section 4)", blocks=(text, table, fig4, bode, *extra),
+                         claims=claims, data=data)
+
+
+def _study_plant(expression: str, controllers) -> tuple[tuple, dict]:
+    """Every controller's exact margins on the study's ``[plant]`` (hinfdesign.plant_loop)."""
+    from hinfdesign.plant_loop import analyze_plant_loop
+    from hinfdesign.synthesis.tf_expression import parse_tf
+
+    plant = parse_tf(expression)
+    analyses = {n: analyze_plant_loop(plant, c.feedback) for n, c in controllers.items()}
+    table = Table(headers=("controller", "stable", "phase margin (deg)", "crossover (rad/s)",
+                           "upper gain margin (dB)", "lower gain margin (dB)", "peak |S|", "peak |T|"),
+                  rows=tuple((n, a.stable, a.phase_margin_deg, a.crossover_rad_s, a.gain_margin_db,
+                              a.gain_margin_lower_db, a.peak_sensitivity, a.peak_complementary)
+                             for n, a in analyses.items()),
+                  caption=f"Exact loop margins on the study's plant G(s) = {expression}")
+    return (table,), {"expression": expression, "loops": {n: a.to_dict() for n, a in analyses.items()}}
 
 
 def _phase_deg(loop: np.ndarray) -> np.ndarray:

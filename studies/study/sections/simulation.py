@@ -55,9 +55,10 @@ def run(config, context) -> SectionResult:
         for label in labels:
             context.note(f"{', '.join(group)}: {label}")
             if label == NO_FEEDFORWARD:
-                controller = dataclasses.replace(build_controller(specs["pid"], estimate), feedforward=False)
+                pid = build_controller(specs["pid"], estimate, plant=config.plant.expression)
+                controller = dataclasses.replace(pid, feedforward=False)
             else:
-                controller = build_controller(specs[label], estimate)
+                controller = build_controller(specs[label], estimate, plant=config.plant.expression)
             result = simulate(controller, JointParameters.batch(inertia=inertias), trajectory, duration=duration,
                               rate_hz=settings.rate_hz, actuator=actuator, allocator=Allocator(settings.allocation),
                               seed=context.seed)
