@@ -7,8 +7,9 @@ import argparse
 __all__ = ["HelpFormatter", "examples"]
 
 
-class HelpFormatter(argparse.RawDescriptionHelpFormatter):
-    """Descriptions and epilogs as written; ``(default: X)`` after every option whose default means something.
+class HelpFormatter(argparse.HelpFormatter):
+    """Descriptions wrapped, example epilogs as written; ``(default: X)`` after every option whose default means
+    something.
 
     Like :class:`argparse.ArgumentDefaultsHelpFormatter`, but silent for
     defaults of None and False (an option that is off, or computed) and for
@@ -18,6 +19,11 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
     def __init__(self, prog, indent_increment=2, max_help_position=32, width=None):
         super().__init__(prog, indent_increment=indent_increment, max_help_position=max_help_position,
                          width=width)
+
+    def _fill_text(self, text, width, indent):
+        if text.startswith("examples:"):
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
 
     def _get_help_string(self, action):
         text = action.help or ""
