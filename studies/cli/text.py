@@ -13,6 +13,7 @@ Python and numpy values.
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 
 __all__ = ["MAX_WIDTH", "number", "value", "poles", "polynomial", "transfer_function", "intervals", "table",
@@ -174,8 +175,6 @@ def table(rows: Sequence[Sequence], headers: Sequence[str] | None = None, *, ind
 
 def fields(pairs: Iterable[tuple[str, object]], *, indent: int = 0) -> list[str]:
     """``name   value`` lines with the names padded to one width (None values are skipped, long values wrapped)."""
-    import textwrap
-
     pairs = [(k, v if isinstance(v, str) else value(v)) for k, v in pairs if v is not None]
     width = max((len(k) for k, _ in pairs), default=0)
     lines = []

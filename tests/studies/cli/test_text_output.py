@@ -20,7 +20,11 @@ def _text(capsys, argv):
     return out
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+# One case per text form; these two repeat the text of robust_youla and synth_youla at a few seconds each.
+TEXT_CASES = sorted(set(CASES) - {"robust_structured", "synth_riccati"})
+
+
+@pytest.mark.parametrize("name", TEXT_CASES)
 def test_every_golden_case_prints_readable_text(capsys, name):
     out = _text(capsys, CASES[name].split())
     lines = out.splitlines()
