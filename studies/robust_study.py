@@ -120,7 +120,7 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
 
     ``progress``: a bar on stderr over the four steps (design, its record, two baselines); None: on a terminal.
     """
-    from studies.montecarlo.executors import progress_bar
+    from studies.montecarlo.executors import progress_bar, ticking
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.robust.robust_youla import robust_youla_design
     from hinfdesign.robust.robustness import InertiaRange
@@ -132,33 +132,34 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
     method = require_choice("method", method, METHODS)
     weight = sensitivity_weight(omega_a)
     bar = progress_bar(4, description=f"robust {method}: design", enabled=progress)
-    if method == "youla":
-        result = robust_youla_design(rng, omega_a=omega_a, max_control_sensitivity=max_control_sensitivity,
-                                     basis_size=basis_size)
-        details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
-        structure = None
-    else:
-        result = structured_design(rng, structure=structure, omega_a=omega_a, starts=starts,
-                                   max_control_sensitivity=max_control_sensitivity)
-        details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
-    bar.update(1)
-    bar.set_description(f"robust {method}: analysis")
-    design = {"controller": controller_record(result.controller, rng, weight=weight,
-                                              simulate_points=simulate_points)}
-    design.update({k: design["controller"][k] for k in ("gamma_nominal", "worst_case_gamma", "worst_case_inertia",
-                                                         "stable_inertia_ratios", "robustly_stable")})
-    bar.update(1)
-    bar.set_description(f"robust {method}: baselines")
-    i_hat = rng.geometric_mean
-    baselines = {}
-    controllers = {"design": result.controller}
-    for name, label in (("hinf", "lead"), ("pid", "pid")):
-        baseline = paper_controller(name, inertia_est=i_hat, omega_a=omega_a)
-        controllers[label] = baseline
-        record = controller_record(baseline, rng, weight=weight, simulate_points=simulate_points)
-        record["designed_for"] = f"I_hat = sqrt({rng.minimum:g} * {rng.maximum:g}) = {i_hat:.6g}"
-        baselines[label] = record
+    with ticking(bar):
+        if method == "youla":
+            result = robust_youla_design(rng, omega_a=omega_a, max_control_sensitivity=max_control_sensitivity,
+                                         basis_size=basis_size)
+            details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
+            structure = None
+        else:
+            result = structured_design(rng, structure=structure, omega_a=omega_a, starts=starts,
+                                       max_control_sensitivity=max_control_sensitivity)
+            details = {k: v for k, v in result.to_dict().items() if k != "worst_case"}
         bar.update(1)
+        bar.set_description(f"robust {method}: analysis")
+        design = {"controller": controller_record(result.controller, rng, weight=weight,
+                                                  simulate_points=simulate_points)}
+        design.update({k: design["controller"][k] for k in ("gamma_nominal", "worst_case_gamma", "worst_case_inertia",
+                                                             "stable_inertia_ratios", "robustly_stable")})
+        bar.update(1)
+        bar.set_description(f"robust {method}: baselines")
+        i_hat = rng.geometric_mean
+        baselines = {}
+        controllers = {"design": result.controller}
+        for name, label in (("hinf", "lead"), ("pid", "pid")):
+            baseline = paper_controller(name, inertia_est=i_hat, omega_a=omega_a)
+            controllers[label] = baseline
+            record = controller_record(baseline, rng, weight=weight, simulate_points=simulate_points)
+            record["designed_for"] = f"I_hat = sqrt({rng.minimum:g} * {rng.maximum:g}) = {i_hat:.6g}"
+            baselines[label] = record
+            bar.update(1)
     bar.close()
     return RobustStudy(method=method, structure=structure, inertia_range=(rng.minimum, rng.maximum),
                        design=design, baselines=baselines, details=details, controllers=controllers)

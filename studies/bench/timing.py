@@ -40,7 +40,8 @@ def _announce(calls: int, names) -> None:
     bar = _BAR.get()
     if bar is not None:
         bar.total = (bar.total or 0) + calls
-        bar.set_postfix_str(", ".join(names), refresh=True)
+        text = ", ".join(names)
+        bar.set_postfix_str(text if len(text) <= 40 else text[:37] + "...", refresh=True)
 
 
 def _tick() -> None:

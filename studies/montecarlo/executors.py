@@ -13,13 +13,15 @@ Results never depend on the executor: tasks carry their own seeds
   is given. Needs the optional extra ``jointdesign[dask]``.
 
 :func:`progress_bar` returns a tqdm bar on stderr (disabled when stderr is not a terminal,
-unless forced).
+unless forced); :func:`ticking` keeps its elapsed time moving through a long step.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+import threading
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -27,7 +29,7 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_choice
 
 __all__ = ["EXECUTOR_NAMES", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor",
-           "progress_bar", "dask_available"]
+           "progress_bar", "ticking", "dask_available"]
 
 EXECUTOR_NAMES = ("serial", "process", "dask")
 
@@ -47,6 +49,28 @@ def progress_bar(total: int, *, description: str = "", enabled: bool | None = No
 
     disable = (not sys.stderr.isatty()) if enabled is None else not enabled
     return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False)
+
+
+@contextlib.contextmanager
+def ticking(bar, *, interval: float = 1.0):
+    """Redraw ``bar`` every ``interval`` seconds while the block runs (a shown bar only), so that its elapsed
+    time moves during a step that takes long."""
+    if getattr(bar, "disable", True):
+        yield bar
+        return
+    stop = threading.Event()
+
+    def redraw():
+        while not stop.wait(interval):
+            bar.refresh()
+
+    thread = threading.Thread(target=redraw, name="progress-ticker", daemon=True)
+    thread.start()
+    try:
+        yield bar
+    finally:
+        stop.set()
+        thread.join()
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from pathlib import Path
 from hinfdesign.paper.controllers import JointController, paper_controller
 from hinfdesign.paper.servo import pd_design, servo_pid_design
 
-from studies.montecarlo.executors import progress_bar
+from studies.montecarlo.executors import progress_bar, ticking
 from studies.jsonio import dumps, to_jsonable
 from studies.versions import package_versions
 from studies.study.report_model import Paragraph, SectionResult
@@ -116,15 +116,16 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, 
     context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
                            controllers=build_controllers(config), progress=progress, bar=bar)
     sections: list[SectionResult] = []
-    for name in config.study.sections:
-        bar.set_description(name)
-        section_start = time.perf_counter()
-        module = importlib.import_module(f"studies.study.sections.{name}")
-        result = module.run(config, context)
-        sections.append(SectionResult(name=result.name, title=result.title, blocks=result.blocks,
-                                      claims=result.claims, data=result.data,
-                                      seconds=time.perf_counter() - section_start))
-        bar.update(1)
+    with ticking(bar):
+        for name in config.study.sections:
+            bar.set_description(name)
+            section_start = time.perf_counter()
+            module = importlib.import_module(f"studies.study.sections.{name}")
+            result = module.run(config, context)
+            sections.append(SectionResult(name=result.name, title=result.title, blocks=result.blocks,
+                                          claims=result.claims, data=result.data,
+                                          seconds=time.perf_counter() - section_start))
+            bar.update(1)
     bar.close()
     seconds = time.perf_counter() - start
     results = {

@@ -57,3 +57,20 @@ def test_benchmark_bar_counts_every_timed_call(monkeypatch):
 def test_bars_are_off_when_stderr_is_not_a_terminal(capsys):
     bar = executors.progress_bar(3, description="x")
     assert bar.disable
+
+
+def test_a_ticking_bar_is_redrawn_during_a_long_step():
+    import time
+
+    class Bar:
+        disable, refreshes = False, 0
+
+        def refresh(self):
+            Bar.refreshes += 1
+
+    with executors.ticking(Bar(), interval=0.02):
+        time.sleep(0.2)
+    assert Bar.refreshes >= 3
+    count = Bar.refreshes
+    time.sleep(0.1)
+    assert Bar.refreshes == count  # the ticker stopped with the block

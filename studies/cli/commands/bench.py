@@ -105,6 +105,8 @@ def _handler(target: str, module_name: str, add_arguments):
         from studies.bench.timing import progress
 
         module = importlib.import_module(module_name)
-        with progress(f"bench {target}", enabled=False if args.no_progress else None):
+        from studies.montecarlo.executors import ticking
+
+        with progress(f"bench {target}", enabled=False if args.no_progress else None) as bar, ticking(bar):
             return BenchReport(module.run(**{name: getattr(args, name) for name in names}))
     return handler
