@@ -3,8 +3,8 @@
 For each controller of a study file (default: the paper study): exact margins
 and stable inertia ratios at the nominal inertia, and the simulated tracking
 and actuator forces in each Section 5 scenario (experiment-like motion, the
-study's actuator and allocation settings, the controller redesigned for each
-scenario's I_hat).
+study's actuator and allocation settings, the scenarios scaled to the study's
+estimate, the controller redesigned for each scenario's I_hat).
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ def _fmt(value) -> str:
     return f"{value:.4g}"
 
 
-def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
+def compare_designs(config, *, names=None, scenarios=None, progress: bool | None = False) -> DesignComparison:
     """Compare the controllers ``names`` of the study ``config`` (module docstring).
 
     Parameters
@@ -73,6 +73,8 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
     scenarios : sequence of str, optional
         Section 5 scenario names; default those of ``config.simulation``.
 
+    progress : bool or None
+        A bar on stderr over the simulations (None: only on a terminal).
     Returns
     -------
     DesignComparison
@@ -90,8 +92,9 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
 
     from studies.simulation.actuators import HydraulicActuator, IdealActuator
     from studies.simulation.allocators import Allocator
-    from studies.simulation.scenarios import get_scenario
+    from studies.simulation.scenarios import study_scenario
     from studies.simulation.joint import JointParameters, simulate
+    from studies.montecarlo.executors import progress_bar
     from studies.study.runner import build_controller
     from studies.study.config import study_trajectory
 
@@ -102,24 +105,27 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
         raise InvalidArgumentError("controllers", ",".join(names),
                                    f"at least two of the study's controllers: {', '.join(specs)}")
     scenarios = list(config.simulation.scenarios) if scenarios is None else scenarios
-    scenario_objs = {name: get_scenario(name) for name in scenarios}
+    scenario_objs = {name: study_scenario(name, config.inertia.estimate) for name in scenarios}
     trajectory = study_trajectory(config)
     actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()
     designs = {}
+    bar = progress_bar(len(names) * len(scenario_objs), description="compare", enabled=progress)
     for name in names:
-        nominal = build_controller(specs[name], config.inertia.estimate)
+        nominal = build_controller(specs[name], config.inertia.estimate, plant=config.plant.expression)
         analysis = analyze_loop(nominal, inertia=config.inertia.nominal)
         record = {"phase_margin_deg": analysis.phase_margin_deg, "gain_margin_db": analysis.gain_margin_db,
                   "gain_margin_lower_db": analysis.gain_margin_lower_db,
                   "crossover_rad_s": analysis.crossover_rad_s, "peak_sensitivity": analysis.peak_sensitivity,
                   "stable_inertia_ratios": [list(iv) for iv in analysis.stable_inertia_ratios], "tracking": {}}
         for label, scenario in scenario_objs.items():
-            controller = build_controller(specs[name], scenario.inertia_est)
+            controller = build_controller(specs[name], scenario.inertia_est, plant=config.plant.expression)
             result = simulate(controller, JointParameters.batch(inertia=np.array([scenario.inertia])), trajectory,
                               duration=trajectory.default_duration, rate_hz=config.simulation.rate_hz,
                               actuator=actuator, allocator=Allocator(config.simulation.allocation),
                               seed=config.study.seed, record=False)
             record["tracking"][label] = result.metrics.run(0)
+            bar.update(1)
         designs[name] = record
+    bar.close()
     return DesignComparison(designs=designs, scenarios={k: v.to_dict() for k, v in scenario_objs.items()},
                             trajectory=str(trajectory))

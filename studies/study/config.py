@@ -20,7 +20,7 @@ from typing import Any, get_args, get_origin, get_type_hints
 from hinfdesign.errors import InvalidArgumentError
 
 __all__ = [
-    "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "ControllerConfig",
+    "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
     "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory",
     "PAPER_STUDY_PATH",
@@ -54,6 +54,14 @@ class GeometryConfig:
 
 
 @dataclass(frozen=True)
+class PlantConfig:
+    """The plant G(s) the study's "synthesis" controllers are designed for, as an expression in s
+    (:func:`hinfdesign.synthesis.tf_expression.parse_tf`); the loops section also gives every controller's
+    margins on it. Empty: the joint's 1/(I_hat s^2) (Eq. 11). The simulated joint is always the joint."""
+    expression: str = ""
+
+
+@dataclass(frozen=True)
 class InertiaConfig:
     estimate: float = 0.71
     nominal: float = 0.71
@@ -61,7 +69,8 @@ class InertiaConfig:
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """One design: kind "analytic" (Eq. 22), "pid", "pd", or "synthesis" (numerical, with method and weight)."""
+    """One design: kind "analytic" (Eq. 22), "pid", "pd", "synthesis" (numerical, with method and weight),
+    or "file" (a design saved by ``jointdesign synth --save``, read from ``file``; its feedback is fixed)."""
     name: str = ""
     kind: str = "analytic"
     omega_a: float = 15.0
@@ -70,6 +79,7 @@ class ControllerConfig:
     method: str = "youla"
     weight: str = ""
     basis: int = 32
+    file: str = ""
 
 
 @dataclass(frozen=True)
@@ -139,6 +149,7 @@ class StudyConfig:
     study: StudyMeta = StudyMeta()
     geometry: GeometryConfig = GeometryConfig()
     inertia: InertiaConfig = InertiaConfig()
+    plant: PlantConfig = PlantConfig()
     controllers: tuple[ControllerConfig, ...] = (
         ControllerConfig(name="hinf", kind="analytic"), ControllerConfig(name="pid", kind="pid"),
         ControllerConfig(name="pd", kind="pd"))
@@ -153,7 +164,7 @@ class StudyConfig:
 
 
 _CHOICES = {
-    ("controllers", "kind"): ("analytic", "pid", "pd", "synthesis"),
+    ("controllers", "kind"): ("analytic", "pid", "pd", "synthesis", "file"),
     ("controllers", "method"): ("youla", "lmi"),
     ("simulation", "actuator"): ("hydraulic", "ideal"),
     ("simulation", "allocation"): ("two-norm", "inf-norm", "qp", "preload"),
@@ -247,6 +258,14 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
             if not isinstance(value, dict):
                 raise StudyFileError(f"{source}, line {_line_of(text, key)}: [{key}] must be a table")
             values[key] = _build(hints[key], value, key, source, text)
+    if "plant" in values and values["plant"].expression:
+        from hinfdesign.synthesis.tf_expression import parse_tf
+
+        try:
+            parse_tf(values["plant"].expression)
+        except InvalidArgumentError as exc:
+            raise StudyFileError(f"{source}, line {_line_of(text, 'expression', 'plant')}: plant.expression: "
+                                 f"{exc}") from None
     return StudyConfig(**values, source=source, source_text=text)
 
 

@@ -10,17 +10,16 @@ from __future__ import annotations
 
 import importlib
 import math
-import platform
 import time
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path
 
 from hinfdesign.paper.controllers import JointController, paper_controller
 from hinfdesign.paper.servo import pd_design, servo_pid_design
 
-from studies.montecarlo.executors import progress_bar
+from studies.montecarlo.executors import progress_bar, ticking
 from studies.jsonio import dumps, to_jsonable
+from studies.versions import package_versions
 from studies.study.report_model import Paragraph, SectionResult
 from studies.study.report_writer import write_report
 from studies.study.config import ControllerConfig, StudyConfig, config_to_dict
@@ -28,18 +27,25 @@ from studies.study.config import ControllerConfig, StudyConfig, config_to_dict
 __all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_controllers", "split_timings",
            "TIMING_KEYS"]
 
-_PACKAGES = ("jointdesign", "numpy", "scipy", "control", "cvxpy", "clarabel", "matplotlib", "daqp")
 
 
 @dataclass
 class StudyContext:
-    """What sections share: output folder, flags, and a cache of computed objects."""
+    """What sections share: output folder, flags, a cache of computed objects, and the study's progress bar."""
 
     out_dir: Path
     quick: bool
     seed: int
     controllers: dict[str, JointController]
     cache: dict = field(default_factory=dict)
+    #: Whether sections may show their own bars (None: only on a terminal).
+    progress: bool | None = False
+    bar: object = field(default=None, repr=False)
+
+    def note(self, step: str) -> None:
+        """Show the step a section is at beside the study's bar."""
+        if self.bar is not None:
+            self.bar.set_postfix_str(step, refresh=True)
 
 
 @dataclass(frozen=True)
@@ -67,7 +73,7 @@ def _pid_poles(scale: float, zeta: float, *, with_integrator: bool):
     return (*pair, complex(-scale)) if with_integrator else tuple(pair)
 
 
-def build_controller(spec: ControllerConfig, inertia_est: float) -> JointController:
+def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str = "") -> JointController:
     """A :class:`JointController` from one ``[[controllers]]`` table of a study file.
 
     Parameters
@@ -77,6 +83,8 @@ def build_controller(spec: ControllerConfig, inertia_est: float) -> JointControl
     inertia_est : float
         I_hat.
 
+    plant : str
+        The study's ``[plant]`` expression, the plant "synthesis" controllers are designed for.
     Returns
     -------
     JointController
@@ -92,9 +100,12 @@ def build_controller(spec: ControllerConfig, inertia_est: float) -> JointControl
         design = pd_design(poles=_pid_poles(spec.pole_scale_rad_s, spec.zeta, with_integrator=False),
                            inertia_est=inertia_est)
         controller = JointController("pd", design.controller, inertia_est, design=design)
+    elif spec.kind == "file":
+        from studies.design_file import load_design
+        controller = load_design(spec.file).joint_controller(inertia_est)
     else:
         from studies.study.synthesis import synthesised_controller
-        controller = synthesised_controller(spec, inertia_est)
+        controller = synthesised_controller(spec, inertia_est, plant=plant)
     return JointController(spec.name, controller.feedback, inertia_est, controller.feedforward, controller.design)
 
 
@@ -110,20 +121,16 @@ def build_controllers(config: StudyConfig) -> dict[str, JointController]:
     -------
     dict of str to JointController
     """
-    return {spec.name: build_controller(spec, config.inertia.estimate) for spec in config.controllers}
+    return {spec.name: build_controller(spec, config.inertia.estimate, plant=config.plant.expression)
+            for spec in config.controllers}
 
 
 def _versions() -> dict[str, str]:
-    out = {"python": platform.python_version()}
-    for name in _PACKAGES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            out[name] = "not installed"
-    return out
+    return package_versions()
 
 
-def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, progress: bool = True) -> StudyRun:
+def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
+              progress: bool | None = None) -> StudyRun:
     """Run every section the study names and write report.md, report.html and results.json.
 
     Parameters
@@ -134,8 +141,8 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, 
         The report directory (created).
     quick : bool
         Recorded in the report (the ``[quick]`` overrides are applied when loading).
-    progress : bool
-        Show a progress bar.
+    progress : bool or None
+        Show a progress bar (None: only on a terminal).
 
     Returns
     -------
@@ -145,19 +152,21 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
-                           controllers=build_controllers(config))
-    sections: list[SectionResult] = []
     bar = progress_bar(len(config.study.sections), description="study", enabled=progress)
-    for name in config.study.sections:
-        bar.set_description(name)
-        section_start = time.perf_counter()
-        module = importlib.import_module(f"studies.study.sections.{name}")
-        result = module.run(config, context)
-        sections.append(SectionResult(name=result.name, title=result.title, blocks=result.blocks,
-                                      claims=result.claims, data=result.data,
-                                      seconds=time.perf_counter() - section_start))
-        bar.update(1)
+    bar.set_postfix_str("designing the controllers", refresh=True)
+    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
+                           controllers=build_controllers(config), progress=progress, bar=bar)
+    sections: list[SectionResult] = []
+    with ticking(bar):
+        for name in config.study.sections:
+            bar.set_description(name)
+            section_start = time.perf_counter()
+            module = importlib.import_module(f"studies.study.sections.{name}")
+            result = module.run(config, context)
+            sections.append(SectionResult(name=result.name, title=result.title, blocks=result.blocks,
+                                          claims=result.claims, data=result.data,
+                                          seconds=time.perf_counter() - section_start))
+            bar.update(1)
     bar.close()
     seconds = time.perf_counter() - start
     results = {
