@@ -19,8 +19,7 @@ __all__ = ["write_report", "format_value"]
 _CSS = """body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1150px;margin:2em auto;
 padding:0 1em;line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.92em;
 width:100%;table-layout:auto}.wide{display:block;max-width:100%;overflow-x:auto}
-th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:anywhere;
-word-break:break-word;hyphens:auto}th{background:#eee}
+th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:anywhere;min-width:5.5em}th{background:#eee}
 @media (max-width:900px){body{font-size:0.9em}th,td{padding:2px 4px}}
 .holds{color:#176f2c;font-weight:bold}.fails{color:#b00020;font-weight:bold}figure{margin:1.5em 0}
 img{max-width:100%}figcaption{font-size:0.9em;color:#444}code{background:#f4f4f4;padding:0 3px}"""

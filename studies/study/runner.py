@@ -242,7 +242,7 @@ def _readings() -> list[Paragraph]:
         "Readings and defaults the paper does not give. Section 5's OCR lost the hats on I: the "
         "'overestimated inertia' experiment is read both as I = 0.36 with I_hat = 0.71 (as written) and as "
         "I_hat = 0.36 with I = 0.71 (as the order of the numbers suggests); the underestimated one is "
-        "I_hat = 0.2 with I = 0.71. Eqs. 13 and 16-17 are reconstructed in hinfdesign/servo.py and Eq. 10 in "
+        "I_hat = 0.2 with I = 0.71. Eqs. 13 and 16-17 are reconstructed in hinfdesign/paper/servo.py and Eq. 10 in "
         "allocation/closed_forms.py. The joint geometry (psi = 90 deg, r = 0.05 m, k = 0.20 m), the PID poles "
         "(a pair with zeta = 0.9 and a real pole, all of modulus 10 rad/s, chosen to give the paper's margins) "
         "and the actuator model (force loop from 100 Hz at 20 N to 50 Hz at 510 N) are this toolkit's defaults.")]

@@ -127,7 +127,7 @@ def _claims(analyses, responses, omega, config) -> tuple[Claim, ...]:
             measured={"gain_margin_lower_db": pid.gain_margin_lower_db, "gain_margin_upper_db": pid.gain_margin_db,
                       "phase_margin_deg": pid.phase_margin_deg},
             holds=ok, reason=f"lower gain margin {pid.gain_margin_lower_db:.2f} dB (no upper limit), phase margin "
-                             f"{pid.phase_margin_deg:.2f} deg, from the poles chosen in hinfdesign/servo.py"))
+                             f"{pid.phase_margin_deg:.2f} deg, from the poles chosen in hinfdesign/paper/servo.py"))
     if hinf is not None:
         ok = _HINF_PM_RANGE[0] < hinf.phase_margin_deg <= _HINF_PM_RANGE[1] and hinf.gain_margin == math.inf \
             and hinf.gain_margin_lower == 0.0
