@@ -2,22 +2,29 @@
 
 Weights are typed on the command line as rational expressions, e.g.
 ``"(s/15+1)^3/(s^2*(s/45+1))"``. This module parses them by recursive descent
-over the grammar::
+over Python's own arithmetic grammar (the Python Language Reference, section
+"Expressions": the power operator binds tighter than a unary minus on its left
+and is right-associative, so ``-s**2 == -(s**2)`` and ``2**3**2 == 2**9``)::
 
     expr    := term (("+" | "-") term)*
-    term    := power (("*" | "/" | <implicit>) power)*
-    power   := unary (("^" | "**") integer)?
-    unary   := ("+" | "-") unary | primary
+    term    := factor (("*" | "/" | <implicit>) factor)*
+    factor  := ("+" | "-") factor | power
+    power   := primary (("^" | "**") factor)?
     primary := number | "s" | "(" expr ")"
 
-Implicit multiplication (``"2s"``, ``"(s+1)(s+2)"``) is accepted. Each node
-evaluates to a rational function held as a pair of real polynomials (highest
-power first); nothing else can be named or executed. Exact factors ``s`` shared
-by numerator and denominator are cancelled; no other cancellation is attempted.
+``^`` and ``**`` both mean power; an exponent must be a constant integer of at
+most ``MAX_EXPONENT`` in magnitude. Implicit multiplication (``"2s"``,
+``"(s+1)(s+2)"``) is accepted, but not between two numbers (``"1 2"``), and a
+number must be one literal (``"1.2.3"`` is refused). Nesting is bounded by
+``MAX_DEPTH`` and the text by ``MAX_LENGTH`` characters. Each node evaluates to
+a rational function held as a pair of real polynomials (highest power first);
+nothing else can be named or executed. Exact factors ``s`` shared by numerator
+and denominator are cancelled; no other cancellation is attempted.
 """
 
 from __future__ import annotations
 
+import math
 import re
 
 import control
@@ -25,18 +32,24 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 
-__all__ = ["parse_tf", "parse_rational"]
+__all__ = ["parse_tf", "parse_rational", "MAX_LENGTH", "MAX_DEPTH", "MAX_EXPONENT"]
 
-_TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?)|(\*\*|[-+*/^()s]))")
-_MAX_LENGTH = 1000
-_MAX_EXPONENT = 64
+_NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+_TOKEN = re.compile(rf"\s*(?:({_NUMBER})|(\*\*|[-+*/^()s]))")
+MAX_LENGTH = 1000
+MAX_DEPTH = 100
+MAX_EXPONENT = 64
+# A literal must be 0 or of a magnitude whose products with others stay normal floats.
+_LITERAL_RANGE = (1e-100, 1e100)
 
 _ALLOWED = "a rational expression in s using numbers, + - * / ^ and parentheses, e.g. '(s/15+1)^3/(s^2*(s/45+1))'"
 
 
 class _Parser:
-    def __init__(self, text: str):
+    def __init__(self, text: str, name: str):
         self.text = text
+        self.name = name
+        self.depth = 0
         self.tokens: list[tuple[str, str, int]] = []
         position = 0
         stripped = text.rstrip()
@@ -44,14 +57,17 @@ class _Parser:
             match = _TOKEN.match(stripped, position)
             if match is None:
                 self._fail(f"unexpected character {stripped[position].strip() or 'space'!r} at position {position}")
-            kind = "num" if match.group(1) is not None else match.group(2)
-            self.tokens.append((kind, match.group(1) or match.group(2), match.start(1) if match.group(1) else
-                                match.start(2)))
+            if match.group(1) is not None:
+                if match.end() < len(stripped) and (stripped[match.end()] in ".eE" or stripped[match.end()].isdigit()):
+                    self._fail(f"malformed number at position {match.start(1)}")
+                self.tokens.append(("num", match.group(1), match.start(1)))
+            else:
+                self.tokens.append((match.group(2), match.group(2), match.start(2)))
             position = match.end()
         self.index = 0
 
     def _fail(self, why: str):
-        raise InvalidArgumentError("expression", self.text, f"{_ALLOWED} ({why})")
+        raise InvalidArgumentError(self.name, self.text, f"{_ALLOWED} ({why})")
 
     def _peek(self) -> str | None:
         return self.tokens[self.index][0] if self.index < len(self.tokens) else None
@@ -60,6 +76,11 @@ class _Parser:
         token = self.tokens[self.index]
         self.index += 1
         return token
+
+    def _enter(self) -> None:
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            self._fail(f"nested more than {MAX_DEPTH} levels deep")
 
     def parse(self) -> tuple[np.ndarray, np.ndarray]:
         if not self.tokens:
@@ -78,12 +99,14 @@ class _Parser:
         return value
 
     def _term(self):
-        value = self._power()
+        value = self._factor()
         while self._peek() in ("*", "/", "num", "s", "("):
             op = self._peek()
             if op in ("*", "/"):
                 self._take()
-            other = self._power()
+            elif op == "num" and self.tokens[self.index - 1][0] == "num":
+                self._fail(f"two numbers in a row at position {self.tokens[self.index][2]}")
+            other = self._factor()
             if op == "/":
                 if not np.any(other[0]):
                     self._fail("division by zero")
@@ -91,33 +114,34 @@ class _Parser:
             value = (np.polymul(value[0], other[0]), np.polymul(value[1], other[1]))
         return value
 
-    def _power(self):
-        base = self._unary()
-        if self._peek() in ("^", "**"):
-            self._take()
-            sign = 1
-            if self._peek() in ("-", "+"):
-                sign = -1 if self._take()[0] == "-" else 1
-            if self._peek() != "num":
-                self._fail("an exponent must be an integer")
-            text = self._take()[1]
-            if not text.isdigit() or int(text) > _MAX_EXPONENT:
-                self._fail(f"exponent {text!r} must be an integer in [-{_MAX_EXPONENT}, {_MAX_EXPONENT}]")
-            k = int(text)
-            num, den = (np.polynomial.polynomial.polypow(p[::-1], k)[::-1] for p in base)
-            if sign < 0:
-                if not np.any(num):
-                    self._fail("zero raised to a negative power")
-                num, den = den, num
-            base = (num, den)
-        return base
-
-    def _unary(self):
+    def _factor(self):
         if self._peek() in ("+", "-"):
+            self._enter()
             op = self._take()[0]
-            num, den = self._unary()
+            num, den = self._factor()
+            self.depth -= 1
             return (-num if op == "-" else num, den)
-        return self._primary()
+        return self._power()
+
+    def _power(self):
+        base = self._primary()
+        if self._peek() not in ("^", "**"):
+            return base
+        position = self._take()[2]
+        self._enter()
+        exponent = self._factor()
+        self.depth -= 1
+        k = _constant(exponent)
+        if k is None or k != round(k) or abs(k) > MAX_EXPONENT:
+            self._fail(f"the exponent at position {position} must be a constant integer in "
+                       f"[-{MAX_EXPONENT}, {MAX_EXPONENT}]")
+        k = int(round(k))
+        num, den = (np.polynomial.polynomial.polypow(p[::-1], abs(k))[::-1] for p in base)
+        if k < 0:
+            if not np.any(num):
+                self._fail("zero raised to a negative power")
+            num, den = den, num
+        return num, den
 
     def _primary(self):
         kind = self._peek()
@@ -125,16 +149,31 @@ class _Parser:
             self._fail("unexpected end of expression")
         token = self._take()
         if kind == "num":
-            return np.array([float(token[1])]), np.array([1.0])
+            value = float(token[1])
+            if value != 0.0 and not _LITERAL_RANGE[0] <= value <= _LITERAL_RANGE[1]:
+                self._fail(f"the number {token[1]!r} at position {token[2]} must be 0 or of a magnitude in "
+                           f"[{_LITERAL_RANGE[0]:g}, {_LITERAL_RANGE[1]:g}]")
+            return np.array([value]), np.array([1.0])
         if kind == "s":
             return np.array([1.0, 0.0]), np.array([1.0])
         if kind == "(":
+            self._enter()
             value = self._expr()
             if self._peek() != ")":
                 self._fail(f"missing ')' for '(' at position {token[2]}")
             self._take()
+            self.depth -= 1
             return value
         self._fail(f"unexpected {token[1]!r} at position {token[2]}")
+
+
+def _constant(value) -> float | None:
+    """The value of a rational function that does not depend on s, else None."""
+    num, den = _trim(np.asarray(value[0], dtype=float)), _trim(np.asarray(value[1], dtype=float))
+    if num.size == 1 and den.size == 1 and den[0] != 0.0:
+        out = num[0] / den[0]
+        return float(out) if math.isfinite(out) else None
+    return None
 
 
 def _add(a, b):
@@ -148,11 +187,19 @@ def _trim(poly: np.ndarray) -> np.ndarray:
     return poly[nz[0]:] if nz.size else np.zeros(1)
 
 
-def parse_rational(expression: str) -> tuple[np.ndarray, np.ndarray]:
+def parse_rational(expression: str, *, name: str = "expression") -> tuple[np.ndarray, np.ndarray]:
     """Parse ``expression`` into (numerator, denominator) coefficients, highest power first.
 
     The denominator is normalised to a unit leading coefficient and exact
     common factors ``s`` are cancelled.
+
+    Parameters
+    ----------
+    expression : str
+        The rational function of s (grammar in the module docstring).
+    name : str, optional
+        How the caller names the expression (an argument or a command-line flag such as ``"--w2"``); error
+        messages use it.
 
     Raises
     ------
@@ -165,27 +212,30 @@ def parse_rational(expression: str) -> tuple[np.ndarray, np.ndarray]:
     >>> num.tolist(), den.tolist()
     ([2.0, 2.0], [1.0, 2.0, 0.0, 0.0])
     """
-    if not isinstance(expression, str) or len(expression) > _MAX_LENGTH:
-        raise InvalidArgumentError("expression", expression, f"a string of at most {_MAX_LENGTH} characters")
-    num, den = _Parser(expression).parse()
+    if not isinstance(expression, str) or len(expression) > MAX_LENGTH:
+        raise InvalidArgumentError(name, expression, f"a string of at most {MAX_LENGTH} characters")
+    with np.errstate(all="ignore"):  # overflow is reported below as an error, not as a warning
+        num, den = _Parser(expression, name).parse()
     num, den = _trim(np.asarray(num, dtype=float)), _trim(np.asarray(den, dtype=float))
     if not np.any(den):
-        raise InvalidArgumentError("expression", expression, f"{_ALLOWED} (the denominator is identically zero)")
+        raise InvalidArgumentError(name, expression, f"{_ALLOWED} (the denominator is identically zero)")
     while num.size > 1 and den.size > 1 and num[-1] == 0.0 and den[-1] == 0.0:
         num, den = num[:-1], den[:-1]
     if not np.all(np.isfinite(num)) or not np.all(np.isfinite(den)):
-        raise InvalidArgumentError("expression", expression, f"{_ALLOWED} (coefficients overflow)")
+        raise InvalidArgumentError(name, expression, f"{_ALLOWED} (coefficients overflow)")
     lead = den[0]
     return num / lead, den / lead
 
 
-def parse_tf(expression: str) -> control.TransferFunction:
+def parse_tf(expression: str, *, name: str = "expression") -> control.TransferFunction:
     """Parse ``expression`` (a rational function of s) into a ``control.TransferFunction``.
+
+    ``name`` is how the caller names the expression in error messages (see :func:`parse_rational`).
 
     Examples
     --------
     >>> parse_tf("(s/15+1)^3/(s^2*(s/45+1))").den[0][0].tolist()[-2:]
     [0.0, 0.0]
     """
-    num, den = parse_rational(expression)
+    num, den = parse_rational(expression, name=name)
     return control.tf(num, den)

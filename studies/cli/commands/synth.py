@@ -54,13 +54,16 @@ def register(subparsers) -> None:
 
 def build_problem(args):
     from hinfdesign.synthesis.problem import mixed_sensitivity_problem, paper_problem
+    from hinfdesign.synthesis.tf_expression import parse_tf
     from hinfdesign.paper.plant import joint_plant
 
+    w1, w2, w3 = (None if text is None else parse_tf(text, name=flag)
+                  for flag, text in (("--w1", args.w1), ("--w2", args.w2), ("--w3", args.w3)))
     b = args.b_ratio * args.omega_a
-    if args.w1 is None:
-        problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=args.w2, w3=args.w3)
+    if w1 is None:
+        problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=w2, w3=w3)
     else:
-        problem = mixed_sensitivity_problem(joint_plant(args.inertia_est), w1=args.w1, w2=args.w2, w3=args.w3,
+        problem = mixed_sensitivity_problem(joint_plant(args.inertia_est), w1=w1, w2=w2, w3=w3,
                                             label="user weights")
     closed_form = args.w1 is None and args.w2 is None and args.w3 is None and abs(args.b_ratio - 3.0) <= 1e-12
     return problem, (3.0 / args.omega_a**2 if closed_form else None)

@@ -42,3 +42,32 @@ def test_rejects_what_is_not_a_rational_expression(text):
 def test_parse_tf_returns_a_transfer_function():
     system = parse_tf("1/(s+2)")
     assert complex(system(0)) == pytest.approx(0.5)
+
+
+def test_unary_minus_binds_looser_than_power():
+    # (-s^2+1)/(s+2)^2 = (1-s)(1+s)/(s+2)^2: zeros at s = +-1 (not +-j), double pole at -2.
+    num, den = parse_rational("(-s^2+1)/(s+2)^2")
+    np.testing.assert_allclose(np.sort(np.roots(num)), [-1.0, 1.0])
+    np.testing.assert_allclose(den, [1.0, 4.0, 4.0])
+
+
+@pytest.mark.parametrize("text, why", [
+    ("1.2.3", "malformed number"), ("2e", "malformed number"), ("1e5e3", "malformed number"),
+    ("1 2", "two numbers in a row"), ("s^s", "constant integer"), ("s^(1/2)", "constant integer"),
+    ("1e300*s", "magnitude"), ("1e-320+s", "magnitude"),
+])
+def test_rejects_malformed_numbers_and_exponents(text, why):
+    with pytest.raises(InvalidArgumentError, match=why):
+        parse_rational(text)
+
+
+@pytest.mark.parametrize("text", ["(" * 200 + "s" + ")" * 200, "-" * 300 + "s", "s" + "^1" * 200])
+def test_deep_nesting_is_refused_by_name_not_by_recursion(text):
+    with pytest.raises(InvalidArgumentError, match=r"^--w2=.*nested more than 100 levels"):
+        parse_rational(text, name="--w2")
+
+
+def test_nesting_within_the_bound_is_parsed():
+    num, den = parse_rational("(" * 90 + "s+1" + ")" * 90)
+    np.testing.assert_allclose(num, [1.0, 1.0])
+    np.testing.assert_allclose(den, [1.0])
