@@ -20,9 +20,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-__all__ = ["RobustStudy", "robust_study", "controller_record", "METHODS"]
+__all__ = ["RobustStudy", "robust_study", "controller_record", "METHODS", "MAX_SIMULATE_POINTS"]
 
 METHODS = ("youla", "structured")
+#: Most inertias simulated across the range: the worst RMS error over a 1-D range is found with far fewer,
+#: and each one adds a simulated joint to the batch of every controller.
+MAX_SIMULATE_POINTS = 1000
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,19 @@ def _tracking(controller, inertia_range, points: int) -> dict:
             "worst_rms_error_rad": float(np.max(rms)) if np.all(stable) else math.inf}
 
 
+def _require_simulation_fits(points) -> None:
+    """Refuse ``simulate_points`` beyond MAX_SIMULATE_POINTS or this machine's time, before any design."""
+    from hinfdesign.errors import InvalidArgumentError
+    from studies.resources import require_resources, simulation_seconds
+    from studies.simulation.trajectories import experiment_trajectory
+
+    if isinstance(points, bool) or not isinstance(points, int) or not 0 <= points <= MAX_SIMULATE_POINTS:
+        raise InvalidArgumentError("simulate_points", points, f"an integer in [0, {MAX_SIMULATE_POINTS}]")
+    steps = experiment_trajectory().default_duration * 1000.0
+    require_resources("simulate_points", points, what=f"3 controllers on {points} inertias",
+                      seconds=3 * simulation_seconds(steps, points))
+
+
 def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead", omega_a: float = 15.0,
                  max_control_sensitivity: float | None = None, starts: int = 4, basis_size: int = 16,
                  simulate_points: int = 5) -> RobustStudy:
@@ -115,6 +131,7 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
 
     rng = InertiaRange.of(inertia_range)
     method = require_choice("method", method, METHODS)
+    _require_simulation_fits(simulate_points)
     weight = sensitivity_weight(omega_a)
     if method == "youla":
         result = robust_youla_design(rng, omega_a=omega_a, max_control_sensitivity=max_control_sensitivity,

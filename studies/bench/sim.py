@@ -18,11 +18,13 @@ Extrapolated references are marked as such (``items_per_call`` < the workload).
 
 from __future__ import annotations
 
+from hinfdesign.errors import InvalidArgumentError
 
-__all__ = ["run", "TARGETS_S"]
+__all__ = ["run", "TARGETS_S", "CASES"]
 
 #: Targets of issue 5 on one core, seconds.
 TARGETS_S = {"single": 0.5, "batch": 20.0, "sweep": 1.0}
+CASES = tuple(TARGETS_S)
 
 
 
@@ -38,7 +40,9 @@ def run(*, repeats: int = 3, batch: int = 1000, reference_runs: int = 3, ratios:
     from studies.bench.timing import time_side_by_side
     from studies.simulation.trajectories import experiment_trajectory
 
-    cases = [c.strip() for c in cases.split(",") if c.strip()]
+    cases = [c.strip() for c in str(cases).split(",") if c.strip()]
+    if not cases or any(c not in CASES for c in cases):
+        raise InvalidArgumentError("cases", ",".join(cases), "a comma-separated subset of " + ", ".join(CASES))
     pid = paper_controller("pid")
     traj = experiment_trajectory()
     payload: dict = {"targets_s": TARGETS_S, "cases": {}}

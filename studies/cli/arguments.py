@@ -1,28 +1,57 @@
-"""argparse types and flags shared by the subcommands (one line of error each, named by argparse)."""
+"""argparse types, shared flags and call-site helpers of the subcommands (one line of error each).
+
+The numeric types refuse magnitudes whose products underflow or overflow a
+double (outside [``MIN_MAGNITUDE``, ``MAX_MAGNITUDE``], zero excepted where
+zero is allowed): no physical quantity of this toolkit needs them, and the
+arithmetic on them is what turns into NaN, inf or a hung solver.
+:func:`flags` renames a library error after the command-line flag it came
+from; :func:`output_directory` and :func:`output_file` check an ``--out``
+path before any computing starts.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import math
+import tempfile
+from pathlib import Path
 
-__all__ = ["finite_float", "positive_float", "positive_int", "add_json_flag", "inertia_range"]
+import numpy as np
+
+from hinfdesign.errors import InvalidArgumentError
+
+__all__ = ["finite_float", "positive_float", "positive_int", "seed", "add_json_flag", "inertia_range", "flags",
+           "output_directory", "output_file", "MIN_MAGNITUDE", "MAX_MAGNITUDE"]
+
+MIN_MAGNITUDE = 1e-150
+MAX_MAGNITUDE = 1e150
+_SEED_LIMIT = 2**63
 
 
 def finite_float(text: str) -> float:
-    """argparse type: a finite real number (rejects nan and inf)."""
+    """argparse type: a finite real number, 0 or of a magnitude in [MIN_MAGNITUDE, MAX_MAGNITUDE]."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if value != value or value in (float("inf"), float("-inf")):
+    if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a finite number")
+    if value != 0.0 and not MIN_MAGNITUDE <= abs(value) <= MAX_MAGNITUDE:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be 0 or of a magnitude in "
+                                         f"[{MIN_MAGNITUDE:g}, {MAX_MAGNITUDE:g}]")
     return value
 
 
 def positive_float(text: str) -> float:
-    """argparse type: a finite number > 0."""
-    value = finite_float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a finite number > 0")
+    """argparse type: a number in [MIN_MAGNITUDE, MAX_MAGNITUDE]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not MIN_MAGNITUDE <= value <= MAX_MAGNITUDE:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be a finite number > 0 in "
+                                         f"[{MIN_MAGNITUDE:g}, {MAX_MAGNITUDE:g}]")
     return value
 
 
@@ -37,6 +66,17 @@ def positive_int(text: str) -> int:
     return value
 
 
+def seed(text: str) -> int:
+    """argparse type: a random seed, an integer in [0, 2**63)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if not 0 <= value < _SEED_LIMIT:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be an integer in [0, 2**63)")
+    return value
+
+
 def add_json_flag(parser: argparse.ArgumentParser) -> None:
     """Add the ``--json`` flag every subcommand shares."""
     parser.add_argument("--json", action="store_true", help="print one strict JSON object on stdout")
@@ -44,10 +84,74 @@ def add_json_flag(parser: argparse.ArgumentParser) -> None:
 
 def inertia_range(text: str):
     """argparse type: ``A:B`` with 0 < A <= B, as an :class:`~hinfdesign.robust.inertia_range.InertiaRange`."""
-    from hinfdesign.errors import InvalidArgumentError
     from hinfdesign.robust.inertia_range import InertiaRange
 
+    try:
+        low, high = (float(part) for part in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be 'A:B' with 0 < A <= B") from None
+    if not (MIN_MAGNITUDE <= low <= high <= MAX_MAGNITUDE):
+        raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be 'A:B' with {MIN_MAGNITUDE:g} <= A <= B <= "
+                                         f"{MAX_MAGNITUDE:g}")
     try:
         return InertiaRange.from_text(text)
     except InvalidArgumentError:
         raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be 'A:B' with 0 < A <= B") from None
+
+
+@contextlib.contextmanager
+def flags(**names: str):
+    """Re-raise an :class:`InvalidArgumentError` about library argument ``name`` as one about its flag.
+
+    ``with flags(gamma="--angle", weight="--blend"): ...`` at the call site where the
+    command passes the flag's value to the library.
+    """
+    try:
+        yield
+    except InvalidArgumentError as exc:
+        flag = names.get(getattr(exc, "name", ""))
+        if flag is None or type(exc) is not InvalidArgumentError:
+            raise
+        raise InvalidArgumentError(flag, _plain(exc.value), exc.allowed) from None
+
+
+def _plain(value):
+    """A 0-d or one-element array as its number, so a message shows ``5.0``, not ``array(5.)``."""
+    if isinstance(value, np.ndarray) and value.size == 1:
+        return value.reshape(()).item()
+    return value
+
+
+def output_directory(flag: str, path) -> Path:
+    """Create the output directory ``path`` (and its parents) now and check that files can be written in it."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InvalidArgumentError(flag, str(path), "a directory (a file of that name exists)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        raise InvalidArgumentError(flag, str(path), f"a directory that can be created and written "
+                                                    f"({exc.strerror or exc})") from None
+    return out
+
+
+def output_file(flag: str, path, *, inputs: dict | None = None) -> Path:
+    """Check that the file ``path`` can be written (its folder exists and is writable, it is not an input)."""
+    out = Path(path)
+    if out.is_dir():
+        raise InvalidArgumentError(flag, str(path), "a file name (a directory of that name exists)")
+    for input_flag, input_path in (inputs or {}).items():
+        if input_path is not None and out.exists() and out.resolve() == Path(input_path).resolve():
+            raise InvalidArgumentError(flag, str(path), f"a file other than the input {input_flag}")
+    parent = out.parent
+    if not parent.is_dir():
+        raise InvalidArgumentError(flag, str(path), "a file in an existing directory")
+    try:
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as exc:
+        raise InvalidArgumentError(flag, str(path), f"a file in a writable directory ({exc.strerror or exc})") \
+            from None
+    return out

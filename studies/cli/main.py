@@ -6,7 +6,8 @@ the JSON payload, or a result object with ``to_dict()`` (JSON) and ``__str__`` (
 
 Exit status: 0 on success, 1 when a design or a solve fails, 2 on bad input,
 always with one line on stderr and never a traceback (``--traceback`` shows it
-for debugging).
+for debugging). Warnings the library raises on the way become the result's
+``notes`` (for a dict payload) and at most one ``note:`` line on stderr.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from importlib import metadata
 
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, JointDesignError, SolverError
@@ -77,7 +79,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help(sys.stderr)
             return 2
-        payload = args.handler(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            payload = args.handler(args)
+        payload = _with_notes(payload, _notes(caught))
         if getattr(args, "json", False):
             print(dumps(payload))
         elif isinstance(payload, dict):
@@ -99,6 +104,28 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except Exception as exc:  # an internal error: still one line, exit 1
         return _fail(exc, 1, show_traceback, prefix="internal error: ")
+
+
+_QUIET = (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning)
+
+
+def _notes(caught) -> list[str]:
+    """The distinct messages of the warnings a command raised (no source lines), in order."""
+    messages = [" ".join(str(w.message).split()) for w in caught if not issubclass(w.category, _QUIET)]
+    return list(dict.fromkeys(m for m in messages if m))
+
+
+def _with_notes(payload, notes: list[str]):
+    """Add the warnings to a dict payload's ``notes`` and say so in one line on stderr."""
+    if not notes:
+        return payload
+    more = f" (and {len(notes) - 1} more)" if len(notes) > 1 else ""
+    if isinstance(payload, dict):
+        existing = payload.get("notes")
+        payload = {**payload, "notes": [*(existing if isinstance(existing, list) else []), *notes]}
+        more += "; see the result's notes" if more else ""
+    print(f"jointdesign: note: {notes[0]}{more}", file=sys.stderr)
+    return payload
 
 
 def _fail(exc: BaseException, status: int, show_traceback: bool, prefix: str = "") -> int:

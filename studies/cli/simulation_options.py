@@ -2,9 +2,18 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import finite_float, positive_float
+from studies.cli.arguments import finite_float, positive_float, seed
 
-__all__ = ["add_simulation_arguments", "simulation_options"]
+__all__ = ["add_simulation_arguments", "simulation_options", "SIMULATION_FLAGS"]
+
+#: Library argument names of the simulator and its parts -> the flags above that set them.
+SIMULATION_FLAGS = {
+    "amplitude": "--amplitude", "frequency": "--frequency", "move_time": "--move-time", "csv": "--csv",
+    "preload": "--preload", "rate_limit": "--rate-limit", "duration": "--duration", "rate": "--rate",
+    "rate_hz": "--rate", "velocity_filter_hz": "--velocity-filter", "length_noise": "--noise",
+    "coulomb_friction": "--coulomb", "viscous_friction": "--viscous", "disturbance": "--disturbance",
+    "seed": "--seed",
+}
 
 
 def add_simulation_arguments(parser, *, single: bool = True) -> None:
@@ -36,7 +45,7 @@ def add_simulation_arguments(parser, *, single: bool = True) -> None:
         parser.add_argument("--viscous", type=finite_float, default=0.0, metavar="NMS", help="viscous friction")
         parser.add_argument("--disturbance", type=finite_float, default=0.0, metavar="NM",
                             help="constant disturbance torque")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (and samples)")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of the sensor noise (and samples)")
 
 
 def simulation_options(args) -> dict:

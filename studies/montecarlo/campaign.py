@@ -21,9 +21,13 @@ import numpy as np
 
 from hinfdesign.validation import require_in_range, require_positive
 
+from studies.resources import require_resources, simulation_seconds
+
 __all__ = ["Uncertainty", "MonteCarloResult", "monte_carlo", "summarise"]
 
 _QUANTILES = (0.05, 0.5, 0.95)
+# Bytes per sample of the drawn parameters, and of each controller's metrics.
+_SAMPLE_BYTES = 100
 
 
 @dataclass(frozen=True)
@@ -124,6 +128,12 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     if not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidArgumentError("chunk_size", chunk_size, "an integer >= 1")
     executor = SerialExecutor() if executor is None else executor
+    rate_hz = require_positive("rate_hz", options.get("rate_hz", 1000.0))
+    steps = require_positive("duration", duration) * rate_hz
+    chunks = len(controllers) * math.ceil(samples / chunk_size)
+    require_resources("samples", samples, what=f"{chunks} chunks of {chunk_size} joints, {steps:.0f} steps each",
+                      memory_bytes=samples * _SAMPLE_BYTES * (1 + len(controllers)),
+                      seconds=chunks * simulation_seconds(steps, chunk_size) / getattr(executor, "worker_count", 1))
     root = np.random.SeedSequence(seed)
     param_seq, noise_seq = root.spawn(2)
     params = uncertainty.draw(np.random.default_rng(param_seq), samples, inertia_est)

@@ -18,8 +18,11 @@ unless forced).
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sys
+import threading
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -30,15 +33,32 @@ __all__ = ["EXECUTOR_NAMES", "SerialExecutor", "ProcessExecutor", "DaskExecutor"
            "progress_bar", "dask_available"]
 
 EXECUTOR_NAMES = ("serial", "process", "dask")
+#: Seconds a Dask scheduler has to answer before the run is refused.
+DASK_CONNECT_SECONDS = 5.0
+
+
+@contextlib.contextmanager
+def _signals_interrupt():
+    """While a pool runs, SIGTERM interrupts the main thread as Ctrl-C does, so the pool is shut down."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def dask_available() -> bool:
     """Whether ``dask.distributed`` can be imported (the optional extra ``dask``)."""
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    import importlib.util
+
+    return importlib.util.find_spec("distributed") is not None
 
 
 def progress_bar(total: int, *, description: str = "", enabled: bool | None = None):
@@ -93,12 +113,23 @@ class ProcessExecutor:
 
         context = multiprocessing.get_context("spawn")  # no fork of a threaded parent
         results: list = [None] * len(tasks)
-        with ProcessPoolExecutor(max_workers=self.worker_count, mp_context=context) as pool:
-            futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
-            for future in as_completed(futures):
-                results[futures[future]] = future.result()
-                if progress:
-                    progress(1)
+        with _signals_interrupt():
+            pool = ProcessPoolExecutor(max_workers=self.worker_count, mp_context=context)
+            try:
+                futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
+                for future in as_completed(futures):
+                    results[futures[future]] = future.result()
+                    if progress:
+                        progress(1)
+            except BaseException:  # an error, Ctrl-C or SIGTERM: stop the workers now, not after their tasks
+                workers = list((getattr(pool, "_processes", None) or {}).values())
+                pool.shutdown(wait=False, cancel_futures=True)
+                for worker in workers:
+                    worker.terminate()
+                for worker in workers:
+                    worker.join(timeout=5)
+                raise
+            pool.shutdown()
         return results
 
     def __str__(self) -> str:
@@ -118,14 +149,28 @@ class DaskExecutor:
             raise InvalidArgumentError("executor", "dask", "an installed executor: pip install 'jointdesign[dask]'")
 
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, LocalCluster
 
         cluster = None
-        if self.scheduler is None:
-            cluster = LocalCluster(n_workers=self.workers or 1, threads_per_worker=1, host="127.0.0.1",
-                                   dashboard_address=None, processes=True)
+        with _signals_interrupt():
+            if self.scheduler is None:
+                cluster = LocalCluster(n_workers=self.workers or 1, threads_per_worker=1, host="127.0.0.1",
+                                       dashboard_address=None, processes=True)
+            try:
+                client = Client(cluster if cluster is not None else self.scheduler, timeout=DASK_CONNECT_SECONDS)
+            except (OSError, TimeoutError, ValueError) as exc:
+                if cluster is not None:
+                    cluster.close()
+                raise InvalidArgumentError("scheduler", self.scheduler, f"the address of a Dask scheduler that "
+                                           f"answers within {DASK_CONNECT_SECONDS:g} s ({type(exc).__name__})") \
+                    from None
+            return self._run(client, cluster, fn, tasks, progress)
+
+    def _run(self, client, cluster, fn, tasks, progress) -> list:
+        from distributed import as_completed
+
         try:
-            with Client(cluster if cluster is not None else self.scheduler) as client:
+            with client:
                 futures = client.map(fn, list(tasks), pure=False)
                 index = {f.key: i for i, f in enumerate(futures)}
                 results: list = [None] * len(futures)

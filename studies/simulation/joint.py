@@ -56,6 +56,7 @@ from studies.simulation.actuators import HydraulicActuator
 from studies.simulation.allocators import Allocator
 from studies.simulation.discretize import discretize_controller
 from studies.simulation.trajectories import TrajectorySamples, check_within_range
+from studies.resources import require_resources, simulation_seconds
 
 __all__ = ["JointParameters", "TrackingMetrics", "SimulationResult", "simulate", "FRICTION_VELOCITY"]
 
@@ -64,6 +65,9 @@ FRICTION_VELOCITY = 1e-3
 _GROWTH_FACTOR = 2.0
 _GROWTH_FLOOR_RAD = 1e-3
 _LIMIT_CYCLE_SATURATION = 0.5
+# Bytes held per time step: the reference and its temporaries; and per joint and step when recording.
+_REFERENCE_BYTES = 64
+_RECORD_BYTES = 40
 
 
 @dataclass(frozen=True, eq=False)
@@ -202,6 +206,9 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     steps = int(round(duration * rate_hz))
     if steps < 2:
         raise InvalidArgumentError("duration", duration, f"at least two samples at {rate_hz:g} Hz")
+    require_resources("rate_hz", rate_hz, what=f"{steps} steps of {parameters.size} joints",
+                      memory_bytes=steps * (_REFERENCE_BYTES + (_RECORD_BYTES * parameters.size if record else 0)),
+                      seconds=simulation_seconds(steps, parameters.size))
     time = np.arange(steps) * dt
     ref = trajectory.sample(time)
     check_within_range(ref, geometry)

@@ -27,6 +27,9 @@ __all__ = [
 ]
 
 PAPER_STUDY_PATH = Path(__file__).resolve().parents[1] / "paper.toml"
+#: Largest study file, and most entries of a list or of [[controllers]] (each entry is a design or a run).
+MAX_STUDY_BYTES = 1_000_000
+MAX_ENTRIES = 32
 SECTION_NAMES = ("kinematics", "allocation", "loops", "synthesis", "sweep", "simulation", "montecarlo", "robust")
 
 
@@ -174,9 +177,16 @@ def load_study(path: str | Path, *, quick: bool = False, source: str | None = No
     """Read and validate a study file (see module docstring); ``source`` names it in messages and reports."""
     path = Path(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_STUDY_BYTES:
+            raise StudyFileError(f"study file {str(path)!r} has {size} bytes: a study file has at most "
+                                 f"{MAX_STUDY_BYTES} bytes")
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc.strerror}") from None
+        raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise StudyFileError(f"study file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason}); "
+                             f"a study file is TOML") from None
     return parse_study(text, source=str(path) if source is None else source, quick=quick)
 
 
@@ -200,6 +210,9 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
         if key == "controllers":
             if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
                 raise StudyFileError(f"{source}, line {_line_of(text, key)}: controllers must be [[controllers]] tables")
+            if len(value) > MAX_ENTRIES:
+                raise StudyFileError(f"{source}, line {_line_of(text, key)}: {len(value)} [[controllers]] tables: "
+                                     f"at most {MAX_ENTRIES}")
             values[key] = tuple(_build(ControllerConfig, v, "controllers", source, text) for v in value)
             names = [c.name for c in values[key]]
             if len(set(names)) != len(names) or "" in names:
@@ -242,6 +255,12 @@ def _coerce(value, hint, label: str):
 def _check_range(table: str, key: str, value, where: str) -> None:
     choices = _CHOICES.get(("controllers" if table == "controllers" else table, key))
     items = value if isinstance(value, tuple) else (value,)
+    if isinstance(value, tuple):
+        if len(value) > MAX_ENTRIES:
+            raise StudyFileError(f"{where}: {table}.{key} has {len(value)} entries: at most {MAX_ENTRIES}")
+        repeated = [v for i, v in enumerate(value) if v in value[:i]]
+        if repeated:
+            raise StudyFileError(f"{where}: {table}.{key} lists {repeated[0]!r} twice: each entry at most once")
     if choices is not None:
         bad = [v for v in items if v not in choices]
         if bad:

@@ -43,13 +43,36 @@ from hinfdesign.paper.controllers import JointController
 from hinfdesign.numerics.polynomials import tf_coefficients
 from hinfdesign.validation import require_finite_array
 
-__all__ = ["LinearSweep", "linear_sweep", "default_ratios", "default_frequencies"]
+__all__ = ["LinearSweep", "linear_sweep", "default_ratios", "default_frequencies", "require_sweep_fits"]
 
 _CHUNK = 256  # ratios per block of the ratios x grid arrays (2 MB: stays in cache)
 _STEP_POINTS = 1000
 _SETTLING_BAND = 0.02
 _HORIZON_TIME_CONSTANTS = 12.0
 _HALF_POWER = 1.0 / math.sqrt(2.0)
+
+
+# Bytes held at once per (ratio, frequency) pair of a block and per ratio (its step response of _STEP_POINTS
+# samples and the tests on it dominate); seconds per pair (about 10 ns measured, doubled).
+_PAIR_BYTES = 32
+_RATIO_BYTES = 24 * _STEP_POINTS
+_PAIR_SECONDS = 2e-8
+
+
+def require_sweep_fits(ratios: int, frequencies: int, *, names: tuple[str, str] = ("ratios", "omega")) -> None:
+    """Refuse a sweep of ``ratios`` x ``frequencies`` that does not fit this machine (:mod:`studies.resources`).
+
+    ``names`` name the two sizes in the message: the frequencies are judged first (one block of ratios over
+    them), then the ratios.
+    """
+    from studies.resources import require_resources
+
+    what = f"{ratios} ratios x {frequencies} frequencies"
+    block = min(ratios, _CHUNK) * frequencies * _PAIR_BYTES + frequencies * _PAIR_BYTES
+    require_resources(names[1], frequencies, what=what, memory_bytes=block,
+                      seconds=min(ratios, _CHUNK) * frequencies * _PAIR_SECONDS)
+    require_resources(names[0], ratios, what=what, memory_bytes=block + ratios * _RATIO_BYTES,
+                      seconds=ratios * frequencies * _PAIR_SECONDS)
 
 
 def default_ratios(points: int = 2001, ratio_min: float = 0.01, ratio_max: float = 100.0) -> np.ndarray:
@@ -101,6 +124,7 @@ def linear_sweep(controller: JointController, ratios=None, *, omega=None, step_m
     if np.any(ratios <= 0):
         raise_ratio(ratios)
     omega = default_frequencies() if omega is None else require_finite_array("omega", omega, ndim=(1,))
+    require_sweep_fits(ratios.size, omega.size)
     num_c, den_c = tf_coefficients(controller.feedback)
     s = 1j * omega
     l0 = np.polyval(num_c, s) / (controller.inertia_est * s**2 * np.polyval(den_c, s))

@@ -67,10 +67,16 @@ from hinfdesign.synthesis.youla.kyp import solve_kyp
 from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
 
 __all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_synthesis", "default_basis_pole",
-           "FORMULATIONS"]
+           "FORMULATIONS", "MAX_BASIS_SIZE", "BASIS_POLE_RANGE"]
 
 FORMULATIONS = ("socp", "kyp")
 DEFAULT_BASIS_SIZE = 16
+#: Largest basis: the SOCP's time grows about as N^4 (measured on the paper's problem, 2-core machine:
+#: N = 64 in 12 s, N = 96 in 170 s; Clarabel fails at N = 128).
+MAX_BASIS_SIZE = 64
+#: The Laguerre pole relative to the problem's frequency scale omega0: beyond this the basis functions are
+#: numerically constant or zero over the weights' band and the program is singular.
+BASIS_POLE_RANGE = (1e-4, 1e4)
 _MAX_CUTS = 12
 # Decades beyond the corner frequencies of the dense grid that locates the design's local maxima.
 _DENSE_EXTRA_DECADES = 4.0
@@ -172,6 +178,14 @@ def default_basis_pole(problem: MixedSensitivityProblem) -> float:
 def _scaled_basis(problem: MixedSensitivityProblem, size: int, pole: float | None) -> LaguerreBasis:
     pole = default_basis_pole(problem) if pole is None else pole
     basis = laguerre_basis(size, pole)  # validates size and pole in physical units
+    if basis.size > MAX_BASIS_SIZE:
+        raise InvalidArgumentError("basis_size", size, f"an integer in [0, {MAX_BASIS_SIZE}] (the convex "
+                                   f"program's time grows as about N^4)")
+    low, high = (bound * problem.omega0 for bound in BASIS_POLE_RANGE)
+    if not low <= basis.pole <= high:
+        raise InvalidArgumentError("basis_pole", pole, f"a pole in [{low:.4g}, {high:.4g}] rad/s "
+                                   f"({BASIS_POLE_RANGE[0]:g} to {BASIS_POLE_RANGE[1]:g} times the problem's "
+                                   f"frequency scale omega0 = {problem.omega0:.4g} rad/s)")
     return LaguerreBasis(pole=basis.pole / problem.omega0, size=basis.size, constant=True)
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import csv
 
-from studies.cli.arguments import add_json_flag, finite_float
+from studies.cli.arguments import add_json_flag, finite_float, flags, output_file
 
 __all__ = ["register", "run"]
 
@@ -35,6 +35,18 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    from hinfdesign.errors import InvalidArgumentError
+
+    if args.out and not args.angles:
+        raise InvalidArgumentError("--out", args.out, "used with --angles FILE.csv (one point is printed)")
+    if args.out:
+        output_file("--out", args.out, inputs={"--angles": args.angles})
+    with flags(psi="--psi", crank="--crank", min_length="--min-length", gamma="--angles" if args.angles else "--angle",
+               tau="--torque", weight="--blend", preload="--preload", fmin="--fmin", fmax="--fmax"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     import numpy as np
 
     from allocation import DEFAULT_GEOMETRY, JointGeometry, allocate, blended_allocation

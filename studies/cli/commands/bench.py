@@ -11,7 +11,7 @@ import argparse
 import importlib
 from dataclasses import dataclass
 
-from studies.cli.arguments import inertia_range, positive_float, positive_int
+from studies.cli.arguments import flags, inertia_range, positive_float, positive_int, seed
 from studies.jsonio import to_jsonable
 
 __all__ = ["register", "BENCHMARKS", "BenchReport"]
@@ -21,7 +21,7 @@ def _allocation_arguments(parser) -> None:
     parser.add_argument("--batch", type=positive_int, default=1_000_000, help="samples for the vectorised solvers")
     parser.add_argument("--small", type=positive_int, default=200, help="samples for the per-sample solvers")
     parser.add_argument("--repeats", type=positive_int, default=3)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=seed, default=0)
 
 
 def _sim_arguments(parser) -> None:
@@ -113,5 +113,6 @@ def _handler(module_name: str, add_arguments):
 
     def handler(args):
         module = importlib.import_module(module_name)
-        return BenchReport(module.run(**{name: getattr(args, name) for name in names}))
+        with flags(**{name: "--" + name.replace("_", "-") for name in names}):
+            return BenchReport(module.run(**{name: getattr(args, name) for name in names}))
     return handler

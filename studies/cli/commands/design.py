@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, positive_float
+from studies.cli.arguments import add_json_flag, flags, positive_float
 
 __all__ = ["register", "run"]
 
@@ -22,6 +22,11 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    with flags(inertia_est="--inertia-est", inertia="--inertia", omega_a="--omega-a"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     from hinfdesign.analysis import analyze_loop
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.numerics.polynomials import tf_coefficients

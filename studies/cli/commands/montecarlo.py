@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import argparse
 
-from studies.cli.arguments import add_json_flag, finite_float, positive_float, positive_int
-from studies.cli.simulation_options import add_simulation_arguments, simulation_options
+from studies.cli.arguments import add_json_flag, finite_float, flags, output_directory, positive_float, positive_int
+from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 
 __all__ = ["register", "run"]
 
@@ -49,6 +49,16 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    if args.out is not None:
+        output_directory("--out", args.out)
+    with flags(**SIMULATION_FLAGS, samples="--samples", inertia_est="--inertia-est", ratio_min="--ratio-min",
+               ratio_max="--ratio-max", bandwidth_spread="--bandwidth-spread", coulomb_max="--coulomb-max",
+               viscous_max="--viscous-max", noise_max="--noise-max", workers="--workers", scheduler="--scheduler",
+               chunk_size="--chunk-size", executor="--executor"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     from pathlib import Path
 
     from studies.montecarlo.executors import make_executor

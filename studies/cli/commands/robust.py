@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, inertia_range, positive_float, positive_int
+from studies.cli.arguments import add_json_flag, flags, inertia_range, positive_float, positive_int
 
 __all__ = ["register", "run"]
 
@@ -36,7 +36,10 @@ def run(args) -> dict:
 
     if args.simulate_points < 0:
         raise InvalidArgumentError("--simulate-points", args.simulate_points, "an integer >= 0")
-    study = robust_study(args.inertia_range, method=args.method, structure=args.structure, omega_a=args.omega_a,
-                         max_control_sensitivity=args.max_control_sensitivity, starts=args.starts,
-                         basis_size=args.basis_size, simulate_points=args.simulate_points)
+    with flags(inertia_range="--inertia-range", method="--method", structure="--structure", omega_a="--omega-a",
+               max_control_sensitivity="--max-control-sensitivity", starts="--starts", basis_size="--basis-size",
+               simulate_points="--simulate-points"):
+        study = robust_study(args.inertia_range, method=args.method, structure=args.structure, omega_a=args.omega_a,
+                             max_control_sensitivity=args.max_control_sensitivity, starts=args.starts,
+                             basis_size=args.basis_size, simulate_points=args.simulate_points)
     return study.to_dict()

@@ -7,8 +7,8 @@ explicit ``--inertia`` / ``--inertia-est`` override it.
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, positive_float
-from studies.cli.simulation_options import add_simulation_arguments, simulation_options
+from studies.cli.arguments import add_json_flag, flags, output_directory, positive_float
+from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 
 __all__ = ["register", "run"]
 
@@ -30,6 +30,13 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    if args.out is not None:
+        output_directory("--out", args.out)
+    with flags(**SIMULATION_FLAGS, inertia="--inertia", inertia_est="--inertia-est", scenario="--scenario"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     from pathlib import Path
 
     from hinfdesign.analysis import stable_inertia_ratios

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from studies.cli.arguments import add_json_flag
+from studies.cli.arguments import add_json_flag, output_directory
 
 __all__ = ["register"]
 
@@ -38,6 +38,7 @@ def _execute(path, args, source: str | None = None) -> dict:
     from studies.study.config import load_study
     from studies.study.runner import run_study
     config = load_study(path, quick=args.quick, source=source)
+    output_directory("--out", args.out)
     study = run_study(config, args.out, quick=args.quick, progress=not args.no_progress)
     print(str(study), file=sys.stderr)
     return {"out": str(study.out_dir), "report_html": str(study.out_dir / "report.html"),

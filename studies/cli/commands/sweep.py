@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import argparse
 
-from studies.cli.arguments import add_json_flag, positive_float, positive_int
-from studies.cli.simulation_options import add_simulation_arguments, simulation_options
+from studies.cli.arguments import add_json_flag, flags, output_directory, positive_float, positive_int
+from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 
 __all__ = ["register", "run"]
 
@@ -39,6 +39,18 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    from studies.sweeps.linear import require_sweep_fits
+
+    if args.out is not None:
+        output_directory("--out", args.out)
+    with flags(points="--points", frequencies="--frequencies"):
+        require_sweep_fits(args.points, args.frequencies, names=("points", "frequencies"))
+    with flags(**SIMULATION_FLAGS, inertia_est="--inertia-est", ratios="--points", omega="--frequencies",
+               sim_points="--sim-points"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     from pathlib import Path
 
     import numpy as np
@@ -49,9 +61,9 @@ def run(args) -> dict:
     from studies.sweeps.linear import default_frequencies, default_ratios, linear_sweep
 
     if not args.ratio_min < args.ratio_max:
-        raise InvalidArgumentError("ratio-max", args.ratio_max, f"a ratio above --ratio-min={args.ratio_min:g}")
+        raise InvalidArgumentError("--ratio-max", args.ratio_max, f"a ratio above --ratio-min={args.ratio_min:g}")
     if args.points < 2:
-        raise InvalidArgumentError("points", args.points, "at least 2 ratios")
+        raise InvalidArgumentError("--points", args.points, "at least 2 ratios")
     ratios = default_ratios(args.points, args.ratio_min, args.ratio_max)
     omega = default_frequencies(args.frequencies)
     payload: dict = {"inertia_est": args.inertia_est, "controllers": {}}

@@ -9,7 +9,7 @@ Examples::
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, positive_float, positive_int
+from studies.cli.arguments import add_json_flag, flags, positive_float, positive_int
 
 __all__ = ["register", "run", "METHODS"]
 
@@ -60,11 +60,14 @@ def build_problem(args):
     w1, w2, w3 = (None if text is None else parse_tf(text, name=flag)
                   for flag, text in (("--w1", args.w1), ("--w2", args.w2), ("--w3", args.w3)))
     b = args.b_ratio * args.omega_a
-    if w1 is None:
-        problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=w2, w3=w3)
-    else:
-        problem = mixed_sensitivity_problem(joint_plant(args.inertia_est), w1=w1, w2=w2, w3=w3,
-                                            label="user weights")
+    weight_flag = "--omega-a" if w1 is None else "--w1"  # without --w1, W1 is Eq. 20 from --omega-a, --b-ratio
+    with flags(omega_a="--omega-a", b="--b-ratio", inertia="--inertia-est", inertia_est="--inertia-est",
+               w1=weight_flag, w2="--w2", w3="--w3"):
+        if w1 is None:
+            problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=w2, w3=w3)
+        else:
+            problem = mixed_sensitivity_problem(joint_plant(args.inertia_est), w1=w1, w2=w2, w3=w3,
+                                                label="user weights")
     closed_form = args.w1 is None and args.w2 is None and args.w3 is None and abs(args.b_ratio - 3.0) <= 1e-12
     return problem, (3.0 / args.omega_a**2 if closed_form else None)
 
@@ -73,7 +76,7 @@ def _synthesize(args):
     """Run the chosen method through :func:`hinfdesign.synthesize`; return (result, gamma_analytic, seconds)."""
     import time
 
-    from hinfdesign.errors import InvalidArgumentError
+    from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
     from hinfdesign.synthesis.registry import synthesize
 
     problem, gamma_analytic = build_problem(args)
@@ -84,7 +87,12 @@ def _synthesize(args):
                "lmi": {"epsilon": args.epsilon, "backoff": args.backoff},
                "riccati": {"epsilon": args.epsilon, "rho": args.rho, "timeout": args.timeout}}.get(args.method, {})
     started = time.perf_counter()
-    result = synthesize(problem, method=args.method, **options)
+    with flags(basis_size="--basis", basis_pole="--basis-pole", epsilon="--epsilon", backoff="--backoff",
+               rho="--rho", timeout="--timeout"):
+        result = synthesize(problem, method=args.method, **options)
+    if not result.closed_loop_stable:
+        raise InfeasibleDesignError(f"the {args.method} design does not stabilise the loop (certified gamma "
+                                    f"{result.gamma:.4g}); try other --basis/--basis-pole/--epsilon values")
     return result, gamma_analytic, time.perf_counter() - started
 
 
