@@ -9,12 +9,16 @@ from __future__ import annotations
 
 import control
 
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_positive
 
-__all__ = ["PAPER_INERTIA_ESTIMATE", "joint_plant"]
+__all__ = ["PAPER_INERTIA_ESTIMATE", "INERTIA_RANGE", "joint_plant"]
 
 #: I_hat of Section 5 (kg m^2 assumed).
 PAPER_INERTIA_ESTIMATE = 0.71
+#: Inertias whose products with the other coefficients of a design stay normal doubles (a denormal I makes
+#: the coprime factors NaN and the least-squares solves that follow never converge).
+INERTIA_RANGE = (1e-150, 1e150)
 
 
 def joint_plant(inertia: float = PAPER_INERTIA_ESTIMATE) -> control.TransferFunction:
@@ -28,7 +32,9 @@ def joint_plant(inertia: float = PAPER_INERTIA_ESTIMATE) -> control.TransferFunc
     Raises
     ------
     InvalidArgumentError
-        If ``inertia`` is not a finite number > 0.
+        If ``inertia`` is not a finite number in :data:`INERTIA_RANGE`.
     """
     inertia = require_positive("inertia", inertia)
+    if not INERTIA_RANGE[0] <= inertia <= INERTIA_RANGE[1]:
+        raise InvalidArgumentError("inertia", inertia, f"a number in [{INERTIA_RANGE[0]:g}, {INERTIA_RANGE[1]:g}]")
     return control.tf([1.0], [inertia, 0.0, 0.0])

@@ -239,7 +239,15 @@ def load_csv_trajectory(path) -> TabulatedTrajectory:
     path = Path(path)
     if not path.is_file():
         raise InvalidArgumentError("csv", str(path), "an existing CSV file")
-    with path.open(newline="") as handle:
+    try:
+        return _read_csv_trajectory(path)
+    except UnicodeDecodeError as exc:
+        raise InvalidArgumentError("csv", str(path), f"a UTF-8 text CSV file (byte {exc.start}: {exc.reason})") \
+            from None
+
+
+def _read_csv_trajectory(path: Path) -> TabulatedTrajectory:
+    with path.open(newline="", encoding="utf-8") as handle:
         reader = csv.DictReader(handle)
         columns = [c.strip() for c in (reader.fieldnames or [])]
         missing = [c for c in ("time", "angle") if c not in columns]

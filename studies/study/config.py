@@ -234,7 +234,47 @@ def _build(cls, table: dict, table_name: str, source: str, text: str):
             raise StudyFileError(f"{where}: unknown key {table_name}.{key} (allowed: {', '.join(hints)})")
         kwargs[key] = _coerce(value, hints[key], f"{where}: {table_name}.{key}")
         _check_range(table_name, key, kwargs[key], where)
-    return cls(**kwargs)
+    built = cls(**kwargs)
+    _check_together(table_name, built, source, text)
+    return built
+
+
+# (table, key, low, high, closed): a value in [low, high] if closed, else in (low, high);
+# (table, low key, high key): low <= high.
+_RANGES = (("geometry", "psi_deg", 0.0, 180.0, False), ("allocation", "blend", 0.0, 1.0, True))
+_ORDERED = (("sweep", "ratio_min", "ratio_max"), ("montecarlo", "ratio_min", "ratio_max"),
+            ("robust", "inertia_min", "inertia_max"))
+
+
+def _check_together(table: str, built, source: str, text: str) -> None:
+    """Ranges beyond positivity, pairs that must be ordered, and weight expressions, named by key and line."""
+    ranges = list(_RANGES)
+    if table in ("controllers", "synthesis"):
+        from hinfdesign.synthesis.youla.design import MAX_BASIS_SIZE
+
+        ranges += [("controllers", "basis", 1, MAX_BASIS_SIZE, True), ("synthesis", "basis_sizes", 1, MAX_BASIS_SIZE,
+                                                                       True)]
+    for name, key, low, high, closed in ranges:
+        if name != table:
+            continue
+        value = getattr(built, key)
+        for item in value if isinstance(value, tuple) else (value,):
+            if not (low <= item <= high if closed else low < item < high):
+                interval = f"[{low:g}, {high:g}]" if closed else f"({low:g}, {high:g})"
+                raise StudyFileError(f"{source}, line {_line_of(text, key, table)}: {table}.{key}={item!r} is "
+                                     f"invalid: must lie in {interval}")
+    for name, low_key, high_key in _ORDERED:
+        if name == table and getattr(built, low_key) > getattr(built, high_key):
+            raise StudyFileError(f"{source}, line {_line_of(text, high_key, table)}: {table}.{high_key}="
+                                 f"{getattr(built, high_key)!r} is invalid: must be >= {table}.{low_key}="
+                                 f"{getattr(built, low_key)!r}")
+    if table == "controllers" and built.weight:
+        from hinfdesign.synthesis.tf_expression import parse_tf
+
+        try:
+            parse_tf(built.weight, name="weight")
+        except InvalidArgumentError as exc:
+            raise StudyFileError(f"{source}, line {_line_of(text, 'weight', table)}: controllers.{exc}") from None
 
 
 def _coerce(value, hint, label: str):

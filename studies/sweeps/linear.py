@@ -41,6 +41,7 @@ import numpy as np
 from hinfdesign.analysis import closed_loop_polynomial, stable_inertia_ratios
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.numerics.polynomials import tf_coefficients
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_finite_array
 
 __all__ = ["LinearSweep", "linear_sweep", "default_ratios", "default_frequencies", "require_sweep_fits"]
@@ -124,6 +125,10 @@ def linear_sweep(controller: JointController, ratios=None, *, omega=None, step_m
     if np.any(ratios <= 0):
         raise_ratio(ratios)
     omega = default_frequencies() if omega is None else require_finite_array("omega", omega, ndim=(1,))
+    if ratios.size < 1:
+        raise InvalidArgumentError("ratios", ratios, "at least one ratio")
+    if omega.size < 2 or np.any(omega <= 0):
+        raise InvalidArgumentError("omega", omega, "at least two frequencies > 0 (rad/s)")
     require_sweep_fits(ratios.size, omega.size)
     num_c, den_c = tf_coefficients(controller.feedback)
     s = 1j * omega
@@ -230,8 +235,6 @@ def _sensitivity_peak_and_bandwidth(l0, omega, log_w, ratios):
 
 
 def raise_ratio(ratios):
-    from hinfdesign.errors import InvalidArgumentError
-
     raise InvalidArgumentError("ratios", ratios, "inertia ratios I / I_hat > 0")
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag
+from studies.cli.arguments import add_json_flag, flags
 
 __all__ = ["register"]
 
@@ -26,4 +26,5 @@ def _run(args):
     config = load_study(args.study or PAPER_STUDY_PATH)
     names = None if args.controllers is None else [n.strip() for n in args.controllers.split(",") if n.strip()]
     scenarios = None if args.scenarios is None else [n.strip() for n in args.scenarios.split(",") if n.strip()]
-    return compare_designs(config, names=names, scenarios=scenarios)
+    with flags(names="--controllers", controllers="--controllers", scenarios="--scenarios"):
+        return compare_designs(config, names=names, scenarios=scenarios)

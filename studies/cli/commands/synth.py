@@ -81,7 +81,7 @@ def _synthesize(args):
 
     problem, gamma_analytic = build_problem(args)
     if args.method == "analytic" and args.w1 is not None:
-        raise InvalidArgumentError("method", "analytic", "used with the Eq. 20 weight only (no --w1/--w2/--w3); "
+        raise InvalidArgumentError("--method", "analytic", "used with the Eq. 20 weight only (no --w1/--w2/--w3); "
                                    "use --method youla for other weights")
     options = {"youla": {"formulation": args.formulation, "basis_size": args.basis, "basis_pole": args.basis_pole},
                "lmi": {"epsilon": args.epsilon, "backoff": args.backoff},
