@@ -59,6 +59,8 @@ __all__ = ["STRUCTURES", "StructuredDesign", "structured_controller", "control_s
            "default_control_sensitivity_limit", "structured_design"]
 
 STRUCTURES = ("pid", "lead")
+#: Most starts of the search: each is a full local search with its cutting-plane rounds, run one after another.
+MAX_STARTS = 100
 PARAMETER_NAMES = {"lead": ("gain", "zero", "pole"), "pid": ("kp", "ki", "kd", "derivative_pole")}
 # The search stops when the grid objective changes by less than this (relative) across the simplex.
 _FATOL_REL = 1e-9
@@ -247,10 +249,10 @@ def structured_design(inertia_range, *, structure: str = "lead", weight=None, sc
         scenarios = tuple(sorted(require_positive("scenarios", s) for s in scenarios))
         if not scenarios:
             raise InvalidArgumentError("scenarios", scenarios, "a non-empty sequence of inertias > 0")
-    for name, value, low in (("starts", starts, 1), ("max_evaluations", max_evaluations, 10),
-                             ("max_rounds", max_rounds, 1)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            raise InvalidArgumentError(name, value, f"an integer >= {low}")
+    for name, value, low, high in (("starts", starts, 1, MAX_STARTS), ("max_evaluations", max_evaluations, 10, None),
+                                   ("max_rounds", max_rounds, 1, None)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < low or (high and value > high):
+            raise InvalidArgumentError(name, value, f"an integer >= {low}" + (f" and <= {high}" if high else ""))
     box_decades = require_positive("box_decades", box_decades)
     i_hat = rng.geometric_mean
     lead_c = _lead_parameters(i_hat, omega_a)

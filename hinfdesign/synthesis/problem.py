@@ -196,12 +196,8 @@ def paper_problem(*, omega_a: float = PAPER_OMEGA_A, b: float | None = None,
     omega_a = require_positive("omega_a", omega_a)
     b = 3.0 * omega_a if b is None else require_positive("b", b)
     label = f"Eq. 20, omega_a={omega_a:g}, b={b:g}, I_hat={inertia_est:g}"
-    with np.errstate(all="ignore"):  # overflow is refused below by name
-        w1 = sensitivity_weight(omega_a, b)
-    if not all(np.all(np.isfinite(c)) for c in tf_coefficients(w1)):
-        raise InvalidArgumentError("omega_a", omega_a, f"a corner (rad/s) for which the Eq. 20 weight with b={b:g} "
-                                                       f"has finite coefficients")
-    problem = mixed_sensitivity_problem(joint_plant(inertia_est), w1=w1, w2=w2, w3=w3, label=label)
+    problem = mixed_sensitivity_problem(joint_plant(inertia_est), w1=sensitivity_weight(omega_a, b), w2=w2, w3=w3,
+                                        label=label)
     if w2 is not None or w3 is not None:
         return problem
     return dataclasses.replace(problem, paper=PaperParameters(omega_a=omega_a, b=b, inertia_est=float(inertia_est)))

@@ -121,7 +121,7 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     """Simulate every controller on ``samples`` random joints (module docstring); ``options`` go to ``simulate``."""
     from hinfdesign.errors import InvalidArgumentError
 
-    from studies.montecarlo.executors import SerialExecutor, progress_bar
+    from studies.montecarlo.executors import SerialExecutor, max_workers, progress_bar
 
     if not isinstance(samples, int) or samples < 1:
         raise InvalidArgumentError("samples", samples, "an integer >= 1")
@@ -131,9 +131,10 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     rate_hz = require_positive("rate_hz", options.get("rate_hz", 1000.0))
     steps = require_positive("duration", duration) * rate_hz
     chunks = len(controllers) * math.ceil(samples / chunk_size)
+    parallel = min(getattr(executor, "worker_count", 1), max_workers() // 4)  # CPUs, not processes
     require_resources("samples", samples, what=f"{chunks} chunks of {chunk_size} joints, {steps:.0f} steps each",
                       memory_bytes=samples * _SAMPLE_BYTES * (1 + len(controllers)),
-                      seconds=chunks * simulation_seconds(steps, chunk_size) / getattr(executor, "worker_count", 1))
+                      seconds=chunks * simulation_seconds(steps, chunk_size) / parallel)
     root = np.random.SeedSequence(seed)
     param_seq, noise_seq = root.spawn(2)
     params = uncertainty.draw(np.random.default_rng(param_seq), samples, inertia_est)

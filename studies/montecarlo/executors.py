@@ -30,7 +30,7 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_choice
 
 __all__ = ["EXECUTOR_NAMES", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor",
-           "progress_bar", "dask_available"]
+           "progress_bar", "dask_available", "max_workers"]
 
 EXECUTOR_NAMES = ("serial", "process", "dask")
 #: Seconds a Dask scheduler has to answer before the run is refused.
@@ -69,6 +69,21 @@ def progress_bar(total: int, *, description: str = "", enabled: bool | None = No
     return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False)
 
 
+def max_workers() -> int:
+    """Most local worker processes: four per CPU this process may use (more only share the same CPUs)."""
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cpus = os.cpu_count() or 1
+    return 4 * max(1, cpus)
+
+
+def _check_workers(workers) -> None:
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 1 <= workers <= max_workers()):
+        raise InvalidArgumentError("workers", workers, f"an integer in [1, {max_workers()}] (4 per CPU)")
+
+
 @dataclass(frozen=True)
 class SerialExecutor:
     """Run the tasks one after the other in this process."""
@@ -95,8 +110,7 @@ class ProcessExecutor:
     name = "process"
 
     def __post_init__(self):
-        if self.workers is not None and (not isinstance(self.workers, int) or self.workers < 1):
-            raise InvalidArgumentError("workers", self.workers, "an integer >= 1")
+        _check_workers(self.workers)
 
     @property
     def worker_count(self) -> int:
@@ -145,6 +159,7 @@ class DaskExecutor:
     name = "dask"
 
     def __post_init__(self):
+        _check_workers(self.workers)
         if not dask_available():
             raise InvalidArgumentError("executor", "dask", "an installed executor: pip install 'jointdesign[dask]'")
 
@@ -192,6 +207,8 @@ def make_executor(name: str, *, workers: int | None = None, scheduler: str | Non
     require_choice("executor", name, EXECUTOR_NAMES)
     if scheduler is not None and name != "dask":
         raise InvalidArgumentError("scheduler", scheduler, "used only with --executor dask")
+    if workers is not None and name == "serial":
+        raise InvalidArgumentError("workers", workers, "used only with --executor process or dask")
     if name == "serial":
         return SerialExecutor()
     if name == "process":

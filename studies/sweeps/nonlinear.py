@@ -15,7 +15,23 @@ from hinfdesign.validation import require_finite_array
 
 from studies.simulation.joint import JointParameters, TrackingMetrics, simulate
 
-__all__ = ["SimulatedSweep", "simulated_sweep"]
+__all__ = ["SimulatedSweep", "simulated_sweep", "require_simulated_sweep_fits"]
+
+# Bytes held per simulated joint (its parameters, state and metrics arrays, without the time series).
+_JOINT_BYTES = 1000
+
+
+def require_simulated_sweep_fits(ratios: int, controllers: int = 1, *, duration: float, rate_hz: float,
+                                 name: str = "sim_points") -> None:
+    """Refuse a simulated sweep of ``ratios`` joints per controller beyond this machine (:mod:`studies.resources`).
+
+    Called before the ratios themselves are built, so that a size beyond memory is refused, not allocated.
+    """
+    from studies.resources import require_resources, simulation_seconds
+
+    steps = duration * rate_hz
+    require_resources(name, ratios, what=f"{controllers} x {ratios} joints, {steps:.0f} steps",
+                      memory_bytes=ratios * _JOINT_BYTES, seconds=controllers * simulation_seconds(steps, ratios))
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,6 +58,8 @@ class SimulatedSweep:
 def simulated_sweep(controller: JointController, ratios, trajectory, *, duration: float, **options) -> SimulatedSweep:
     """Simulate ``controller`` at I = ratio * I_hat for each ratio (``options`` go to ``simulate``)."""
     ratios = require_finite_array("ratios", ratios, ndim=(1,))
+    require_simulated_sweep_fits(ratios.size, duration=duration, rate_hz=options.get("rate_hz", 1000.0),
+                                 name="ratios")
     params = JointParameters.batch(inertia=controller.inertia_est * ratios)
     result = simulate(controller, params, trajectory, duration=duration, record=False, **options)
     return SimulatedSweep(controller=controller.name, ratios=ratios, metrics=result.metrics,

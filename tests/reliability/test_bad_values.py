@@ -40,7 +40,11 @@ CASES = [
     (["synth", "--basis", "100000"], "--basis"),              # MAX_BASIS_SIZE
     (["synth", "--basis-pole", "1e-3"], "--basis-pole"),      # BASIS_POLE_RANGE x omega0
     (["synth", "--basis-pole", "1e100"], "--basis-pole"),
-    (["synth", "--omega-a", "1e-140"], "--omega-a"),          # Eq. 20's coefficients overflow
+    (["synth", "--omega-a", "1e-140"], "--omega-a"),          # OMEGA_A_RANGE (Eq. 20's coefficients overflow)
+    (["synth", "--omega-a", "1e100"], "--omega-a"),
+    (["synth", "--b-ratio", "1e100"], "--b-ratio"),           # B_RANGE
+    (["robust", "--inertia-range", "0.5:1", "--omega-a", "1e100"], "--omega-a"),
+    (["design", "--omega-a", "1e-100"], "--omega-a"),
     (["synth", "--method", "analytic", "--w1", "1/s"], "--method"),
     # simulate, sweep, montecarlo, robust: sizes (studies.resources) and ranges
     (["simulate", "--rate", "1e9"], "--rate"),                # 1e10 steps: memory
@@ -53,6 +57,12 @@ CASES = [
     (["sweep", "--points", "100000000"], "--points"),         # memory
     (["sweep", "--frequencies", "100000000"], "--frequencies"),
     (["sweep", "--points", "1"], "--points"),
+    (["sweep", "--simulate", "--sim-points", "1000000000"], "--sim-points"),  # time, before 8 GB of ratios
+    (["montecarlo", "--samples", "2", "--workers", "100000", "--duration", "0.01"], "--workers"),
+    (["montecarlo", "--samples", "2", "--workers", "2", "--executor", "serial", "--duration", "0.01"], "--workers"),
+    (["montecarlo", "--samples", "2", "--executor", "dask", "--workers", "100000", "--duration", "0.01"],
+     "--workers"),
+    (["robust", "--inertia-range", "0.5:1", "--method", "structured", "--starts", "1000000"], "--starts"),
     (["sweep", "--ratio-min", "10", "--ratio-max", "1"], "--ratio-max"),
     (["montecarlo", "--samples", "10000000"], "--samples"),   # time
     (["montecarlo", "--samples", "2", "--ratio-min", "5", "--duration", "0.01"], ("--ratio-max", "--ratio-min")),
@@ -87,3 +97,24 @@ def test_unreachable_dask_scheduler_is_refused_within_its_timeout(capsys):
                   "--scheduler", "tcp://127.0.0.1:1"], capsys)
     assert_refused(answer, "--scheduler")
     assert time.perf_counter() - started < DASK_CONNECT_SECONDS + 10.0  # was 30 s of retries
+
+
+def test_unstable_synthesis_exits_1_not_0(monkeypatch, capsys):
+    # A design whose certificate says the closed loop is unstable is a failed design (exit 1), never a result.
+    # Certified on the paper's problem, C = -1 makes 1 + C G = 1 - 1/(I s^2) vanish at s = +1/sqrt(I) > 0.
+    import dataclasses
+
+    import control
+
+    from hinfdesign.synthesis import registry
+    from hinfdesign.synthesis.result import certify
+
+    real = registry.synthesize
+
+    def unstable(problem, **kw):
+        result = real(problem, **kw)
+        return dataclasses.replace(result, certificate=certify(problem, control.tf([-1.0], [1.0])))
+
+    monkeypatch.setattr(registry, "synthesize", unstable)
+    answer = run(["synth", "--method", "analytic"], capsys)
+    assert_refused(answer, "does not stabilise", status=1)

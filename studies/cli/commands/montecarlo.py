@@ -64,7 +64,7 @@ def _run(args) -> dict:
     from studies.montecarlo.executors import make_executor
     from studies.montecarlo.campaign import Uncertainty, monte_carlo
 
-    name = args.executor or ("process" if args.samples >= _PROCESS_DEFAULT_FROM else "serial")
+    name = args.executor or ("process" if args.samples >= _PROCESS_DEFAULT_FROM or args.workers else "serial")
     executor = make_executor(name, workers=args.workers, scheduler=args.scheduler)
     uncertainty = Uncertainty(ratio_min=args.ratio_min, ratio_max=args.ratio_max,
                               bandwidth_spread=args.bandwidth_spread, coulomb_max=args.coulomb_max,

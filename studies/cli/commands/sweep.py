@@ -40,11 +40,16 @@ def register(subparsers) -> None:
 
 def run(args) -> dict:
     from studies.sweeps.linear import require_sweep_fits
+    from studies.sweeps.nonlinear import require_simulated_sweep_fits
 
     if args.out is not None:
         output_directory("--out", args.out)
-    with flags(points="--points", frequencies="--frequencies"):
+    with flags(**SIMULATION_FLAGS, points="--points", frequencies="--frequencies", sim_points="--sim-points"):
         require_sweep_fits(args.points, args.frequencies, names=("points", "frequencies"))
+        if args.simulate:
+            duration = simulation_options(args)["duration"]
+            require_simulated_sweep_fits(args.sim_points, len(args.controllers), duration=duration,
+                                         rate_hz=args.rate)
     with flags(**SIMULATION_FLAGS, inertia_est="--inertia-est", ratios="--points", omega="--frequencies",
                sim_points="--sim-points"):
         return _run(args)

@@ -54,12 +54,20 @@ def register(subparsers) -> None:
 
 def build_problem(args):
     from hinfdesign.synthesis.problem import mixed_sensitivity_problem, paper_problem
-    from hinfdesign.synthesis.tf_expression import parse_tf
+    from hinfdesign.errors import InvalidArgumentError
     from hinfdesign.paper.plant import joint_plant
+    from hinfdesign.paper.weights import B_RANGE, OMEGA_A_RANGE
+    from hinfdesign.synthesis.tf_expression import parse_tf
 
     w1, w2, w3 = (None if text is None else parse_tf(text, name=flag)
                   for flag, text in (("--w1", args.w1), ("--w2", args.w2), ("--w3", args.w3)))
     b = args.b_ratio * args.omega_a
+    if not OMEGA_A_RANGE[0] <= args.omega_a <= OMEGA_A_RANGE[1]:
+        raise InvalidArgumentError("--omega-a", args.omega_a, f"a corner in [{OMEGA_A_RANGE[0]:g}, "
+                                   f"{OMEGA_A_RANGE[1]:g}] rad/s")
+    if not B_RANGE[0] <= b <= B_RANGE[1]:
+        raise InvalidArgumentError("--b-ratio", args.b_ratio, f"a ratio for which b = ratio x omega_a lies in "
+                                   f"[{B_RANGE[0]:g}, {B_RANGE[1]:g}] rad/s (omega_a = {args.omega_a:g})")
     weight_flag = "--omega-a" if w1 is None else "--w1"  # without --w1, W1 is Eq. 20 from --omega-a, --b-ratio
     with flags(omega_a="--omega-a", b="--b-ratio", inertia="--inertia-est", inertia_est="--inertia-est",
                w1=weight_flag, w2="--w2", w3="--w3"):
