@@ -75,7 +75,9 @@ def compare_designs(config, *, names=None, scenarios=None) -> DesignComparison:
     if unknown or len(names) < 2:
         raise InvalidArgumentError("controllers", ",".join(names),
                                    f"at least two of the study's controllers: {', '.join(specs)}")
-    scenarios = list(config.simulation.scenarios) if scenarios is None else scenarios
+    scenarios = list(config.simulation.scenarios) if scenarios is None else list(scenarios)
+    if not scenarios:
+        raise InvalidArgumentError("scenarios", scenarios, "at least one scenario name")
     scenario_objs = {name: get_scenario(name) for name in scenarios}
     trajectory = study_trajectory(config)
     actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()

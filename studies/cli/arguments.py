@@ -122,36 +122,47 @@ def _plain(value):
     return value
 
 
+def _require_representable(flag: str, path) -> None:
+    # pathlib's is_dir() and exists() answer False for a NUL byte; only open() would refuse it, after the work.
+    if "\x00" in str(path):
+        raise InvalidArgumentError(flag, str(path), "a path without NUL bytes")
+
+
 def output_directory(flag: str, path) -> Path:
     """Create the output directory ``path`` (and its parents) now and check that files can be written in it."""
     out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise InvalidArgumentError(flag, str(path), "a directory (a file of that name exists)")
     try:
+        _require_representable(flag, path)
+        if out.exists() and not out.is_dir():
+            raise InvalidArgumentError(flag, str(path), "a directory (a file of that name exists)")
         out.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=out):
             pass
-    except OSError as exc:
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
+        if isinstance(exc, InvalidArgumentError):
+            raise
         raise InvalidArgumentError(flag, str(path), f"a directory that can be created and written "
-                                                    f"({exc.strerror or exc})") from None
+                                                    f"({getattr(exc, 'strerror', None) or exc})") from None
     return out
 
 
 def output_file(flag: str, path, *, inputs: dict | None = None) -> Path:
     """Check that the file ``path`` can be written (its folder exists and is writable, it is not an input)."""
     out = Path(path)
-    if out.is_dir():
-        raise InvalidArgumentError(flag, str(path), "a file name (a directory of that name exists)")
-    for input_flag, input_path in (inputs or {}).items():
-        if input_path is not None and out.exists() and out.resolve() == Path(input_path).resolve():
-            raise InvalidArgumentError(flag, str(path), f"a file other than the input {input_flag}")
-    parent = out.parent
-    if not parent.is_dir():
-        raise InvalidArgumentError(flag, str(path), "a file in an existing directory")
     try:
-        with tempfile.TemporaryFile(dir=parent):
+        _require_representable(flag, path)
+        if out.is_dir():
+            raise InvalidArgumentError(flag, str(path), "a file name (a directory of that name exists)")
+        for input_flag, input_path in (inputs or {}).items():
+            if input_path is not None and out.exists() and out.resolve() == Path(input_path).resolve():
+                raise InvalidArgumentError(flag, str(path), f"a file other than the input {input_flag}")
+        if not out.parent.is_dir():
+            raise InvalidArgumentError(flag, str(path), "a file in an existing directory")
+        with tempfile.TemporaryFile(dir=out.parent):
             pass
-    except OSError as exc:
-        raise InvalidArgumentError(flag, str(path), f"a file in a writable directory ({exc.strerror or exc})") \
-            from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
+        if isinstance(exc, InvalidArgumentError):
+            raise
+        raise InvalidArgumentError(flag, str(path), f"a file in a writable directory "
+                                                    f"({getattr(exc, 'strerror', None) or exc})") from None
     return out

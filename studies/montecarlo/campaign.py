@@ -15,6 +15,7 @@ never on the executor or the number of workers.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -66,8 +67,11 @@ def _run_chunk(task: dict) -> dict:
 
     controller = paper_controller(task["controller"], inertia_est=task["inertia_est"])
     params = JointParameters.batch(**task["parameters"])
-    result = simulate(controller, params, task["trajectory"], seed=task["seed"], record=False, **task["options"])
-    return result.metrics.to_dict() | {"peak_forces_N": result.metrics.peak_forces_N}
+    with warnings.catch_warnings(record=True) as caught:  # returned, so that a worker prints nothing itself
+        warnings.simplefilter("always")
+        result = simulate(controller, params, task["trajectory"], seed=task["seed"], record=False, **task["options"])
+    return result.metrics.to_dict() | {"peak_forces_N": result.metrics.peak_forces_N,
+                                       "warnings": [(w.category, str(w.message)) for w in caught]}
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,6 +152,8 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
         sizes = [len(t["parameters"]["inertia"]) for t in tasks]
         done = iter(sizes)
         outputs = executor.map(_run_chunk, tasks, progress=lambda n: bar.update(next(done, chunk_size)))
+    for category, message in dict.fromkeys(w for out in outputs for w in out.pop("warnings", ())):
+        warnings.warn(message, category, stacklevel=2)  # once each, in this process
     metrics = {}
     for c, name in enumerate(controllers):
         parts = outputs[c * len(starts):(c + 1) * len(starts)]

@@ -237,12 +237,17 @@ class TabulatedTrajectory(_Trajectory):
 def load_csv_trajectory(path) -> TabulatedTrajectory:
     """Read a CSV file with header columns ``time`` (s) and ``angle`` (rad)."""
     path = Path(path)
-    if not path.is_file():
-        raise InvalidArgumentError("csv", str(path), "an existing CSV file")
     try:
+        if not path.is_file():
+            raise InvalidArgumentError("csv", str(path), "an existing CSV file")
         return _read_csv_trajectory(path)
     except UnicodeDecodeError as exc:
         raise InvalidArgumentError("csv", str(path), f"a UTF-8 text CSV file (byte {exc.start}: {exc.reason})") \
+            from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
+        if isinstance(exc, InvalidArgumentError):
+            raise
+        raise InvalidArgumentError("csv", str(path), f"a readable CSV file ({getattr(exc, 'strerror', None) or exc})") \
             from None
 
 

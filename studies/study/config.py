@@ -182,11 +182,15 @@ def load_study(path: str | Path, *, quick: bool = False, source: str | None = No
             raise StudyFileError(f"study file {str(path)!r} has {size} bytes: a study file has at most "
                                  f"{MAX_STUDY_BYTES} bytes")
         text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+    except StudyFileError:
+        raise
     except UnicodeDecodeError as exc:
         raise StudyFileError(f"study file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason}); "
                              f"a study file is TOML") from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
+        raise StudyFileError(f"study file {str(path)!r} cannot be read: "
+                             f"{getattr(exc, 'strerror', None) or exc}") from None
+
     return parse_study(text, source=str(path) if source is None else source, quick=quick)
 
 

@@ -76,6 +76,9 @@ CASES = [
     (["robust", "--inertia-range", "1e-320:1"], "--inertia-range"),
     (["bench", "sim", "--cases", "bogus"], "--cases"),
     (["bench", "sim", "--cases", ","], "--cases"),
+    (["compare", "--scenarios", ","], "--scenarios"),
+    (["compare", "--scenarios", "bogus"], "bogus"),
+    (["compare", "--controllers", "hinf"], "--controllers"),
     (["frobnicate"], "frobnicate"),
     (["design", "--controller", "lqr"], "--controller"),
 ]

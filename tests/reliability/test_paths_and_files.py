@@ -159,3 +159,22 @@ def test_empty_study_file_is_the_default_study(tmp_path):
 def test_unwritable_place_is_unwritable_even_for_root():
     with pytest.raises(OSError):
         os.makedirs(UNWRITABLE)
+
+
+ODD_PATHS = {"NUL byte": "bad\x00name", "name too long": "a" * 5000}
+PATH_FLAGS = {
+    "simulate --out": (["simulate", "--duration", "0.01", "--out"], "--out"),
+    "sweep --out": (["sweep", "--points", "2", "--frequencies", "10", "--out"], "--out"),
+    "allocate --out": (["allocate", "--angles", str(PAPER_STUDY_PATH), "--out"], "--out"),
+    "allocate --angles": (["allocate", "--angles"], "--angles"),
+    "simulate --csv": (["simulate", "--trajectory", "csv", "--duration", "0.01", "--csv"], "--csv"),
+    "run STUDY": (["run"], "study file"),
+    "compare STUDY": (["compare"], "study file"),
+}
+
+
+@pytest.mark.parametrize("odd", sorted(ODD_PATHS))
+@pytest.mark.parametrize("where", sorted(PATH_FLAGS))
+def test_path_the_system_cannot_take_is_refused(where, odd, capsys):
+    argv, name = PATH_FLAGS[where]
+    assert_refused(run([*argv, ODD_PATHS[odd]], capsys), name)

@@ -80,3 +80,24 @@ def test_library_warnings_become_notes_and_one_stderr_line(monkeypatch, capsys):
     assert answer.status == 0
     assert answer.err_lines == ["jointdesign: note: first thing (and 1 more); see the result's notes"]
     assert answer.json()["notes"][-2:] == ["first thing", "second thing"]
+
+
+def test_warnings_inside_monte_carlo_tasks_are_returned_and_raised_once(monkeypatch):
+    # A task's warnings travel back with its result (a worker process prints nothing itself) and are raised
+    # once each in the caller, where the command line turns them into notes.
+    from studies.montecarlo.campaign import monte_carlo
+    from studies.simulation import joint
+    from studies.simulation.trajectories import experiment_trajectory
+
+    real = joint.simulate
+
+    def noisy(*args, **kwargs):
+        warnings.warn("overflow in a task", RuntimeWarning)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(joint, "simulate", noisy)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = monte_carlo(("pd",), samples=4, chunk_size=1, duration=0.01, trajectory=experiment_trajectory())
+    assert [str(w.message) for w in caught] == ["overflow in a task"]  # 4 tasks, one message
+    assert "warnings" not in result.metrics["pd"]
