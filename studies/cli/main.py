@@ -122,7 +122,8 @@ def _with_notes(payload, notes: list[str]):
     more = f" (and {len(notes) - 1} more)" if len(notes) > 1 else ""
     if isinstance(payload, dict):
         existing = payload.get("notes")
-        payload = {**payload, "notes": [*(existing if isinstance(existing, list) else []), *notes]}
+        existing = existing if isinstance(existing, list) else []
+        payload = {**payload, "notes": [*existing, *(n for n in notes if n not in existing)]}
         more += "; see the result's notes" if more else ""
     print(f"jointdesign: note: {notes[0]}{more}", file=sys.stderr)
     return payload

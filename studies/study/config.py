@@ -22,7 +22,7 @@ from hinfdesign.errors import InvalidArgumentError
 __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
-    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory",
+    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory", "line_of",
     "PAPER_STUDY_PATH",
 ]
 
@@ -202,29 +202,29 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
         raise StudyFileError(f"{source}: invalid TOML: {exc}") from None
     overrides = raw.pop("quick", {})
     if not isinstance(overrides, dict):
-        raise StudyFileError(f"{source}, line {_line_of(text, 'quick')}: [quick] must be a table")
+        raise StudyFileError(f"{source}, line {line_of(text, 'quick')}: [quick] must be a table")
     if quick:
         raw = _merge(raw, overrides)
     hints = get_type_hints(StudyConfig)
     values: dict[str, Any] = {}
     for key, value in raw.items():
         if key not in hints or key in ("source", "source_text"):
-            raise StudyFileError(f"{source}, line {_line_of(text, key)}: unknown table [{key}] "
+            raise StudyFileError(f"{source}, line {line_of(text, key)}: unknown table [{key}] "
                                  f"(allowed: {', '.join(k for k in hints if k not in ('source', 'source_text'))})")
         if key == "controllers":
             if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
-                raise StudyFileError(f"{source}, line {_line_of(text, key)}: controllers must be [[controllers]] tables")
+                raise StudyFileError(f"{source}, line {line_of(text, key)}: controllers must be [[controllers]] tables")
             if len(value) > MAX_ENTRIES:
-                raise StudyFileError(f"{source}, line {_line_of(text, key)}: {len(value)} [[controllers]] tables: "
+                raise StudyFileError(f"{source}, line {line_of(text, key)}: {len(value)} [[controllers]] tables: "
                                      f"at most {MAX_ENTRIES}")
             values[key] = tuple(_build(ControllerConfig, v, "controllers", source, text) for v in value)
             names = [c.name for c in values[key]]
             if len(set(names)) != len(names) or "" in names:
-                raise StudyFileError(f"{source}, line {_line_of(text, 'controllers')}: every [[controllers]] "
+                raise StudyFileError(f"{source}, line {line_of(text, 'controllers')}: every [[controllers]] "
                                      f"needs a distinct non-empty name, got {names}")
         else:
             if not isinstance(value, dict):
-                raise StudyFileError(f"{source}, line {_line_of(text, key)}: [{key}] must be a table")
+                raise StudyFileError(f"{source}, line {line_of(text, key)}: [{key}] must be a table")
             values[key] = _build(hints[key], value, key, source, text)
     return StudyConfig(**values, source=source, source_text=text)
 
@@ -233,7 +233,7 @@ def _build(cls, table: dict, table_name: str, source: str, text: str):
     hints = get_type_hints(cls)
     kwargs = {}
     for key, value in table.items():
-        where = f"{source}, line {_line_of(text, key, table_name)}"
+        where = f"{source}, line {line_of(text, key, table_name)}"
         if key not in hints:
             raise StudyFileError(f"{where}: unknown key {table_name}.{key} (allowed: {', '.join(hints)})")
         kwargs[key] = _coerce(value, hints[key], f"{where}: {table_name}.{key}")
@@ -265,11 +265,11 @@ def _check_together(table: str, built, source: str, text: str) -> None:
         for item in value if isinstance(value, tuple) else (value,):
             if not (low <= item <= high if closed else low < item < high):
                 interval = f"[{low:g}, {high:g}]" if closed else f"({low:g}, {high:g})"
-                raise StudyFileError(f"{source}, line {_line_of(text, key, table)}: {table}.{key}={item!r} is "
+                raise StudyFileError(f"{source}, line {line_of(text, key, table)}: {table}.{key}={item!r} is "
                                      f"invalid: must lie in {interval}")
     for name, low_key, high_key in _ORDERED:
         if name == table and getattr(built, low_key) > getattr(built, high_key):
-            raise StudyFileError(f"{source}, line {_line_of(text, high_key, table)}: {table}.{high_key}="
+            raise StudyFileError(f"{source}, line {line_of(text, high_key, table)}: {table}.{high_key}="
                                  f"{getattr(built, high_key)!r} is invalid: must be >= {table}.{low_key}="
                                  f"{getattr(built, low_key)!r}")
     if table == "controllers" and built.weight:
@@ -278,7 +278,7 @@ def _check_together(table: str, built, source: str, text: str) -> None:
         try:
             parse_tf(built.weight, name="weight")
         except InvalidArgumentError as exc:
-            raise StudyFileError(f"{source}, line {_line_of(text, 'weight', table)}: controllers.{exc}") from None
+            raise StudyFileError(f"{source}, line {line_of(text, 'weight', table)}: controllers.{exc}") from None
 
 
 def _coerce(value, hint, label: str):
@@ -325,7 +325,7 @@ def _merge(base: dict, overrides: dict) -> dict:
     return out
 
 
-def _line_of(text: str, key: str, table: str | None = None) -> int:
+def line_of(text: str, key: str, table: str | None = None) -> int:
     """Line (1-based) where ``key`` is set, searching inside ``[table]`` first; 1 if not found."""
     lines = text.splitlines()
     start = 0

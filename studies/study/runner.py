@@ -8,6 +8,7 @@ as failed (with its error) rather than aborting the whole study.
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import math
 import platform
@@ -16,6 +17,7 @@ from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
 
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.controllers import JointController, paper_controller
 from hinfdesign.paper.servo import pd_design, servo_pid_design
 
@@ -23,7 +25,7 @@ from studies.montecarlo.executors import progress_bar
 from studies.jsonio import dumps, to_jsonable
 from studies.study.report_model import Paragraph, SectionResult
 from studies.study.report_writer import write_report
-from studies.study.config import ControllerConfig, StudyConfig, config_to_dict
+from studies.study.config import ControllerConfig, StudyConfig, StudyFileError, config_to_dict, line_of
 
 __all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_controllers", "split_timings",
            "TIMING_KEYS"]
@@ -99,20 +101,53 @@ def _versions() -> dict[str, str]:
     return out
 
 
+# Library argument names -> the study key (table.key) that sets them.
+_STUDY_KEYS = {
+    "psi": "geometry.psi_deg", "crank": "geometry.crank_m", "min_length": "geometry.min_length_m",
+    "inertia_est": "inertia.estimate", "inertia": "inertia.nominal", "omega_a": "synthesis.omega_a",
+    "b": "synthesis.b_ratio", "basis_size": "synthesis.basis_sizes", "basis_pole": "synthesis.laguerre_pole",
+    "epsilon": "synthesis.epsilons", "weight": "allocation.blend", "preload": "allocation.preload_N",
+    "ratios": "sweep.points", "omega": "sweep.frequencies", "rate_hz": "simulation.rate_hz",
+    "rate": "simulation.rate_hz", "amplitude": "simulation.amplitude_rad", "move_time": "simulation.move_time_s",
+    "samples": "montecarlo.samples", "simulate_points": "robust.simulate_points",
+    "inertia_range": "robust.inertia_min",
+}
+
+
+@contextlib.contextmanager
+def _study_keys(config: StudyConfig, section: str):
+    """Re-raise a library's InvalidArgumentError as a StudyFileError naming the file, the key and its line."""
+    try:
+        yield
+    except StudyFileError:
+        raise
+    except InvalidArgumentError as exc:
+        where = f"{config.source or '<study>'}, section {section}"
+        key = _STUDY_KEYS.get(getattr(exc, "name", ""))
+        if key is None:
+            raise StudyFileError(f"{where}: {exc}") from None
+        table, field_name = key.split(".")
+        line = line_of(config.source_text, field_name, table)
+        raise StudyFileError(f"{config.source or '<study>'}, line {line}: {key} cannot be used in section "
+                             f"{section}: {exc}") from None
+
+
 def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False, progress: bool = True) -> StudyRun:
     """Run every section the study names and write report.md, report.html and results.json."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
-                           controllers=build_controllers(config))
+    with _study_keys(config, "controllers"):
+        controllers = build_controllers(config)
+    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed, controllers=controllers)
     sections: list[SectionResult] = []
     bar = progress_bar(len(config.study.sections), description="study", enabled=progress)
     for name in config.study.sections:
         bar.set_description(name)
         section_start = time.perf_counter()
         module = importlib.import_module(f"studies.study.sections.{name}")
-        result = module.run(config, context)
+        with _study_keys(config, name):
+            result = module.run(config, context)
         sections.append(SectionResult(name=result.name, title=result.title, blocks=result.blocks,
                                       claims=result.claims, data=result.data,
                                       seconds=time.perf_counter() - section_start))

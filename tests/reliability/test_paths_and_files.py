@@ -178,3 +178,15 @@ PATH_FLAGS = {
 def test_path_the_system_cannot_take_is_refused(where, odd, capsys):
     argv, name = PATH_FLAGS[where]
     assert_refused(run([*argv, ODD_PATHS[odd]], capsys), name)
+
+
+@pytest.mark.parametrize("content, line, key", [
+    ('[study]\nsections = ["montecarlo"]\n\n[montecarlo]\nsamples = 10000000\nexecutor = "serial"\n', 5,
+     "montecarlo.samples"),
+    ('[study]\nsections = ["sweep"]\n\n[sweep]\npoints = 100000000\n', 5, "sweep.points"),
+])
+def test_study_size_beyond_the_machine_is_refused_with_key_and_line(content, line, key, tmp_path, capsys):
+    # Valid TOML and values, refused by the section's own estimate (studies.resources), named as the study key.
+    path = _study(tmp_path, content)
+    answer = run(["run", path, "--out", str(tmp_path / "out"), "--no-progress"], capsys)
+    assert_refused(answer, f"{path}, line {line}: {key}")
