@@ -21,7 +21,7 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 
-__all__ = ["finite_float", "positive_float", "positive_int", "seed", "add_json_flag", "inertia_range", "flags",
+__all__ = ["finite_float", "positive_float", "positive_int", "count", "seed", "add_json_flag", "inertia_range", "flags",
            "output_directory", "output_file", "MIN_MAGNITUDE", "MAX_MAGNITUDE"]
 
 MIN_MAGNITUDE = 1e-150
@@ -64,6 +64,17 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be an integer >= 1")
     return value
+
+
+def count(maximum: int):
+    """argparse type factory: an integer in [1, maximum] (a size whose cost is known to grow past use)."""
+    def parse(text: str) -> int:
+        value = positive_int(text)
+        if value > maximum:
+            raise argparse.ArgumentTypeError(f"{text!r} is invalid: must be an integer in [1, {maximum}]")
+        return value
+    parse.__name__ = f"count({maximum})"
+    return parse
 
 
 def seed(text: str) -> int:

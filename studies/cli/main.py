@@ -99,6 +99,9 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. piped into head: the reader left, nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except MemoryError:  # an allocation no estimate foresaw: the sizes asked for, not the program
+        return _fail(MemoryError("out of memory: the sizes asked for do not fit this machine; use smaller ones"), 2,
+                     show_traceback)
     except KeyboardInterrupt:
         print("jointdesign: interrupted", file=sys.stderr)
         return 130

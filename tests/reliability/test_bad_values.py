@@ -121,3 +121,21 @@ def test_unstable_synthesis_exits_1_not_0(monkeypatch, capsys):
     monkeypatch.setattr(registry, "synthesize", unstable)
     answer = run(["synth", "--method", "analytic"], capsys)
     assert_refused(answer, "does not stabilise", status=1)
+
+
+def test_an_allocation_no_estimate_foresaw_is_one_line_exit_2(monkeypatch, capsys):
+    from studies.cli.commands import design
+
+    def too_big(args):
+        raise MemoryError("Unable to allocate 7.28 TiB")
+
+    monkeypatch.setattr(design, "_run", too_big)
+    assert_refused(run(["design"], capsys), "out of memory")
+
+
+def test_a_chunk_larger_than_the_samples_is_sized_as_the_samples(capsys):
+    # montecarlo --chunk-size 10^12 with 2 samples runs two joints in one chunk: nothing to refuse.
+    answer = run(["montecarlo", "--samples", "2", "--chunk-size", "1000000000000", "--duration", "0.01",
+                  "--executor", "serial", "--no-progress", "--controllers", "pd", "--json"], capsys)
+    assert answer.status == 0, answer.err
+    assert answer.json()["samples"] == 2

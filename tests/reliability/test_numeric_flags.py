@@ -3,8 +3,8 @@
 The flags are read from the parser itself, so a flag added later is covered
 without editing this table. Each value is outside what the flag's type
 accepts (``studies.cli.arguments``: finite numbers, magnitudes within
-[1e-150, 1e150], positive where positive, integers >= 1 for counts, seeds in
-[0, 2**63)), so each must be refused at parse time, naming the flag.
+[1e-150, 1e150], positive where positive, integers >= 1 for counts and at most
+the maximum of a bounded count, seeds in [0, 2**63)), so each must be refused at parse time, naming the flag.
 """
 
 from __future__ import annotations
@@ -23,6 +23,13 @@ _BAD = {
 }
 
 
+def _bad_values(kind) -> tuple[str, ...]:
+    name = getattr(kind, "__name__", "")
+    if name.startswith("count("):  # arguments.count(maximum): an integer in [1, maximum]
+        return ("0", "-1", "1.5", "nan", str(int(name[6:-1]) + 1))
+    return _BAD.get(kind, ())
+
+
 def _subparsers(parser, prefix=()):
     for action in parser._actions:
         if action.__class__.__name__ == "_SubParsersAction":
@@ -35,7 +42,7 @@ def _cases():
     cases = []
     for command, sub in _subparsers(build_parser()):
         for action in sub._actions:
-            for value in _BAD.get(action.type, ()):
+            for value in _bad_values(action.type):
                 flag = max(action.option_strings, key=len)
                 cases.append(pytest.param(command, flag, value, id=f"{' '.join(command)} {flag}={value}"))
     return cases

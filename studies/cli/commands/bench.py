@@ -11,40 +11,49 @@ import argparse
 import importlib
 from dataclasses import dataclass
 
-from studies.cli.arguments import flags, inertia_range, positive_float, positive_int, seed
+from studies.cli.arguments import count, flags, inertia_range, positive_float, seed
 from studies.jsonio import to_jsonable
 
 __all__ = ["register", "BENCHMARKS", "BenchReport"]
 
+# Largest sizes of a benchmark: about ten times the defaults, which already take minutes on 2 cores.
+_MAX_REPEATS = 100
+_MAX_BATCH = 10_000_000
+_MAX_SMALL = 10_000
+_MAX_SIM_BATCH = 10_000
+_MAX_REFERENCE = 100
+_MAX_RATIOS = 1_000_000
+_MAX_STARTS = 100
+
 
 def _allocation_arguments(parser) -> None:
-    parser.add_argument("--batch", type=positive_int, default=1_000_000, help="samples for the vectorised solvers")
-    parser.add_argument("--small", type=positive_int, default=200, help="samples for the per-sample solvers")
-    parser.add_argument("--repeats", type=positive_int, default=3)
+    parser.add_argument("--batch", type=count(_MAX_BATCH), default=1_000_000, help="samples for the vectorised solvers")
+    parser.add_argument("--small", type=count(_MAX_SMALL), default=200, help="samples for the per-sample solvers")
+    parser.add_argument("--repeats", type=count(_MAX_REPEATS), default=3)
     parser.add_argument("--seed", type=seed, default=0)
 
 
 def _sim_arguments(parser) -> None:
-    parser.add_argument("--repeats", type=positive_int, default=3, help="timed repetitions of the fast cases")
-    parser.add_argument("--batch", type=positive_int, default=1000, help="simulations in the batch case")
-    parser.add_argument("--reference-runs", type=positive_int, default=3, help="solve_ivp runs timed for the batch")
-    parser.add_argument("--ratios", type=positive_int, default=10_000, help="ratios of the sweep case")
-    parser.add_argument("--reference-ratios", type=positive_int, default=20, help="python-control ratios timed")
+    parser.add_argument("--repeats", type=count(_MAX_REPEATS), default=3, help="timed repetitions of the fast cases")
+    parser.add_argument("--batch", type=count(_MAX_SIM_BATCH), default=1000, help="simulations in the batch case")
+    parser.add_argument("--reference-runs", type=count(_MAX_REFERENCE), default=3, help="solve_ivp runs timed for the batch")
+    parser.add_argument("--ratios", type=count(_MAX_RATIOS), default=10_000, help="ratios of the sweep case")
+    parser.add_argument("--reference-ratios", type=count(_MAX_REFERENCE), default=20, help="python-control ratios timed")
     parser.add_argument("--cases", default="single,batch,sweep", help="comma-separated subset")
 
 
 def _synth_arguments(parser) -> None:
     parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S")
     parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
-    parser.add_argument("--repeats", type=positive_int, default=3)
+    parser.add_argument("--repeats", type=count(_MAX_REPEATS), default=3)
     parser.add_argument("--table", action="store_true", help="also compute the convergence table")
 
 
 def _robust_arguments(parser) -> None:
     parser.add_argument("--inertia-range", type=inertia_range, default=None, metavar="A:B", help="true inertias (default 0.2:1.5)")
     parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S")
-    parser.add_argument("--repeats", type=positive_int, default=3)
-    parser.add_argument("--starts", type=positive_int, default=4, help="starts of the structured searches")
+    parser.add_argument("--repeats", type=count(_MAX_REPEATS), default=3)
+    parser.add_argument("--starts", type=count(_MAX_STARTS), default=4, help="starts of the structured searches")
 
 
 # target -> (module of studies.bench, the function adding its options, one-line summary)
