@@ -190,3 +190,10 @@ def test_study_size_beyond_the_machine_is_refused_with_key_and_line(content, lin
     path = _study(tmp_path, content)
     answer = run(["run", path, "--out", str(tmp_path / "out"), "--no-progress"], capsys)
     assert_refused(answer, f"{path}, line {line}: {key}")
+
+
+def test_out_to_an_existing_directory_writes_into_it(tmp_path, capsys):
+    answer = run(["simulate", "--duration", "0.01", "--out", str(tmp_path), "--json"], capsys)
+    assert answer.status == 0, answer.err
+    rows = (tmp_path / "timeseries.csv").read_text().splitlines()
+    assert len(rows) == 1 + 10  # a header and duration x rate = 0.01 s x 1000 Hz samples

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from studies.study.figures import new_figure, save_figure
-from studies.sweeps.linear import default_ratios, linear_sweep
+from studies.sweeps.linear import default_ratios, linear_sweep, require_sweep_fits
 from studies.sweeps.nonlinear import simulated_sweep
 from studies.study.report_model import Paragraph, SectionResult, Table
 from studies.study.config import study_trajectory
@@ -15,6 +15,7 @@ __all__ = ["run"]
 
 def run(config, context) -> SectionResult:
     settings = config.sweep
+    require_sweep_fits(settings.points, settings.frequencies)  # before the ratios are built
     ratios = default_ratios(settings.points, settings.ratio_min, settings.ratio_max)
     omega = np.logspace(-3, 5, settings.frequencies)
     sweeps = {name: linear_sweep(c, ratios, omega=omega) for name, c in context.controllers.items()}
