@@ -12,14 +12,20 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from hinfdesign.validation import require_positive
+from hinfdesign.validation import require_in_range
 
-__all__ = ["PAPER_OMEGA_A", "PAPER_B_RATIO", "sensitivity_weight", "weight_at_infinity", "high_frequency_gain"]
+__all__ = ["PAPER_OMEGA_A", "PAPER_B_RATIO", "OMEGA_A_RANGE", "B_RANGE", "sensitivity_weight",
+           "weight_at_infinity", "high_frequency_gain"]
 
 #: omega_a = 15 rad/s, Section 4.2.
 PAPER_OMEGA_A = 15.0
 #: b = 3 omega_a, Section 4.2.
 PAPER_B_RATIO = 3.0
+#: Corners (rad/s) for which Eq. (20)'s design problem stays solvable in double precision: the Youla
+#: synthesis certifies the closed form from omega_a = 1e-6 to 1e5 (Clarabel fails at 1e6), and b from
+#: 1e-9 to 1e8 (b / omega_a from 1e-6 to 1e6 at omega_a = 15).
+OMEGA_A_RANGE = (1e-6, 1e5)
+B_RANGE = (1e-9, 1e8)
 
 
 def sensitivity_weight(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -> control.TransferFunction:
@@ -40,14 +46,13 @@ def sensitivity_weight(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -
     Raises
     ------
     InvalidArgumentError
-        If ``omega_a`` or ``b`` is not a finite number > 0.
+        If ``omega_a`` or ``b`` is outside :data:`OMEGA_A_RANGE` or :data:`B_RANGE`.
 
     References
     ----------
     Boulet and Hayward, Eq. (20).
     """
-    omega_a = require_positive("omega_a", omega_a)
-    b = PAPER_B_RATIO * omega_a if b is None else require_positive("b", b)
+    omega_a, b = _corners(omega_a, b)
     numerator = np.polynomial.polynomial.polypow([1.0, 1.0 / omega_a], 3)[::-1]
     denominator = np.array([1.0 / b, 1.0, 0.0, 0.0])
     return control.tf(numerator, denominator)
@@ -74,14 +79,13 @@ def weight_at_infinity(omega_a: float = PAPER_OMEGA_A, b: float | None = None) -
     Raises
     ------
     InvalidArgumentError
-        If ``omega_a`` or ``b`` is not a finite number > 0.
+        If ``omega_a`` or ``b`` is outside :data:`OMEGA_A_RANGE` or :data:`B_RANGE`.
 
     References
     ----------
     Boulet and Hayward, Eqs. (20)-(21).
     """
-    omega_a = require_positive("omega_a", omega_a)
-    b = PAPER_B_RATIO * omega_a if b is None else require_positive("b", b)
+    omega_a, b = _corners(omega_a, b)
     return b / omega_a**3
 
 
@@ -114,3 +118,9 @@ def high_frequency_gain(weight) -> float:
     if num.size > den.size:
         raise InvalidArgumentError("weight", "improper", "a proper weight W(s)")
     return abs(num[0] / den[0]) if num.size == den.size else 0.0
+
+
+def _corners(omega_a, b) -> tuple[float, float]:
+    omega_a = require_in_range("omega_a", omega_a, *OMEGA_A_RANGE)
+    b = PAPER_B_RATIO * omega_a if b is None else b
+    return omega_a, require_in_range("b", b, *B_RANGE)

@@ -5,11 +5,12 @@ the subparser it adds sets ``handler``, a function ``args -> dict`` returning
 the JSON payload, or a result object with ``to_dict()`` (JSON) and ``__str__`` (text),
 and may set ``text``, a function ``(payload, args) -> str`` giving the readable form
 (built from :mod:`studies.cli.text`); without it a payload is shown by
-:func:`studies.cli.text.render`. Warnings are printed as one line each on stderr.
+:func:`studies.cli.text.render`.
 
 Exit status: 0 on success, 1 when a design or a solve fails, 2 on bad input,
 always with one line on stderr and never a traceback (``--traceback`` shows it
-for debugging).
+for debugging). Warnings the library raises on the way become the result's
+``notes`` (for a dict payload) and at most one ``note:`` line on stderr.
 """
 
 from __future__ import annotations
@@ -86,24 +87,19 @@ def _text(payload, args) -> str:
     return str(payload)
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    text = " ".join(str(message).split())
-    print(f"jointdesign: warning: {text}", file=sys.stderr if file is None else file)
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     show_traceback = "--traceback" in (sys.argv[1:] if argv is None else argv)
-    previous_showwarning = warnings.showwarning
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help(sys.stderr)
             return 2
-        if not show_traceback:
-            warnings.showwarning = _one_line_warning
-        payload = args.handler(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            payload = args.handler(args)
+        payload = _with_notes(payload, _notes(caught))
         if getattr(args, "json", False):
             from studies.jsonio import dumps
             print(dumps(payload))
@@ -119,13 +115,37 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. piped into head: the reader left, nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except MemoryError:  # an allocation no estimate foresaw: the sizes asked for, not the program
+        return _fail(MemoryError("out of memory: the sizes asked for do not fit this machine; use smaller ones"), 2,
+                     show_traceback)
     except KeyboardInterrupt:
         print("jointdesign: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:  # an internal error: still one line, exit 1
         return _fail(exc, 1, show_traceback, prefix="internal error: ")
-    finally:
-        warnings.showwarning = previous_showwarning
+
+
+_QUIET = (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning)
+
+
+def _notes(caught) -> list[str]:
+    """The distinct messages of the warnings a command raised (no source lines), in order."""
+    messages = [" ".join(str(w.message).split()) for w in caught if not issubclass(w.category, _QUIET)]
+    return list(dict.fromkeys(m for m in messages if m))
+
+
+def _with_notes(payload, notes: list[str]):
+    """Add the warnings to a dict payload's ``notes`` and say so in one line on stderr."""
+    if not notes:
+        return payload
+    more = f" (and {len(notes) - 1} more)" if len(notes) > 1 else ""
+    if isinstance(payload, dict):
+        existing = payload.get("notes")
+        existing = existing if isinstance(existing, list) else []
+        payload = {**payload, "notes": [*existing, *(n for n in notes if n not in existing)]}
+        more += "; see the result's notes" if more else ""
+    print(f"jointdesign: note: {notes[0]}{more}", file=sys.stderr)
+    return payload
 
 
 def _fail(exc: BaseException, status: int, show_traceback: bool, prefix: str = "") -> int:

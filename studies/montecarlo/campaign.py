@@ -15,15 +15,20 @@ never on the executor or the number of workers.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from hinfdesign.validation import require_in_range, require_positive
 
+from studies.resources import require_resources, simulation_seconds
+
 __all__ = ["Uncertainty", "MonteCarloResult", "monte_carlo", "summarise"]
 
 _QUANTILES = (0.05, 0.5, 0.95)
+# Bytes per sample of the drawn parameters, and of each controller's metrics.
+_SAMPLE_BYTES = 100
 
 
 @dataclass(frozen=True)
@@ -78,8 +83,11 @@ def _run_chunk(task: dict) -> dict:
 
     controller = paper_controller(task["controller"], inertia_est=task["inertia_est"])
     params = JointParameters.batch(**task["parameters"])
-    result = simulate(controller, params, task["trajectory"], seed=task["seed"], record=False, **task["options"])
-    return result.metrics.to_dict() | {"peak_forces_N": result.metrics.peak_forces_N}
+    with warnings.catch_warnings(record=True) as caught:  # returned, so that a worker prints nothing itself
+        warnings.simplefilter("always")
+        result = simulate(controller, params, task["trajectory"], seed=task["seed"], record=False, **task["options"])
+    return result.metrics.to_dict() | {"peak_forces_N": result.metrics.peak_forces_N,
+                                       "warnings": [(w.category, str(w.message)) for w in caught]}
 
 
 @dataclass(frozen=True, eq=False)
@@ -192,13 +200,21 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     """
     from hinfdesign.errors import InvalidArgumentError
 
-    from studies.montecarlo.executors import SerialExecutor, progress_bar
+    from studies.montecarlo.executors import SerialExecutor, max_workers, progress_bar
 
     if not isinstance(samples, int) or samples < 1:
         raise InvalidArgumentError("samples", samples, "an integer >= 1")
     if not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidArgumentError("chunk_size", chunk_size, "an integer >= 1")
     executor = SerialExecutor() if executor is None else executor
+    rate_hz = require_positive("rate_hz", options.get("rate_hz", 1000.0))
+    steps = require_positive("duration", duration) * rate_hz
+    chunk = min(chunk_size, samples)
+    chunks = len(controllers) * math.ceil(samples / chunk)
+    parallel = min(getattr(executor, "worker_count", 1), max_workers() // 4)  # CPUs, not processes
+    require_resources("samples", samples, what=f"{chunks} chunks of {chunk} joints, {steps:.0f} steps each",
+                      memory_bytes=samples * _SAMPLE_BYTES * (1 + len(controllers)),
+                      seconds=chunks * simulation_seconds(steps, chunk) / parallel)
     root = np.random.SeedSequence(seed)
     param_seq, noise_seq = root.spawn(2)
     params = uncertainty.draw(np.random.default_rng(param_seq), samples, inertia_est)
@@ -212,6 +228,8 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     with progress_bar(sum(sizes), description="montecarlo", enabled=progress) as bar:
         done = iter(sizes)
         outputs = executor.map(_run_chunk, tasks, progress=lambda n: bar.update(next(done, chunk_size)))
+    for category, message in dict.fromkeys(w for out in outputs for w in out.pop("warnings", ())):
+        warnings.warn(message, category, stacklevel=2)  # once each, in this process
     metrics = {}
     for c, name in enumerate(controllers):
         parts = outputs[c * len(starts):(c + 1) * len(starts)]

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import sys
 import threading
 from dataclasses import dataclass
@@ -29,9 +30,28 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_choice
 
 __all__ = ["EXECUTOR_NAMES", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor",
-           "progress_bar", "ticking", "dask_available"]
+           "progress_bar", "ticking", "dask_available", "max_workers"]
 
 EXECUTOR_NAMES = ("serial", "process", "dask")
+#: Seconds a Dask scheduler has to answer before the run is refused.
+DASK_CONNECT_SECONDS = 5.0
+
+
+@contextlib.contextmanager
+def _signals_interrupt():
+    """While a pool runs, SIGTERM interrupts the main thread as Ctrl-C does, so the pool is shut down."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def dask_available() -> bool:
@@ -90,6 +110,21 @@ def ticking(bar, *, interval: float = 1.0):
         thread.join()
 
 
+def max_workers() -> int:
+    """Most local worker processes: four per CPU this process may use (more only share the same CPUs)."""
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cpus = os.cpu_count() or 1
+    return 4 * max(1, cpus)
+
+
+def _check_workers(workers) -> None:
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 1 <= workers <= max_workers()):
+        raise InvalidArgumentError("workers", workers, f"an integer in [1, {max_workers()}] (4 per CPU)")
+
+
 @dataclass(frozen=True)
 class SerialExecutor:
     """Run the tasks one after the other in this process."""
@@ -132,8 +167,7 @@ class ProcessExecutor:
     name = "process"
 
     def __post_init__(self):
-        if self.workers is not None and (not isinstance(self.workers, int) or self.workers < 1):
-            raise InvalidArgumentError("workers", self.workers, "an integer >= 1")
+        _check_workers(self.workers)
 
     @property
     def worker_count(self) -> int:
@@ -166,12 +200,23 @@ class ProcessExecutor:
 
         context = multiprocessing.get_context("spawn")  # no fork of a threaded parent
         results: list = [None] * len(tasks)
-        with ProcessPoolExecutor(max_workers=self.worker_count, mp_context=context) as pool:
-            futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
-            for future in as_completed(futures):
-                results[futures[future]] = future.result()
-                if progress:
-                    progress(1)
+        with _signals_interrupt():
+            pool = ProcessPoolExecutor(max_workers=self.worker_count, mp_context=context)
+            try:
+                futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
+                for future in as_completed(futures):
+                    results[futures[future]] = future.result()
+                    if progress:
+                        progress(1)
+            except BaseException:  # an error, Ctrl-C or SIGTERM: stop the workers now, not after their tasks
+                workers = list((getattr(pool, "_processes", None) or {}).values())
+                pool.shutdown(wait=False, cancel_futures=True)
+                for worker in workers:
+                    worker.terminate()
+                for worker in workers:
+                    worker.join(timeout=5)
+                raise
+            pool.shutdown()
         return results
 
     def __str__(self) -> str:
@@ -187,6 +232,7 @@ class DaskExecutor:
     name = "dask"
 
     def __post_init__(self):
+        _check_workers(self.workers)
         if not dask_available():
             raise InvalidArgumentError("executor", "dask", "an installed executor: pip install 'jointdesign[dask]'")
 
@@ -207,14 +253,28 @@ class DaskExecutor:
         list
             The results, in the order of ``tasks``.
         """
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, LocalCluster
 
         cluster = None
-        if self.scheduler is None:
-            cluster = LocalCluster(n_workers=self.workers or 1, threads_per_worker=1, host="127.0.0.1",
-                                   dashboard_address=None, processes=True)
+        with _signals_interrupt():
+            if self.scheduler is None:
+                cluster = LocalCluster(n_workers=self.workers or 1, threads_per_worker=1, host="127.0.0.1",
+                                       dashboard_address=None, processes=True)
+            try:
+                client = Client(cluster if cluster is not None else self.scheduler, timeout=DASK_CONNECT_SECONDS)
+            except (OSError, TimeoutError, ValueError) as exc:
+                if cluster is not None:
+                    cluster.close()
+                raise InvalidArgumentError("scheduler", self.scheduler, f"the address of a Dask scheduler that "
+                                           f"answers within {DASK_CONNECT_SECONDS:g} s ({type(exc).__name__})") \
+                    from None
+            return self._run(client, cluster, fn, tasks, progress)
+
+    def _run(self, client, cluster, fn, tasks, progress) -> list:
+        from distributed import as_completed
+
         try:
-            with Client(cluster if cluster is not None else self.scheduler) as client:
+            with client:
                 futures = client.map(fn, list(tasks), pure=False)
                 index = {f.key: i for i, f in enumerate(futures)}
                 results: list = [None] * len(futures)
@@ -255,6 +315,8 @@ def make_executor(name: str, *, workers: int | None = None, scheduler: str | Non
     require_choice("executor", name, EXECUTOR_NAMES)
     if scheduler is not None and name != "dask":
         raise InvalidArgumentError("scheduler", scheduler, "used only with --executor dask")
+    if workers is not None and name == "serial":
+        raise InvalidArgumentError("workers", workers, "used only with --executor process or dask")
     if name == "serial":
         return SerialExecutor()
     if name == "process":

@@ -60,12 +60,16 @@ from studies.simulation.allocators import Allocator
 from studies.simulation.discretize import discretize_controller
 from studies.simulation.friction import friction_step, step_functions
 from studies.simulation.trajectories import TrajectorySamples, check_sampled, check_within_range
+from studies.resources import require_resources, simulation_seconds
 
 __all__ = ["JointParameters", "TrackingMetrics", "SimulationResult", "simulate"]
 
 _GROWTH_FACTOR = 2.0
 _GROWTH_FLOOR_RAD = 1e-3
 _LIMIT_CYCLE_SATURATION = 0.5
+# Bytes held per time step: the reference and its temporaries; and per joint and step when recording.
+_REFERENCE_BYTES = 64
+_RECORD_BYTES = 40
 
 
 @dataclass(frozen=True, eq=False)
@@ -263,6 +267,9 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     steps = int(round(duration * rate_hz))
     if steps < 2:
         raise InvalidArgumentError("duration", duration, f"at least two samples at {rate_hz:g} Hz")
+    require_resources("rate_hz", rate_hz, what=f"{steps} steps of {parameters.size} joints",
+                      memory_bytes=steps * (_REFERENCE_BYTES + (_RECORD_BYTES * parameters.size if record else 0)),
+                      seconds=simulation_seconds(steps, parameters.size))
     time = np.arange(steps) * dt
     check_sampled(trajectory, rate_hz)
     ref = trajectory.sample(time)

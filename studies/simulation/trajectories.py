@@ -272,9 +272,22 @@ def load_csv_trajectory(path) -> TabulatedTrajectory:
         If the file is missing or its header or values are not as above.
     """
     path = Path(path)
-    if not path.is_file():
-        raise InvalidArgumentError("csv", str(path), "an existing CSV file")
-    with path.open(newline="") as handle:
+    try:
+        if not path.is_file():
+            raise InvalidArgumentError("csv", str(path), "an existing CSV file")
+        return _read_csv_trajectory(path)
+    except UnicodeDecodeError as exc:
+        raise InvalidArgumentError("csv", str(path), f"a UTF-8 text CSV file (byte {exc.start}: {exc.reason})") \
+            from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
+        if isinstance(exc, InvalidArgumentError):
+            raise
+        raise InvalidArgumentError("csv", str(path), f"a readable CSV file ({getattr(exc, 'strerror', None) or exc})") \
+            from None
+
+
+def _read_csv_trajectory(path: Path) -> TabulatedTrajectory:
+    with path.open(newline="", encoding="utf-8") as handle:
         reader = csv.DictReader(handle)
         columns = [c.strip() for c in (reader.fieldnames or [])]
         missing = [c for c in ("time", "angle") if c not in columns]

@@ -22,11 +22,14 @@ from hinfdesign.errors import InvalidArgumentError
 __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
-    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory",
+    "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory", "line_of",
     "PAPER_STUDY_PATH",
 ]
 
 PAPER_STUDY_PATH = Path(__file__).resolve().parents[1] / "paper.toml"
+#: Largest study file, and most entries of a list or of [[controllers]] (each entry is a design or a run).
+MAX_STUDY_BYTES = 1_000_000
+MAX_ENTRIES = 32
 SECTION_NAMES = ("kinematics", "allocation", "loops", "synthesis", "sweep", "simulation", "montecarlo", "robust")
 
 
@@ -204,9 +207,20 @@ def load_study(path: str | Path, *, quick: bool = False, source: str | None = No
     """
     path = Path(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_STUDY_BYTES:
+            raise StudyFileError(f"study file {str(path)!r} has {size} bytes: a study file has at most "
+                                 f"{MAX_STUDY_BYTES} bytes")
         text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc.strerror}") from None
+    except StudyFileError:
+        raise
+    except UnicodeDecodeError as exc:
+        raise StudyFileError(f"study file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason}); "
+                             f"a study file is TOML") from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
+        raise StudyFileError(f"study file {str(path)!r} cannot be read: "
+                             f"{getattr(exc, 'strerror', None) or exc}") from None
+
     return parse_study(text, source=str(path) if source is None else source, quick=quick)
 
 
@@ -237,26 +251,29 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
         raise StudyFileError(f"{source}: invalid TOML: {exc}") from None
     overrides = raw.pop("quick", {})
     if not isinstance(overrides, dict):
-        raise StudyFileError(f"{source}, line {_line_of(text, 'quick')}: [quick] must be a table")
+        raise StudyFileError(f"{source}, line {line_of(text, 'quick')}: [quick] must be a table")
     if quick:
         raw = _merge(raw, overrides)
     hints = get_type_hints(StudyConfig)
     values: dict[str, Any] = {}
     for key, value in raw.items():
         if key not in hints or key in ("source", "source_text"):
-            raise StudyFileError(f"{source}, line {_line_of(text, key)}: unknown table [{key}] "
+            raise StudyFileError(f"{source}, line {line_of(text, key)}: unknown table [{key}] "
                                  f"(allowed: {', '.join(k for k in hints if k not in ('source', 'source_text'))})")
         if key == "controllers":
             if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
-                raise StudyFileError(f"{source}, line {_line_of(text, key)}: controllers must be [[controllers]] tables")
+                raise StudyFileError(f"{source}, line {line_of(text, key)}: controllers must be [[controllers]] tables")
+            if len(value) > MAX_ENTRIES:
+                raise StudyFileError(f"{source}, line {line_of(text, key)}: {len(value)} [[controllers]] tables: "
+                                     f"at most {MAX_ENTRIES}")
             values[key] = tuple(_build(ControllerConfig, v, "controllers", source, text) for v in value)
             names = [c.name for c in values[key]]
             if len(set(names)) != len(names) or "" in names:
-                raise StudyFileError(f"{source}, line {_line_of(text, 'controllers')}: every [[controllers]] "
+                raise StudyFileError(f"{source}, line {line_of(text, 'controllers')}: every [[controllers]] "
                                      f"needs a distinct non-empty name, got {names}")
         else:
             if not isinstance(value, dict):
-                raise StudyFileError(f"{source}, line {_line_of(text, key)}: [{key}] must be a table")
+                raise StudyFileError(f"{source}, line {line_of(text, key)}: [{key}] must be a table")
             values[key] = _build(hints[key], value, key, source, text)
     if "plant" in values and values["plant"].expression:
         from hinfdesign.synthesis.tf_expression import parse_tf
@@ -264,7 +281,7 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
         try:
             parse_tf(values["plant"].expression)
         except InvalidArgumentError as exc:
-            raise StudyFileError(f"{source}, line {_line_of(text, 'expression', 'plant')}: plant.expression: "
+            raise StudyFileError(f"{source}, line {line_of(text, 'expression', 'plant')}: plant.expression: "
                                  f"{exc}") from None
     return StudyConfig(**values, source=source, source_text=text)
 
@@ -273,12 +290,52 @@ def _build(cls, table: dict, table_name: str, source: str, text: str):
     hints = get_type_hints(cls)
     kwargs = {}
     for key, value in table.items():
-        where = f"{source}, line {_line_of(text, key, table_name)}"
+        where = f"{source}, line {line_of(text, key, table_name)}"
         if key not in hints:
             raise StudyFileError(f"{where}: unknown key {table_name}.{key} (allowed: {', '.join(hints)})")
         kwargs[key] = _coerce(value, hints[key], f"{where}: {table_name}.{key}")
         _check_range(table_name, key, kwargs[key], where)
-    return cls(**kwargs)
+    built = cls(**kwargs)
+    _check_together(table_name, built, source, text)
+    return built
+
+
+# (table, key, low, high, closed): a value in [low, high] if closed, else in (low, high);
+# (table, low key, high key): low <= high.
+_RANGES = (("geometry", "psi_deg", 0.0, 180.0, False), ("allocation", "blend", 0.0, 1.0, True))
+_ORDERED = (("sweep", "ratio_min", "ratio_max"), ("montecarlo", "ratio_min", "ratio_max"),
+            ("robust", "inertia_min", "inertia_max"))
+
+
+def _check_together(table: str, built, source: str, text: str) -> None:
+    """Ranges beyond positivity, pairs that must be ordered, and weight expressions, named by key and line."""
+    ranges = list(_RANGES)
+    if table in ("controllers", "synthesis"):
+        from hinfdesign.synthesis.youla.design import MAX_BASIS_SIZE
+
+        ranges += [("controllers", "basis", 1, MAX_BASIS_SIZE, True), ("synthesis", "basis_sizes", 1, MAX_BASIS_SIZE,
+                                                                       True)]
+    for name, key, low, high, closed in ranges:
+        if name != table:
+            continue
+        value = getattr(built, key)
+        for item in value if isinstance(value, tuple) else (value,):
+            if not (low <= item <= high if closed else low < item < high):
+                interval = f"[{low:g}, {high:g}]" if closed else f"({low:g}, {high:g})"
+                raise StudyFileError(f"{source}, line {line_of(text, key, table)}: {table}.{key}={item!r} is "
+                                     f"invalid: must lie in {interval}")
+    for name, low_key, high_key in _ORDERED:
+        if name == table and getattr(built, low_key) > getattr(built, high_key):
+            raise StudyFileError(f"{source}, line {line_of(text, high_key, table)}: {table}.{high_key}="
+                                 f"{getattr(built, high_key)!r} is invalid: must be >= {table}.{low_key}="
+                                 f"{getattr(built, low_key)!r}")
+    if table == "controllers" and built.weight:
+        from hinfdesign.synthesis.tf_expression import parse_tf
+
+        try:
+            parse_tf(built.weight, name="weight")
+        except InvalidArgumentError as exc:
+            raise StudyFileError(f"{source}, line {line_of(text, 'weight', table)}: controllers.{exc}") from None
 
 
 def _coerce(value, hint, label: str):
@@ -299,6 +356,12 @@ def _coerce(value, hint, label: str):
 def _check_range(table: str, key: str, value, where: str) -> None:
     choices = _CHOICES.get(("controllers" if table == "controllers" else table, key))
     items = value if isinstance(value, tuple) else (value,)
+    if isinstance(value, tuple):
+        if len(value) > MAX_ENTRIES:
+            raise StudyFileError(f"{where}: {table}.{key} has {len(value)} entries: at most {MAX_ENTRIES}")
+        repeated = [v for i, v in enumerate(value) if v in value[:i]]
+        if repeated:
+            raise StudyFileError(f"{where}: {table}.{key} lists {repeated[0]!r} twice: each entry at most once")
     if choices is not None:
         bad = [v for v in items if v not in choices]
         if bad:
@@ -319,7 +382,7 @@ def _merge(base: dict, overrides: dict) -> dict:
     return out
 
 
-def _line_of(text: str, key: str, table: str | None = None) -> int:
+def line_of(text: str, key: str, table: str | None = None) -> int:
     """Line (1-based) where ``key`` is set, searching inside ``[table]`` first; 1 if not found."""
     lines = text.splitlines()
     start = 0

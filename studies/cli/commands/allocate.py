@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import csv
 
-from studies.cli.arguments import add_json_flag, finite_float
+from studies.cli.arguments import add_json_flag, finite_float, flags, output_file
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text"]
@@ -48,6 +48,18 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    from hinfdesign.errors import InvalidArgumentError
+
+    if args.out and not args.angles:
+        raise InvalidArgumentError("--out", args.out, "used with --angles FILE.csv (one point is printed)")
+    if args.out:
+        output_file("--out", args.out, inputs={"--angles": args.angles})
+    with flags(psi="--psi", crank="--crank", min_length="--min-length", gamma="--angles" if args.angles else "--angle",
+               tau="--torque", weight="--blend", preload="--preload", fmin="--fmin", fmax="--fmax"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     import numpy as np
 
     from allocation import allocate, blended_allocation

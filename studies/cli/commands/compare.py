@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag
+from studies.cli.arguments import add_json_flag, flags
 from studies.cli.help import examples
 
 __all__ = ["register"]
@@ -45,4 +45,5 @@ def _run(args):
         config = dataclasses.replace(config, controllers=(*config.controllers, spec))
         names = None if names is None else [*names, spec.name]
     scenarios = None if args.scenarios is None else [n.strip() for n in args.scenarios.split(",") if n.strip()]
-    return compare_designs(config, names=names, scenarios=scenarios, progress=False if args.no_progress else None)
+    with flags(names="--controllers", controllers="--controllers", scenarios="--scenarios"):
+        return compare_designs(config, names=names, scenarios=scenarios, progress=False if args.no_progress else None)

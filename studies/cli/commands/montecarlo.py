@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from studies.cli.arguments import add_json_flag, finite_float, positive_float, positive_int
+from studies.cli.arguments import add_json_flag, finite_float, flags, output_directory, positive_float, positive_int
+from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 from studies.cli.help import examples
-from studies.cli.simulation_options import add_simulation_arguments, simulation_options
 
 __all__ = ["register", "run", "text"]
 
@@ -61,12 +61,22 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    if args.out is not None:
+        output_directory("--out", args.out)
+    with flags(**SIMULATION_FLAGS, samples="--samples", inertia_est="--inertia-est", ratio_min="--ratio-min",
+               ratio_max="--ratio-max", bandwidth_spread="--bandwidth-spread", coulomb_max="--coulomb-max",
+               viscous_max="--viscous-max", noise_max="--noise-max", workers="--workers", scheduler="--scheduler",
+               chunk_size="--chunk-size", executor="--executor"):
+        return _run(args)
+
+
+def _run(args) -> dict:
     from pathlib import Path
 
     from studies.montecarlo.executors import make_executor
     from studies.montecarlo.campaign import Uncertainty, monte_carlo
 
-    name = args.executor or ("process" if args.samples >= _PROCESS_DEFAULT_FROM else "serial")
+    name = args.executor or ("process" if args.samples >= _PROCESS_DEFAULT_FROM or args.workers else "serial")
     executor = make_executor(name, workers=args.workers, scheduler=args.scheduler)
     uncertainty = Uncertainty(ratio_min=args.ratio_min, ratio_max=args.ratio_max,
                               bandwidth_spread=args.bandwidth_spread, coulomb_max=args.coulomb_max,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag
+from studies.cli.arguments import add_json_flag, output_directory
 from studies.cli.help import examples
 
 __all__ = ["register", "text"]
@@ -49,6 +49,7 @@ def _execute(path, args, source: str | None = None) -> dict:
     from studies.study.config import load_study
     from studies.study.runner import run_study
     config = load_study(path, quick=args.quick, source=source)
+    output_directory("--out", args.out)
     study = run_study(config, args.out, quick=args.quick, progress=False if args.no_progress else None)
     return {"out": str(study.out_dir), "report_html": str(study.out_dir / "report.html"),
             "report_md": str(study.out_dir / "report.md"), "results_json": str(study.out_dir / "results.json"),

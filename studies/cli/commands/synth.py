@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, positive_float, positive_int
+from studies.cli.arguments import add_json_flag, flags, positive_float, positive_int
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text", "METHODS"]
@@ -62,18 +62,33 @@ def register(subparsers) -> None:
 
 def build_problem(args):
     from hinfdesign.synthesis.problem import mixed_sensitivity_problem, paper_problem
+    from hinfdesign.errors import InvalidArgumentError
     from hinfdesign.paper.plant import joint_plant
+    from hinfdesign.paper.weights import B_RANGE, OMEGA_A_RANGE
+    from hinfdesign.synthesis.tf_expression import parse_tf
 
+    w1, w2, w3 = (None if text is None else parse_tf(text, name=flag)
+                  for flag, text in (("--w1", args.w1), ("--w2", args.w2), ("--w3", args.w3)))
     b = args.b_ratio * args.omega_a
-    if args.w1 is None and args.plant is None:
-        problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=args.w2, w3=args.w3)
-    else:
-        from hinfdesign.paper.weights import sensitivity_weight
+    plant = None if args.plant is None else parse_tf(args.plant, name="--plant")
+    if not OMEGA_A_RANGE[0] <= args.omega_a <= OMEGA_A_RANGE[1]:
+        raise InvalidArgumentError("--omega-a", args.omega_a, f"a corner in [{OMEGA_A_RANGE[0]:g}, "
+                                   f"{OMEGA_A_RANGE[1]:g}] rad/s")
+    if not B_RANGE[0] <= b <= B_RANGE[1]:
+        raise InvalidArgumentError("--b-ratio", args.b_ratio, f"a ratio for which b = ratio x omega_a lies in "
+                                   f"[{B_RANGE[0]:g}, {B_RANGE[1]:g}] rad/s (omega_a = {args.omega_a:g})")
+    weight_flag = "--omega-a" if w1 is None else "--w1"  # without --w1, W1 is Eq. 20 from --omega-a, --b-ratio
+    with flags(omega_a="--omega-a", b="--b-ratio", inertia="--inertia-est", inertia_est="--inertia-est",
+               w1=weight_flag, w2="--w2", w3="--w3", plant="--plant"):
+        if w1 is None and plant is None:
+            problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=w2, w3=w3)
+        else:
+            from hinfdesign.paper.weights import sensitivity_weight
 
-        plant = joint_plant(args.inertia_est) if args.plant is None else args.plant
-        w1 = sensitivity_weight(args.omega_a, b) if args.w1 is None else args.w1
-        problem = mixed_sensitivity_problem(plant, w1=w1, w2=args.w2, w3=args.w3,
-                                            label="user plant" if args.plant is not None else "user weights")
+            plant = joint_plant(args.inertia_est) if plant is None else plant
+            w1 = sensitivity_weight(args.omega_a, b) if w1 is None else w1
+            problem = mixed_sensitivity_problem(plant, w1=w1, w2=w2, w3=w3,
+                                                label="user plant" if args.plant is not None else "user weights")
     closed_form = (args.w1 is None and args.plant is None and args.w2 is None and args.w3 is None
                    and abs(args.b_ratio - 3.0) <= 1e-12)
     return problem, (3.0 / args.omega_a**2 if closed_form else None)
@@ -83,12 +98,12 @@ def _synthesize(args):
     """Run the chosen method through :func:`hinfdesign.synthesize`; return (result, gamma_analytic, seconds)."""
     import time
 
-    from hinfdesign.errors import InvalidArgumentError
+    from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
     from hinfdesign.synthesis.registry import synthesize
 
     problem, gamma_analytic = build_problem(args)
     if args.method == "analytic" and (args.w1 is not None or args.plant is not None):
-        raise InvalidArgumentError("method", "analytic", "used with the Eq. 20 weight only (no --plant/--w1/--w2/--w3); "
+        raise InvalidArgumentError("--method", "analytic", "used with the Eq. 20 weight only (no --plant/--w1/--w2/--w3); "
                                    "use --method youla for other weights")
     youla = {"formulation": args.formulation, "basis_size": args.basis, "basis_pole": args.basis_pole}
     if args.method == "auto" and problem.paper is not None and abs(args.b_ratio - 3.0) <= 1e-12:
@@ -97,7 +112,12 @@ def _synthesize(args):
                "lmi": {"epsilon": args.epsilon, "backoff": args.backoff},
                "riccati": {"epsilon": args.epsilon, "rho": args.rho, "timeout": args.timeout}}.get(args.method, {})
     started = time.perf_counter()
-    result = synthesize(problem, method=args.method, **options)
+    with flags(basis_size="--basis", basis_pole="--basis-pole", epsilon="--epsilon", backoff="--backoff",
+               rho="--rho", timeout="--timeout"):
+        result = synthesize(problem, method=args.method, **options)
+    if not result.closed_loop_stable:
+        raise InfeasibleDesignError(f"the {args.method} design does not stabilise the loop (certified gamma "
+                                    f"{result.gamma:.4g}); try other --basis/--basis-pole/--epsilon values")
     return result, gamma_analytic, time.perf_counter() - started
 
 

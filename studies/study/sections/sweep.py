@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from studies.study.figures import new_figure, save_figure
-from studies.sweeps.linear import default_ratios, linear_sweep
+from studies.sweeps.linear import default_ratios, linear_sweep, require_sweep_fits
 from studies.sweeps.nonlinear import simulated_sweep
 from studies.study.report_model import Paragraph, SectionResult, Table
 from studies.study.config import study_trajectory
@@ -29,6 +29,7 @@ def run(config, context) -> SectionResult:
         The section's text, tables, figures, claims and data for results.json.
     """
     settings = config.sweep
+    require_sweep_fits(settings.points, settings.frequencies)  # before the ratios are built
     ratios = default_ratios(settings.points, settings.ratio_min, settings.ratio_max)
     omega = np.logspace(-3, 5, settings.frequencies)
     context.note("linear sweeps")

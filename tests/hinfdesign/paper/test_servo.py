@@ -1,4 +1,4 @@
-"""Tests of the robust-servomechanism PID, paper Eqs. (12)-(17); derivation in hinfdesign/servo.py."""
+"""Tests of the robust-servomechanism PID, paper Eqs. (12)-(17); derivation in hinfdesign/paper/servo.py."""
 
 import math
 
