@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, flags, positive_float, positive_int
+from studies.cli.arguments import add_json_flag, count, flags, positive_float
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text", "METHODS"]
@@ -38,12 +38,15 @@ def register(subparsers) -> None:
     parser.add_argument("--w2", default=None, metavar="EXPR", help="weight on C S (control effort), e.g. "
                         "'1e-4*(s/300+1)/(s/3000+1)'")
     parser.add_argument("--w3", default=None, metavar="EXPR", help="weight on T (robustness / actuator roll-off)")
-    parser.add_argument("--basis", type=positive_int, default=16, metavar="N",
-                        help="youla: number of Laguerre functions")
+    # The bound is hinfdesign.synthesis.youla.design.MAX_BASIS_SIZE (not imported here: --help stays light;
+    # tests/studies/cli/test_synth.py checks that the two agree).
+    parser.add_argument("--basis", type=count(64), default=None, metavar="N",
+                        help="youla: number of Laguerre functions (default: the method's, 16)")
     parser.add_argument("--basis-pole", type=positive_float, default=None, metavar="RAD_S",
                         help="youla: Laguerre pole (default: the problem's frequency scale)")
-    parser.add_argument("--formulation", choices=("socp", "kyp"), default="socp",
-                        help="youla: frequency-grid SOCP with cutting planes, or the bounded-real LMI")
+    parser.add_argument("--formulation", choices=("socp", "kyp"), default=None,
+                        help="youla: frequency-grid SOCP with cutting planes, or the bounded-real LMI "
+                             "(default: socp)")
     parser.add_argument("--epsilon", type=positive_float, default=None, metavar="E",
                         help="lmi/riccati: imaginary-axis poles shifted to -E omega0 (default 0.1 for lmi, "
                              "1e-3 for riccati)")
@@ -105,9 +108,8 @@ def _synthesize(args):
     if args.method == "analytic" and (args.w1 is not None or args.plant is not None):
         raise InvalidArgumentError("--method", "analytic", "used with the Eq. 20 weight only (no --plant/--w1/--w2/--w3); "
                                    "use --method youla for other weights")
+    # Only the options the user gave: "auto" takes the closed form where it applies unless Youla options are set.
     youla = {"formulation": args.formulation, "basis_size": args.basis, "basis_pole": args.basis_pole}
-    if args.method == "auto" and problem.paper is not None and abs(args.b_ratio - 3.0) <= 1e-12:
-        youla = {}  # the closed form: it takes no options
     options = {"youla": youla, "auto": youla,
                "lmi": {"epsilon": args.epsilon, "backoff": args.backoff},
                "riccati": {"epsilon": args.epsilon, "rho": args.rho, "timeout": args.timeout}}.get(args.method, {})
@@ -124,7 +126,7 @@ def _synthesize(args):
 def run(args) -> dict:
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
-    method = {"youla": f"youla-{args.formulation}", "auto": result.method}.get(args.method, args.method)
+    method = result.method if args.method in ("youla", "auto") else args.method
     payload = {"method": method,
                "gamma": result.gamma, "gamma_lower": result.gamma_lower if result.gamma_lower > 0 else None,
                "gamma_lower_source": result.gamma_lower_source, "gamma_lower_exact": result.gamma_lower_exact,

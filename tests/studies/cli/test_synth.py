@@ -1,9 +1,10 @@
-"""Tests of ``jointdesign synth`` (studies.synth_command)."""
+"""Tests of ``jointdesign synth`` (studies.cli.commands.synth)."""
 
 import json
 
 import pytest
 
+from hinfdesign.errors import InvalidArgumentError
 from studies.cli.main import main
 
 # Issue 4 acceptance for the Youla method on the paper's problem.
@@ -73,3 +74,13 @@ def test_payload_states_the_certified_gap_to_the_lower_bound(capsys):
     assert payload["gamma_gap"] == pytest.approx(payload["gamma"] / payload["gamma_lower"] - 1, rel=1e-12)
     assert 0 <= payload["gamma_gap"] < GAMMA_RTOL
     assert payload["gamma_lower_exact"] is False and "W1(inf)" in payload["gamma_lower_source"]
+
+
+def test_basis_flag_bound_is_the_library_bound():
+    from hinfdesign.synthesis.youla.design import MAX_BASIS_SIZE
+    from studies.cli.main import build_parser
+
+    parser = build_parser()
+    assert parser.parse_args(["synth", "--basis", str(MAX_BASIS_SIZE)]).basis == MAX_BASIS_SIZE
+    with pytest.raises(InvalidArgumentError, match="--basis"):
+        parser.parse_args(["synth", "--basis", str(MAX_BASIS_SIZE + 1)])
