@@ -17,8 +17,6 @@ import math
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 from hinfdesign.errors import InvalidArgumentError
 
 __all__ = ["finite_float", "positive_float", "positive_int", "count", "seed", "add_json_flag", "inertia_range", "flags",
@@ -128,7 +126,7 @@ def flags(**names: str):
 
 def _plain(value):
     """A 0-d or one-element array as its number, so a message shows ``5.0``, not ``array(5.)``."""
-    if isinstance(value, np.ndarray) and value.size == 1:
+    if getattr(value, "size", None) == 1 and hasattr(value, "reshape"):  # a numpy array, without importing numpy
         return value.reshape(()).item()
     return value
 
