@@ -17,7 +17,7 @@ spanning the eigenvalues' magnitudes, relative to the matrix norm.
 The paper's weighted-sensitivity problem fails A2 (no control penalty: D12 = 0),
 A1 (the weight's integrators are not stabilisable through u) and A4 (the
 plant's double integrator is not driven by the exogenous input), which is why
-``control.hinfsyn`` refuses it; :mod:`hinfdesign.riccati` regularises it.
+``control.hinfsyn`` refuses it; :mod:`hinfdesign.synthesis.riccati` regularises it.
 """
 
 from __future__ import annotations

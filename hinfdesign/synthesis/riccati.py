@@ -95,7 +95,7 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
     ------
     InvalidArgumentError
         If the regularised problem still violates an assumption of
-        :mod:`hinfdesign.hinf_assumptions` (named, with the fix).
+        :mod:`hinfdesign.synthesis.assumptions` (named, with the fix).
     SolverError
         On timeout, crash or an exception of hinfsyn, or when its controller does not
         stabilise the exact (unregularised) loop.

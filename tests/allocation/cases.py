@@ -4,7 +4,7 @@ import numpy as np
 
 # Issue 3: every fast solver agrees with the Clarabel reference to 1e-6
 # relative (to 1 + max|f|). The reference runs at tolerances ~1e-12 on scaled
-# data (allocation.cvxpy_reference); over ~17000 random samples the worst
+# data (allocation.solvers.reference); over ~17000 random samples the worst
 # disagreement seen was ~4e-7 (the reference's LP tie-break, whose slack lets forces move).
 REFERENCE_TOL = 1e-6
 # Torque errors equal to round-off (relative to 1 + max|f|): both solvers meet J^T f = tau to ~1e-12.

@@ -1,6 +1,6 @@
 """Every fast solver against the Clarabel reference (issue 3, Verification).
 
-The reference (allocation.cvxpy_reference) is independent of the fast paths:
+The reference (allocation.solvers.reference) is independent of the fast paths:
 a generic conic formulation solved by an interior-point method.
 """
 
@@ -141,7 +141,7 @@ def test_dense_solver_with_a_preload_equals_reference(seed, m, n, norm, exact, d
 def test_saturated_face_at_a_vertex_is_solved():
     # Found by fuzzing against the reference (m = 8, n = 2, weighted 1-norm, minimum preload, saturated):
     # the former band stage, J^T f = tau* beside the bounds implying it, was reported infeasible by DAQP.
-    # The face now keeps only the independent rows (allocation.dense_solver, step 2).
+    # The face now keeps only the independent rows (allocation.solvers.dense, step 2).
     J = np.array([[0.8580714037117617, -1.5353148112461295], [-0.36547308196786216, -0.08506939336051071],
                   [0.2141310107163609, 2.316202658261127], [-2.375816451864014, -1.0942082555631405],
                   [-0.8537335120760577, 1.639883023966327], [0.7283648593278856, -1.1873363222918252],
@@ -164,7 +164,7 @@ def test_saturated_face_at_a_vertex_is_solved():
 
 @pytest.mark.parametrize("n", [2, 3])
 def test_nullspace_leaves_saturated_samples_finite_with_zero_entries(n):
-    # Saturated samples with n >= 2 are left to DAQP (allocation.nullspace_solver docstring); their placeholder
+    # Saturated samples with n >= 2 are left to DAQP (allocation.solvers.nullspace docstring); their placeholder
     # forces were NaN where a zero entry or row of J made a nullspace component 0 (an empty interval times 0).
     from allocation import build_problem
     from allocation.solvers.nullspace import solve_nullspace
@@ -185,7 +185,7 @@ def test_exact_preload_saturated_with_a_zero_entry_is_finite():
     # Found by fuzzing against the reference: j1 = 0, an exact preload (f1 = -0.2 along n = [-1, 0], Eq. 10)
     # and tau beyond reach. f2 = tau* / j2 sits on its bound up to one ulp, and its zero nullspace
     # component emptied the interval: NaN forces marked solved. Expected: f1 from the preload, f2 at the
-    # bound that brings j2 f2 closest to tau (allocation.nullspace_solver docstring).
+    # bound that brings j2 f2 closest to tau (allocation.solvers.nullspace docstring).
     kw = {"fmin": [-0.8451540937672488, -1.0848033038911955], "fmax": [0.7015246011193434, 1.1669547198585377],
           "preload": Preload(0.2, exact=True)}
     J, tau = [0.0, -0.42891343145818034], -1.5993148535298336
@@ -227,7 +227,7 @@ def test_preload_beyond_reach_takes_the_box_vertex():
 def test_torque_a_hair_inside_a_vertex_is_solved():
     # Found by fuzzing (tests/allocation/fuzz_reference.py --kind hard): tau = (1 - 1e-9) x the torque of the
     # box vertex f_i = fmax_i (j_i > 0), fmin_i (j_i < 0), with j3 = 0 and f4 locked. The 1-norm LP's feasible
-    # set is a sliver and DAQP's step 1 ended "unbounded"; step 2 (allocation.dense_solver) settles it.
+    # set is a sliver and DAQP's step 1 ended "unbounded"; step 2 (allocation.solvers.dense) settles it.
     # The optimum is that vertex with f3 = 0, f1 moved inwards by 3e-10 / |j1| (it lowers |f1| too).
     J = np.array([-0.741158656286172, 0.01198115883550411, 0.0, 0.6815580362182231])
     fmin = np.array([-0.789484256132823, -1.3716747845259543, -1.4214319406055247, -0.4368465539698816])

@@ -11,7 +11,7 @@ from allocation import build_problem
 from allocation.solvers.dense import solve_dense
 import allocation.solvers.dense_tiebreak as tiebreak
 
-# DAQP's forces are exact solutions of its final active set up to primal_tol = 1e-10 (allocation.daqp_call).
+# DAQP's forces are exact solutions of its final active set up to primal_tol = 1e-10 (allocation.solvers.daqp_call).
 FORCE_TOL = 1e-8
 
 

@@ -1,4 +1,4 @@
-"""Tests of the coprime factorisation and base controller (hinfdesign.coprime)."""
+"""Tests of the coprime factorisation and base controller (hinfdesign.numerics.coprime)."""
 
 import control
 import numpy as np

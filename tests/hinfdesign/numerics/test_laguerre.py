@@ -1,4 +1,4 @@
-"""Tests of the orthonormal Laguerre basis (hinfdesign.laguerre)."""
+"""Tests of the orthonormal Laguerre basis (hinfdesign.numerics.laguerre)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Tests of balanced truncation (hinfdesign.reduction)."""
+"""Tests of balanced truncation (hinfdesign.numerics.reduction)."""
 
 import control
 import numpy as np

@@ -1,5 +1,5 @@
 """Tests of the convex robust-performance design: its derivation, its bound, the exact worst case and the
-certified SCP refinement (hinfdesign.robust_youla_refine)."""
+certified SCP refinement (hinfdesign.robust.robust_youla_refine)."""
 
 import math
 
@@ -24,7 +24,7 @@ BOUND_RTOL = 1e-4
 
 # The paper PID's (Eqs. 12-17, I_hat = sqrt(0.3)) exact worst case on [0.2, 1.5] is recomputed in the
 # tests; this is its value (worst_case_weighted_sensitivity), for the docstrings: 0.02810884.
-# The structured lead's exact worst case on [0.2, 1.5] (hinfdesign.structured.structured_design,
+# The structured lead's exact worst case on [0.2, 1.5] (hinfdesign.robust.structured.structured_design,
 # structure "lead", default options): too slow to recompute here.
 STRUCTURED_LEAD_WORST = 0.018622
 

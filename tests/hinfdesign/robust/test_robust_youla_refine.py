@@ -1,4 +1,4 @@
-"""Tests of the SCP refinement's certification logic (hinfdesign.robust_youla_refine) in isolation."""
+"""Tests of the SCP refinement's certification logic (hinfdesign.robust.robust_youla_refine) in isolation."""
 
 import math
 from types import SimpleNamespace

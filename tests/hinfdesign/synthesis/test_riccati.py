@@ -1,4 +1,4 @@
-"""Tests of the control.hinfsyn peer (hinfdesign.riccati)."""
+"""Tests of the control.hinfsyn peer (hinfdesign.synthesis.riccati)."""
 
 import pytest
 

@@ -1,4 +1,4 @@
-"""Tests of the independent certificate (hinfdesign.synthesis_result)."""
+"""Tests of the independent certificate (hinfdesign.synthesis.result)."""
 
 import math
 
@@ -18,7 +18,7 @@ FLAT_RTOL = 1e-9
 
 @pytest.mark.parametrize("omega_a, inertia", [(5.0, 0.2), (15.0, 0.71), (50.0, 3.0)])
 def test_lead_controller_is_certified_at_gamma_star(omega_a, inertia):
-    # Eq. (22) gives S W = 3/omega_a^2 at every frequency (hinfdesign.analytic, item 4).
+    # Eq. (22) gives S W = 3/omega_a^2 at every frequency (hinfdesign.paper.analytic, item 4).
     cert = certify(paper_problem(omega_a=omega_a, inertia_est=inertia), lead_controller(omega_a, inertia))
     assert cert.closed_loop_stable and cert.consistent
     assert cert.gamma == pytest.approx(3.0 / omega_a**2, rel=FLAT_RTOL)
@@ -61,7 +61,7 @@ def test_controller_dict_has_polynomials_and_balanced_matrices():
 def test_integrating_controller_is_certified_through_its_coprime_factors():
     # C = Eq. 22 lead * (s + 1)/s has a pole at s = 0. Independent value: W S formed from
     # polynomials, the weight's s^2 cancelled exactly against S's zeros at 0, normed by
-    # hinfdesign.norms (no coprime factors). A certificate that realised C's own poles
+    # hinfdesign.numerics.norms (no coprime factors). A certificate that realised C's own poles
     # would see an unstable mode and report inf although the loop is stable.
     from hinfdesign.numerics.norms import hinf_norm
     from hinfdesign.numerics.polynomials import strip_common_origin_roots, tf_coefficients

@@ -1,4 +1,4 @@
-"""Tests of the safe transfer-function parser (hinfdesign.tf_expression)."""
+"""Tests of the safe transfer-function parser (hinfdesign.synthesis.tf_expression)."""
 
 import numpy as np
 import pytest
@@ -9,7 +9,7 @@ from hinfdesign.paper.weights import sensitivity_weight
 
 
 def test_paper_weight_expression_equals_eq20():
-    # Eq. (20) with omega_a = 15, b = 45, built independently by hinfdesign.weights.
+    # Eq. (20) with omega_a = 15, b = 45, built independently by hinfdesign.paper.weights.
     num, den = parse_rational("(s/15+1)^3/(s^2*(s/45+1))")
     reference = sensitivity_weight(15.0, 45.0)
     ref_num = np.squeeze(reference.num[0][0]) / reference.den[0][0][0]

@@ -1,4 +1,4 @@
-"""Tests of studies.executors: every executor returns the serial results, in task order."""
+"""Tests of studies.montecarlo.executors: every executor returns the serial results, in task order."""
 
 import pytest
 

@@ -1,4 +1,4 @@
-"""Tests of studies.actuators: the Section 2 force loop (bandwidths, saturation, rate limit)."""
+"""Tests of studies.simulation.actuators: the Section 2 force loop (bandwidths, saturation, rate limit)."""
 
 import math
 

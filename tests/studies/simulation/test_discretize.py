@@ -1,4 +1,4 @@
-"""Tests of studies.discretize: the split C = d_1 s + C_p, Tustin, the rate check."""
+"""Tests of studies.simulation.discretize: the split C = d_1 s + C_p, Tustin, the rate check."""
 
 import control
 import numpy as np
@@ -16,7 +16,7 @@ def test_pid_split_into_filtered_derivative_and_proper_part():
     pid = paper_controller("pid")
     dc = discretize_controller(pid, rate_hz=1000.0)
     d = pid.design
-    # C = I_hat (Kt_d s^2 + Kt_p s + Kt_i)/s = I_hat Kt_d s + I_hat (Kt_p + Kt_i/s) (hinfdesign.servo)
+    # C = I_hat (Kt_d s^2 + Kt_p s + Kt_i)/s = I_hat Kt_d s + I_hat (Kt_p + Kt_i/s) (hinfdesign.paper.servo)
     assert dc.derivative_gain == pytest.approx(pid.inertia_est * d.kd, rel=EXACT_TOL)
     np.testing.assert_allclose(dc.proper_num, pid.inertia_est * np.array([d.kp, d.ki]), rtol=EXACT_TOL)
     assert dc.velocity_filter_hz == 100.0  # min(100 Hz, rate/10)

@@ -1,4 +1,4 @@
-r"""Tests of studies.ranking: the simulated ranking agrees with an independent linear prediction.
+r"""Tests of studies.simulation.ranking: the simulated ranking agrees with an independent linear prediction.
 
 Independent prediction: with ideal actuators the error is the LTI response
 e = ((I - I_hat) s^2 / (I s^2 + C)) gamma_des (closed form in test_simulation's

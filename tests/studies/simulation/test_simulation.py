@@ -9,7 +9,7 @@ tau = I_hat gamma_ddot_des + C (gamma_des - gamma) on I gamma_ddot = tau,
 
 where S_g = 1/(1 + g L_0) is the sensitivity at loop gain g. A sine of amplitude A
 thus leaves a steady error of amplitude |1 - g| |S_g(j omega)| A. When the
-derivative of the ideal PID acts on the filtered velocity (studies.discretize),
+derivative of the ideal PID acts on the filtered velocity (studies.simulation.discretize),
 C_fb = C_p + d_1 s omega_f/(s + omega_f) on the measurement and C_ref = C on the
 reference give e = ((I - I_hat) s^2 + C_fb - C_ref)/(I s^2 + C_fb) gamma_des.
 """
@@ -133,7 +133,7 @@ def test_bad_duration_and_rate():
 
 
 def test_hydraulic_loop_agrees_with_continuous_solve_ivp():
-    """The sampled loop against studies.reference_loop (solve_ivp of the same loop in continuous time)."""
+    """The sampled loop against studies.simulation.reference_loop (solve_ivp of the same loop in continuous time)."""
     from studies.simulation.reference_loop import reference_simulation
 
     controller = paper_controller("pid")

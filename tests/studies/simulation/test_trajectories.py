@@ -1,4 +1,4 @@
-"""Tests of studies.trajectories: derivatives, the experiment-like motion, CSV input, range checks."""
+"""Tests of studies.simulation.trajectories: derivatives, the experiment-like motion, CSV input, range checks."""
 
 import math
 

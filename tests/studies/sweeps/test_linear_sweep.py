@@ -1,4 +1,4 @@
-"""Tests of studies.linear_sweep against the exact per-ratio analysis and scipy step responses."""
+"""Tests of studies.sweeps.linear against the exact per-ratio analysis and scipy step responses."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Tests of the full-order LMI synthesis (hinfdesign.lmi_synthesis)."""
+"""Tests of the full-order LMI synthesis (hinfdesign.synthesis.lmi.design)."""
 
 import pytest
 
@@ -9,7 +9,7 @@ from hinfdesign.synthesis.problem import paper_problem
 
 
 def test_lmi_design_is_stable_and_never_below_the_bound():
-    # |W(inf)| = gamma* bounds every proper controller (hinfdesign.analytic, item 3).
+    # |W(inf)| = gamma* bounds every proper controller (hinfdesign.paper.analytic, item 3).
     result = lmi_synthesis(paper_problem(), epsilon=0.1)
     gamma_star = 3.0 / 15.0**2
     assert result.closed_loop_stable
@@ -34,7 +34,7 @@ def test_rejects_bad_epsilon_and_backoff():
 
 
 def test_lmi_and_youla_agree_where_the_bound_is_attained():
-    # b = 4 omega_a: gamma = |W(inf)| is attained (hinfdesign.youla docstring); both methods reach it.
+    # b = 4 omega_a: gamma = |W(inf)| is attained (hinfdesign.synthesis.youla.design docstring); both methods reach it.
     from hinfdesign.synthesis.youla.design import youla_synthesis
     problem = paper_problem(b=4 * 15.0)
     lmi = lmi_synthesis(problem, epsilon=0.1)
@@ -44,7 +44,7 @@ def test_lmi_and_youla_agree_where_the_bound_is_attained():
 
 
 def test_lmi_shifted_optimum_and_youla_bracket_the_unattained_infimum():
-    # b = 2.5 omega_a: the infimum |W(inf)| is not attained (hinfdesign.youla docstring). The shifted
+    # b = 2.5 omega_a: the infimum |W(inf)| is not attained (hinfdesign.synthesis.youla.design docstring). The shifted
     # problem keeps W(inf), so its LMI optimum is >= |W(inf)|; measured 5e-4 above it at epsilon = 0.1.
     # Youla's certified gamma (an upper bound on the optimum) is below the LMI's certified one
     # (measured 1.13e-2 vs 1.35e-2): the LMI's reconstruction loses more than the basis truncation.
@@ -65,7 +65,7 @@ SOLVER_RTOL = 1e-6
 
 
 def test_mixed_sensitivity_lmi_and_youla_bracket_the_optimum():
-    # Measured (hinfdesign.lmi_synthesis docstring): Youla N=16 pole 15 certifies 0.21353, the LMI at
+    # Measured (hinfdesign.synthesis.lmi.design docstring): Youla N=16 pole 15 certifies 0.21353, the LMI at
     # epsilon = 1e-3 certifies 0.21251 and its shifted-problem minimum is 0.20953; T(0) = 1 gives 0.2.
     # The shifted W1 is pointwise below W1 (|jw + e|^2 >= w^2) and a full-order LMI attains the shifted
     # optimum, so its minimum is a lower bound on the exact optimum (to solver accuracy), and every certified

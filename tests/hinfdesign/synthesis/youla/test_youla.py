@@ -1,4 +1,4 @@
-"""Tests of the Youla synthesis (hinfdesign.youla): acceptance on the paper's problem, Sec. 4.2."""
+"""Tests of the Youla synthesis (hinfdesign.synthesis.youla.design): acceptance on the paper's problem, Sec. 4.2."""
 
 import math
 
