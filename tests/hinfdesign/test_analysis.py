@@ -85,3 +85,14 @@ def test_bad_inertia():
 
 def test_phase_margin_without_crossover():
     assert phase_margin([0.5], [1.0, 1.0])[0] == math.inf
+
+
+@pytest.mark.parametrize("name", ["hinf", "pid", "pd"])
+@pytest.mark.parametrize("inertia_est", [1e-140, 1e-20, 1e20, 1e140])
+def test_loop_figures_do_not_depend_on_the_units_of_the_inertia(name, inertia_est):
+    # Every paper controller is proportional to I_hat (Eqs. 12-17, 22), so with I = I_hat the loop
+    # L = C/(I_hat s^2) is the same for every I_hat: its margins and peaks must be too.
+    reference = analyze_loop(paper_controller(name, inertia_est=1.0))
+    scaled = analyze_loop(paper_controller(name, inertia_est=inertia_est))
+    for key in ("peak_sensitivity", "peak_complementary", "phase_margin_deg", "crossover_rad_s"):
+        assert getattr(scaled, key) == pytest.approx(getattr(reference, key), rel=1e-9), key
