@@ -331,11 +331,12 @@ def loop_margins(p, q) -> dict:
 
     Gain margins from :func:`stable_gain_intervals`, the phase margin from
     :func:`phase_margin`, the peaks of |S| and |T| certified by :func:`hinf_norm`
-    (inf when the loop is unstable). The loop is first divided through by the largest
-    coefficient of chi, which changes no ratio: the figures are those of L whatever the
-    units of C and G (an I_hat of 1e-20 gives coefficients near 1e-20).
+    (inf when the loop is unstable). The loop is first divided through by the power of two
+    nearest chi's largest coefficient, which changes no ratio and rounds nothing: the figures
+    are those of L whatever the units of C and G (an I_hat of 1e-20 gives coefficients near 1e-20).
     """
-    scale = float(np.max(np.abs(np.polyadd(p, q)))) or 1.0
+    largest = float(np.max(np.abs(np.polyadd(p, q))))
+    scale = math.ldexp(1.0, math.frexp(largest)[1]) if largest > 0 and math.isfinite(largest) else 1.0
     p, q = np.asarray(p, float) / scale, np.asarray(q, float) / scale
     chi = trim(np.polyadd(p, q))
     stable = is_hurwitz(chi)
