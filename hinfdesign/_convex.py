@@ -1,4 +1,4 @@
-"""One way to call Clarabel through cvxpy for every convex program of ``hinfdesign``.
+"""One way to call Clarabel for every convex program of ``hinfdesign``: through cvxpy, or directly for a min-max of norms.
 
 Tight tolerances (the designs are certified independently afterwards, but a
 loose interior point wastes the cutting planes), cvxpy's "Solution may be
@@ -13,7 +13,7 @@ import warnings
 
 from hinfdesign.errors import SolverError
 
-__all__ = ["CLARABEL_TOLERANCE", "solve_with_clarabel"]
+__all__ = ["CLARABEL_TOLERANCE", "solve_with_clarabel", "minimize_max_norm", "small_matrix_threads"]
 
 #: Gap and feasibility tolerance used for every synthesis program.
 CLARABEL_TOLERANCE = 1e-9
@@ -38,3 +38,62 @@ def solve_with_clarabel(problem, *, what: str, max_iter: int = 400) -> str:
     except cp.error.SolverError as exc:
         raise SolverError(f"Clarabel failed on {what}: {exc}", solver="CLARABEL", status="exception") from None
     return str(problem.status)
+
+
+def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400):
+    """min over z of max_k ||p0[k] + blocks[k] @ z||_2, straight to Clarabel's second-order cones.
+
+    Clarabel (Goulart and Chen 2024) solves min q^T x s.t. b - A x in K; with x = (t, z)
+    and one cone (t, p0[k] + blocks[k] z) in SOC(1 + rows) per k the program is built in
+    one sparse matrix, without cvxpy's per-call canonicalisation (the cost that dominates
+    a cutting-plane loop of small programs). ``p0`` has shape (K, R), ``blocks`` (K, R, m).
+
+    Returns
+    -------
+    (z, t, status)
+        ``status`` in cvxpy's words ("optimal", "optimal_inaccurate", or Clarabel's own).
+
+    Raises
+    ------
+    SolverError
+        If Clarabel raises.
+    """
+    import clarabel
+    import numpy as np
+    import scipy.sparse
+
+    p0, blocks = np.asarray(p0, dtype=float), np.asarray(blocks, dtype=float)
+    k, r, m = blocks.shape
+    a = np.zeros((k, 1 + r, 1 + m))
+    a[:, 0, 0] = -1.0
+    a[:, 1:, 1:] = -blocks
+    b = np.zeros((k, 1 + r))
+    b[:, 1:] = p0
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.max_iter = max_iter
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = CLARABEL_TOLERANCE
+    q = np.zeros(1 + m)
+    q[0] = 1.0
+    try:
+        solver = clarabel.DefaultSolver(scipy.sparse.csc_matrix((1 + m, 1 + m)), q,
+                                        scipy.sparse.csc_matrix(a.reshape(k * (1 + r), 1 + m)), b.ravel(),
+                                        [clarabel.SecondOrderConeT(1 + r)] * k, settings)
+        solution = solver.solve()
+    except Exception as exc:  # Clarabel raises plain exceptions (PanicException) on bad data
+        raise SolverError(f"Clarabel failed on {what}: {exc}", solver="CLARABEL", status="exception") from None
+    name = str(solution.status)
+    status = {"Solved": "optimal", "AlmostSolved": "optimal_inaccurate"}.get(name, name)
+    x = np.asarray(solution.x, dtype=float)
+    return x[1:], float(x[0]), status
+
+
+def small_matrix_threads():
+    """A context in which BLAS runs on one thread (threadpoolctl).
+
+    The synthesis loops factor many small dense matrices (tens of columns); the
+    thread start-up of a multi-threaded BLAS costs more than the work there, by
+    a factor of about 30 for the Youla SOCP's SVD on a loaded 2-core machine.
+    """
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(limits=1, user_api="blas")

@@ -6,13 +6,10 @@ Reference: Zhou, Doyle and Glover, *Robust and Optimal Control* (1996), Sec. 5.4
 
 All polynomials are held in a scaled frequency x = s / omega0 with the plant
 gain normalised by g0 (G(omega0 x) = g0 n(x)/d(x), d monic), because the
-paper's data span 1e-2 to 1e4. With n = deg d, a coprime pole a > 0 and
-
-    f(x) = (x + a)^n,   h(x) = (x + a)^(n-1),
-
-the factors are N = n/f and M = d/f (stable, proper, coprime in RH-inf since
-n and d are coprime) and the base controller C0 = y/x solves the Bezout
-(pole-placement) equation
+paper's data span 1e-2 to 1e4. With n = deg d, a stable monic f of degree n,
+a stable monic h of degree n - 1, the factors are N = n/f and M = d/f
+(stable, proper, coprime in RH-inf since n and d are coprime) and the base
+controller C0 = y/x solves the Bezout (pole-placement) equation
 
     x d + y n = f h,                deg x = deg y = n - 1,
 
@@ -22,6 +19,17 @@ G is then (ZDG Thm 5.6, SISO form)
     C = (Y + M Q) / (X - N Q),   Q in RH-inf,
 
 with S = M (X - N Q), T = N (Y + M Q) and C S = M (Y + M Q), all affine in Q.
+
+Choice of f and h. By default f has the plant's own stable poles, the mirror
+images -conj(p) of its open right-half-plane poles, and in place of each
+imaginary-axis pole j w a pole of the same modulus at damping 1/2
+(-|w|/2 +- j |w| sqrt(3)/2; -a for a pole at 0, a the axis pole); h = (x + a)^(n-1).
+Then M is all-pass times a factor that is 1 on the plant's stable part: a
+stable plant gets M = 1, X = 1, Y = 0 exactly (the internal-model
+parameterisation Q = C S), and no coprime pole can come close to a plant
+pole, whatever their spread. With ``coprime_pole`` given, f = (x + a)^n and
+h = (x + a)^(n-1) instead (the classical pole-placement choice).
+
 The plant may have stable, unstable and imaginary-axis poles: each appears in
 d, and only in M's numerator. A weight W whose imaginary-axis poles the plant
 shares (W = 1/s^2 against G = 1/(I s^2)) is cancelled exactly against M's
@@ -48,6 +56,8 @@ IMAGINARY_AXIS_TOL = 1e-8
 _DIVISION_RTOL = 1e-9
 # Bezout residual accepted (relative to the coefficients of f h).
 _BEZOUT_RTOL = 1e-9
+# A plant zero within this relative distance of a plant pole is a common factor.
+_CANCELLATION_RTOL = 1e-8
 
 
 def scale_polynomial(poly, omega0: float) -> np.ndarray:
@@ -207,7 +217,8 @@ def _check_weight(wn: np.ndarray, wd: np.ndarray, name: str) -> None:
                                    "a weight with no open right-half-plane poles")
 
 
-def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | None = None) -> CoprimeFactorization:
+def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | None = None,
+                          axis_pole: float | None = None) -> CoprimeFactorization:
     """Factor a SISO plant G = N/M over RH-infinity and solve the Bezout equation (module docstring).
 
     Parameters
@@ -217,8 +228,12 @@ def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | N
     omega0 : float
         Frequency scale: everything is stored in x = s/omega0.
     coprime_pole : float, optional
-        The root -a (rad/s) of f and h, hence the closed-loop poles of the base
-        controller; defaults to omega0.
+        If given, the single root -a (rad/s) of f = (x + a)^n and h = (x + a)^(n-1), hence the
+        closed-loop poles of the base controller. By default f is built from the plant's poles
+        (module docstring).
+    axis_pole : float, optional
+        a (rad/s) of the default choice: the pole that replaces a plant pole at s = 0 in f and the
+        root of h; defaults to omega0.
 
     Raises
     ------
@@ -228,7 +243,6 @@ def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | N
         If the plant has an unstable pole-zero cancellation (the Bezout equation has no solution).
     """
     omega0 = require_positive("omega0", omega0)
-    a = 1.0 if coprime_pole is None else require_positive("coprime_pole", coprime_pole) / omega0
     num, den = tf_coefficients(plant)
     if num.size > den.size:
         raise InvalidArgumentError("plant", f"degree {num.size - 1}/{den.size - 1}", "a proper plant")
@@ -242,16 +256,55 @@ def coprime_factorization(plant, *, omega0: float = 1.0, coprime_pole: float | N
     order = den_s.size - 1
     if order == 0:
         raise InvalidArgumentError("plant", "a static gain", "a dynamic plant (order >= 1)")
-    f = np.poly(np.full(order, -a))
-    h = np.poly(np.full(order - 1, -a))
+    if coprime_pole is not None:
+        a = require_positive("coprime_pole", coprime_pole) / omega0
+        f = np.atleast_1d(np.poly(np.full(order, -a)))
+    else:
+        a = 1.0 if axis_pole is None else require_positive("axis_pole", axis_pole) / omega0
+        f = _stabilised_denominator(den_s, a)
+    h = np.atleast_1d(np.poly(np.full(order - 1, -a)))
     target = np.polymul(f, h)
-    x, y = _solve_bezout(den_s, num_s, target)
+    if coprime_pole is None and f.size == den_s.size and np.array_equal(f, den_s):
+        x, y = h.copy(), np.zeros(1)  # stable plant: M = 1, X = 1, Y = 0 exactly
+    else:
+        _check_cancellation(num_s, den_s)
+        x, y = _solve_bezout(den_s, num_s, target)
     return CoprimeFactorization(omega0=omega0, gain0=gain0, n=trim(num_s), d=den_s, f=f, h=h, x=x, y=y,
                                 coprime_pole=a)
 
 
+def _stabilised_denominator(d: np.ndarray, a: float) -> np.ndarray:
+    """Monic f with d's stable roots, its unstable roots mirrored and its axis roots moved to damping 1/2."""
+    axis, rest, axis_roots = split_imaginary_axis_factor(d)
+    rest_roots = np.roots(rest) if rest.size > 1 else np.zeros(0, dtype=complex)
+    if np.all(rest_roots.real < 0):
+        stable_part = rest / rest[0]  # keep the plant's own coefficients exactly (f = d for a stable plant)
+    else:
+        stable_part = np.real(np.poly(np.where(rest_roots.real < 0, rest_roots, -rest_roots.conj())))
+    moved = [complex(-a) if abs(r) == 0.0 else abs(r) * complex(-0.5, np.sign(r.imag) * np.sqrt(3.0) / 2.0)
+             for r in axis_roots]
+    axis_part = np.real(np.poly(moved)) if moved else np.array([1.0])
+    return np.polymul(stable_part, axis_part)
+
+
+def _check_cancellation(n: np.ndarray, d: np.ndarray) -> None:
+    """Raise if a root of n coincides with a root of d relative to its own modulus (a real common factor)."""
+    n = trim(n)
+    finite_part = np.trim_zeros(n, "b")
+    zeros = np.concatenate([np.roots(finite_part) if finite_part.size > 1 else np.zeros(0),
+                            np.zeros(n.size - finite_part.size)])
+    poles = np.roots(d)
+    for z in zeros:
+        for p in poles:
+            if abs(z - p) <= _CANCELLATION_RTOL * max(abs(p), abs(z), 1e-300) or (z == 0 and p == 0):
+                raise InfeasibleDesignError(
+                    f"the plant's numerator and denominator share a root (s = {complex(p):.6g} omega0) "
+                    "(a pole-zero cancellation): no controller stabilises it if it is unstable; "
+                    "cancel the common factor")
+
+
 def _solve_bezout(d: np.ndarray, n: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Solve x d + y n = target with deg x, deg y <= deg d - 1 (Sylvester matrix)."""
+    """Solve x d + y n = target with deg x, deg y <= deg d - 1 (Sylvester matrix, backward-stable check)."""
     order = d.size - 1
     size = 2 * order
     n_pad = np.concatenate([np.zeros(d.size - n.size), n])
@@ -260,13 +313,14 @@ def _solve_bezout(d: np.ndarray, n: np.ndarray, target: np.ndarray) -> tuple[np.
         sylvester[j:j + d.size, j] = d
         sylvester[j:j + n_pad.size, order + j] = n_pad
     rhs = np.concatenate([np.zeros(size - target.size), target])
-    # rows: powers 2*order-1 .. 0 of the product; d*x has degree 2*order-1 at most
     sylvester = sylvester[-size:]
-    solution, *_ = np.linalg.lstsq(sylvester, rhs, rcond=None)
+    rows = np.max(np.abs(sylvester), axis=1)
+    rows = np.where(rows > 0, rows, 1.0)
+    solution, *_ = np.linalg.lstsq(sylvester / rows[:, None], rhs / rows, rcond=None)
     x, y = solution[:order], solution[order:]
-    residual = np.polyadd(np.polymul(x, d), np.polymul(y, n_pad)) - np.concatenate(
-        [np.zeros(max(0, x.size + d.size - 1 - target.size)), target])
-    if np.max(np.abs(residual)) > _BEZOUT_RTOL * np.max(np.abs(target)) or not np.any(x):
-        raise InfeasibleDesignError("the plant's numerator and denominator share a root (a pole-zero cancellation): "
-                                    "no controller stabilises it; cancel the common factor if it is stable")
+    residual = sylvester @ solution - rhs
+    scale = np.abs(sylvester) @ np.abs(solution) + np.abs(rhs)
+    if not np.all(np.abs(residual) <= _BEZOUT_RTOL * np.max(scale)) or not np.any(x):
+        raise InfeasibleDesignError("the Bezout equation x d + y n = f h has no accurate solution: the plant's "
+                                    "numerator and denominator nearly share a root (a pole-zero cancellation)")
     return trim(x), trim(y)

@@ -27,7 +27,7 @@ import numpy as np
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_positive
 
-__all__ = ["LaguerreBasis", "laguerre_basis"]
+__all__ = ["LaguerreBasis", "laguerre_basis", "basis_parameter"]
 
 
 @dataclass(frozen=True)
@@ -73,12 +73,7 @@ class LaguerreBasis:
 
     def parameter(self, coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Return (A, B, C, D) of Q = sum_i c_i phi_i."""
-        c = np.asarray(coefficients, dtype=float).ravel()
-        if c.size != self.dimension:
-            raise InvalidArgumentError("coefficients", f"length {c.size}", f"a vector of length {self.dimension}")
-        a, b = self.state_space()
-        d = np.array([[c[0] if self.constant else 0.0]])
-        return a, b, c[int(self.constant):][None, :], d
+        return basis_parameter(self, coefficients)
 
     def to_dict(self) -> dict:
         return {"pole": self.pole, "size": self.size, "constant": self.constant}
@@ -86,6 +81,16 @@ class LaguerreBasis:
     def __str__(self) -> str:
         return f"Laguerre basis: {self.size} functions with pole {self.pole:g}" + \
             (" plus a constant" if self.constant else "")
+
+
+def basis_parameter(basis, coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C, D) of Q = sum_i c_i phi_i for any basis with ``state_space``, ``dimension`` and ``constant``."""
+    c = np.asarray(coefficients, dtype=float).ravel()
+    if c.size != basis.dimension:
+        raise InvalidArgumentError("coefficients", f"length {c.size}", f"a vector of length {basis.dimension}")
+    a, b = basis.state_space()
+    d = np.array([[c[0] if basis.constant else 0.0]])
+    return a, b, c[int(basis.constant):][None, :], d
 
 
 def laguerre_basis(size: int, pole: float, *, constant: bool = True) -> LaguerreBasis:

@@ -13,8 +13,9 @@ T = 1 - S to the output, so
 
 The stacked map is a column, so its H-infinity norm is
 sup_w sqrt(|W1 S|^2 + |W2 C S|^2 + |W3 T|^2). A problem holds the plant and
-weights in physical units and a frequency scale omega0 (the geometric mean of
-the nonzero pole and zero magnitudes), which every solver uses to scale.
+weights in physical units and a frequency scale omega0 (the log-centre of the
+plant's and weights' pole and zero moduli and of the weights' unit crossovers,
+:func:`problem_scale`), which every solver uses to scale.
 """
 
 from __future__ import annotations
@@ -74,6 +75,9 @@ class MixedSensitivityProblem:
     #: The Eq. 20 parameters when the problem is the paper's (W1 = W(s) alone), else None; lets
     #: :func:`hinfdesign.synthesize` offer the closed form (Eqs. 21-22) as a method.
     paper: "PaperParameters | None" = None
+    #: The closed-loop bandwidth the weights ask for (rad/s, :func:`problem_scale`): the coprime
+    #: factors' replacement for a plant pole at s = 0 (:func:`~hinfdesign.numerics.coprime.coprime_factorization`).
+    bandwidth: float | None = None
 
     def weights(self) -> dict[str, control.TransferFunction]:
         """The weights that are present, keyed by objective name."""
@@ -81,7 +85,8 @@ class MixedSensitivityProblem:
 
     def factorization(self, *, coprime_pole: float | None = None) -> CoprimeFactorization:
         """Coprime factors of the plant in this problem's frequency scale."""
-        return coprime_factorization(self.plant, omega0=self.omega0, coprime_pole=coprime_pole)
+        return coprime_factorization(self.plant, omega0=self.omega0, coprime_pole=coprime_pole,
+                                     axis_pole=self.bandwidth)
 
     def scaled_weights(self, factorization: CoprimeFactorization) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Weights as (num, den) in x = s/omega0; W2 absorbs 1/gain0 because C = C_scaled/gain0."""
@@ -155,18 +160,64 @@ def _as_siso_tf(name: str, system) -> control.TransferFunction:
     return control.tf(num, den)
 
 
-def _frequency_scale(*systems) -> float:
+def _root_magnitudes(*systems) -> list[float]:
+    """Moduli of every nonzero finite pole and zero of ``systems`` (rad/s), with multiplicity."""
     mags = []
     for system in systems:
-        num, den = tf_coefficients(system)
-        for poly in (num, den):
-            poly = trim(poly)
-            while poly.size > 1 and poly[-1] == 0.0:
-                poly = poly[:-1]
+        for poly in tf_coefficients(system):
+            poly = np.trim_zeros(trim(poly), "b")
             if poly.size > 1:
-                mags.extend(np.abs(np.roots(poly)))
-    mags = [m for m in mags if m > 0 and math.isfinite(m)]
+                mags.extend(np.abs(np.roots(poly)).tolist())
+    return [m for m in mags if m > 0 and math.isfinite(m)]
+
+
+def _frequency_scale(*systems) -> float:
+    """Geometric mean of the nonzero pole and zero moduli of ``systems`` (1 if there are none)."""
+    mags = _root_magnitudes(*systems)
     return float(np.exp(np.mean(np.log(mags)))) if mags else 1.0
+
+
+def unit_crossovers(weight) -> list[float]:
+    """Frequencies (rad/s) where |W(j w)| crosses 1: the bandwidth a performance weight asks for.
+
+    Located on a log grid spanning W's corner frequencies +- 4 decades and refined by
+    Brent's method on log|W| (Skogestad and Postlethwaite 2005, Sec. 2.8: |W1| = 1 at the
+    required closed-loop bandwidth). A weight with imaginary-axis poles (Eq. 20's 1/s^2)
+    has none: its level 1 depends on its units, not on a bandwidth.
+    """
+    from hinfdesign.numerics.coprime import split_imaginary_axis_factor
+    if split_imaginary_axis_factor(tf_coefficients(weight)[1])[0].size > 1:
+        return []
+    import scipy.optimize
+    num, den = tf_coefficients(weight)
+    mags = _root_magnitudes(weight) or [1.0]
+    omega = np.geomspace(min(mags) * 1e-4, max(mags) * 1e4, 400)
+    log_gain = np.log(np.abs(rational_response(num, den, omega)))
+    crossings = np.flatnonzero(np.sign(log_gain[:-1]) * np.sign(log_gain[1:]) < 0)
+    out = []
+    for i in crossings:
+        root = scipy.optimize.brentq(lambda v: math.log(abs(rational_response(num, den, [math.exp(v)])[0])),
+                                     math.log(omega[i]), math.log(omega[i + 1]))
+        out.append(math.exp(root))
+    return out
+
+
+def problem_frequencies(plant, weights) -> list[float]:
+    """The problem's characteristic frequencies: plant and weight pole/zero moduli and weight crossovers of 1."""
+    mags = _root_magnitudes(plant, *weights)
+    for weight in weights:
+        mags.extend(unit_crossovers(weight))
+    return mags
+
+
+def problem_scale(plant, weights) -> float:
+    """omega0 = sqrt(min * max) of :func:`problem_frequencies` (1 rad/s if there are none).
+
+    The log-centre of the problem's frequencies, so that in x = s/omega0 the scaled
+    polynomial coefficients span the smallest range either way.
+    """
+    mags = problem_frequencies(plant, weights)
+    return math.sqrt(min(mags) * max(mags)) if mags else 1.0
 
 
 def mixed_sensitivity_problem(plant, *, w1=None, w2=None, w3=None, omega0: float | None = None,
@@ -183,11 +234,14 @@ def mixed_sensitivity_problem(plant, *, w1=None, w2=None, w3=None, omega0: float
     weights = [None if w is None else _as_siso_tf(name, w) for name, w in (("w1", w1), ("w2", w2), ("w3", w3))]
     if all(w is None for w in weights):
         raise InvalidArgumentError("weights", None, "at least one of w1 (on S), w2 (on C S), w3 (on T)")
-    if omega0 is None:
-        omega0 = _frequency_scale(*[w for w in weights if w is not None])
-    omega0 = require_positive("omega0", omega0)
+    present = [w for w in weights if w is not None]
+    scale = problem_scale(plant, present)
+    # the closed-loop bandwidth W1 asks for: its largest unit crossover (S&P 2005, Sec. 2.8), else its own band
+    bandwidth = scale if weights[0] is None else \
+        max(unit_crossovers(weights[0]), default=_frequency_scale(weights[0]))
+    omega0 = scale if omega0 is None else require_positive("omega0", omega0)
     return MixedSensitivityProblem(plant=plant, w1=weights[0], w2=weights[1], w3=weights[2], omega0=omega0,
-                                   label=label)
+                                   label=label, bandwidth=bandwidth)
 
 
 def paper_problem(*, omega_a: float = PAPER_OMEGA_A, b: float | None = None,

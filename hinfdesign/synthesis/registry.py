@@ -11,7 +11,12 @@ on the exact problem, independently of the solver.
 - ``"youla"``: convex synthesis over the Youla parameter (SOCP or KYP LMI);
 - ``"lmi"``: full-order LMI synthesis (Gahinet and Apkarian 1994);
 - ``"riccati"``: python-control's ``hinfsyn`` on the regularised problem;
-- ``"auto"``: the closed form where it applies, else Youla.
+- ``"auto"``: the closed form where it applies (the paper's problem with
+  b = 3 omega_a); else Riccati and LMI as starting points, then Youla over
+  the problem basis warm-started from the better of them (their closed-loop
+  poles join the basis, so the Youla optimum can do no worse), and the
+  certified best of all; ``methods_tried`` lists each with its certified
+  gamma or why it failed.
 """
 
 from __future__ import annotations
@@ -60,9 +65,35 @@ def _riccati(problem, **options):
 
 
 def _auto(problem, **options):
+    import dataclasses
+    import math
+
+    from hinfdesign.errors import JointDesignError
+
     if problem.paper is not None and not options and abs(problem.paper.b / problem.paper.omega_a - 3.0) <= 1e-12:
-        return _analytic(problem)
-    return _youla(problem, **options)
+        return dataclasses.replace(_analytic(problem), methods_tried=("analytic",))
+    results, tried = [], []
+    for method in ("riccati", "lmi"):
+        try:
+            result = synthesize(problem, method=method)
+        except (JointDesignError, ArithmeticError, RuntimeError, ValueError) as exc:
+            # a start that fails (an SB10AD arithmetic error included) leaves Youla from the problem basis
+            tried.append(f"{method}: failed ({type(exc).__name__})")
+            continue
+        tried.append(f"{method}: {result.gamma:.10g}")
+        results.append(result)
+    start = min((r for r in results if math.isfinite(r.gamma)), key=lambda r: r.gamma, default=None)
+    try:
+        youla = _youla(problem, warm_start=None if start is None else start.controller, **options)
+    except JointDesignError as exc:
+        if start is None:
+            raise
+        tried.append(f"youla: failed ({type(exc).__name__})")
+    else:
+        results.append(youla)
+        tried.append(f"{youla.method}: {youla.gamma:.10g}" + ("" if start is None else f" (warm start {start.method})"))
+    best = min(results, key=lambda r: r.gamma)
+    return dataclasses.replace(best, methods_tried=tuple(tried))
 
 
 _METHODS = {"auto": _auto, "analytic": _analytic, "youla": _youla, "lmi": _lmi, "riccati": _riccati}
@@ -95,7 +126,9 @@ def synthesize(problem, *, method: str = "auto", **options):
     if unknown:
         raise InvalidArgumentError("options", unknown, f"options of method {method!r}: "
                                    + (", ".join(sorted(allowed)) or "none"))
-    return _METHODS[method](problem, **options)
+    from hinfdesign._convex import small_matrix_threads
+    with small_matrix_threads():
+        return _METHODS[method](problem, **options)
 
 
 def _allowed_options(method: str) -> set[str]:

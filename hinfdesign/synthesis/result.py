@@ -39,7 +39,7 @@ from hinfdesign.numerics.norms import hinf_norm
 # through a right-coprime factorisation in the certificate (_controller_factors).
 _CONTROLLER_STABILITY_MARGIN = 1e-6
 from hinfdesign.numerics.polynomials import tf_coefficients
-from hinfdesign.numerics.reduction import ReducedSystem, balanced_realization, reduce_controller
+from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller
 
 __all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "finish_result"]
 
@@ -219,16 +219,20 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
 
 
 def controller_to_dict(system) -> dict:
-    """num/den (may lose accuracy at high order) and A, B, C, D of a balanced realisation."""
+    """A, B, C, D of exactly the realisation given (the certified one) and its num/den.
+
+    No re-balancing or truncation happens here: a realisation changed after
+    certification could lose the properties certified (num/den, from the same
+    matrices, may lose accuracy at high order).
+    """
     if isinstance(system, control.TransferFunction):
         system = control.ss(system)
-    balanced = balanced_realization(system) if system.nstates else system
-    if balanced.nstates:
-        num, den = tf_coefficients(control.tf(balanced))
+    if system.nstates:
+        num, den = tf_coefficients(control.tf(system))
     else:
-        num, den = np.atleast_1d(np.asarray(balanced.D, dtype=float).ravel()), np.array([1.0])
-    return {"order": int(balanced.nstates), "num": num, "den": den, "A": np.asarray(balanced.A),
-            "B": np.asarray(balanced.B), "C": np.asarray(balanced.C), "D": np.asarray(balanced.D)}
+        num, den = np.atleast_1d(np.asarray(system.D, dtype=float).ravel()), np.array([1.0])
+    return {"order": int(system.nstates), "num": num, "den": den, "A": np.asarray(system.A),
+            "B": np.asarray(system.B), "C": np.asarray(system.C), "D": np.asarray(system.D)}
 
 
 @dataclass(frozen=True)
@@ -262,6 +266,8 @@ class SynthesisResult:
         Iterations (cutting planes, epsilon sweep, ...).
     notes : tuple of str
         Warnings raised during the design.
+    methods_tried : tuple of str
+        For ``method="auto"``: every method run, with its certified gamma or why it failed.
     """
 
     method: str
@@ -280,6 +286,7 @@ class SynthesisResult:
     options: dict = field(default_factory=dict)
     history: tuple = ()
     notes: tuple = ()
+    methods_tried: tuple = ()
 
     @property
     def gamma(self) -> float:
@@ -304,6 +311,7 @@ class SynthesisResult:
                 "solver": self.solver, "solver_status": self.solver_status, "solver_gamma": self.solver_gamma,
                 "solve_seconds": self.solve_seconds,
                 "options": self.options, "history": list(self.history), "notes": list(self.notes),
+                "methods_tried": list(self.methods_tried),
                 "problem": self.problem.to_dict()}
 
     def __str__(self) -> str:
@@ -313,11 +321,21 @@ class SynthesisResult:
                 f"closed loop {'stable' if self.closed_loop_stable else 'UNSTABLE'}; {self.solver} {self.solver_status}")
 
 
+def _unreduced(controller) -> ReducedSystem:
+    order = int(controller.nstates)
+    return ReducedSystem(system=controller, order=order, original_order=order, error_bound=0.0,
+                         hankel_singular_values=np.zeros(0))
+
+
 def _performance_preserving_reduction(problem, controller, cert: Certificate, rtol: float):
-    """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's."""
-    full = reduce_controller(controller, rtol=min(rtol, 1e-3))
+    """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's.
+
+    A truncation that destabilises the loop or loses more than ``rtol`` is discarded; when
+    none qualifies the controller itself is returned as its own reduction (with its certificate).
+    """
     if not cert.closed_loop_stable:
-        return full, certify(problem, full.system)
+        return _unreduced(controller), cert
+    full = reduce_controller(controller, rtol=min(rtol, 1e-3))
     target = cert.gamma * (1.0 + rtol)
     hsv = full.hankel_singular_values
     scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
@@ -330,10 +348,13 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
         candidate = reduce_controller(controller, rtol=1.0, order=order)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            candidate_cert = certify(problem, candidate.system)
+            try:
+                candidate_cert = certify(problem, candidate.system)
+            except (ArithmeticError, np.linalg.LinAlgError):  # no coprime factors of this truncation: discard it
+                continue
         if candidate_cert.closed_loop_stable and candidate_cert.gamma <= target:
             return candidate, candidate_cert
-    return full, certify(problem, full.system)
+    return _unreduced(controller), cert
 
 
 def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, solver: str, solver_status: str,

@@ -3,9 +3,16 @@
 ``jointdesign bench synth`` times the closed form (Eq. 22), the Youla SOCP and
 KYP formulations, the full-order LMI and the control.hinfsyn peer in one run
 (interleaved repetitions, medians), each certified on the exact problem, and
-with ``--table`` adds the convergence table of issue 4 (basis size and
-Laguerre pole for Youla; epsilon and back-off for the LMI; epsilon and rho
-for Riccati).
+with ``--table`` adds the convergence table (basis size and Laguerre pole
+for Youla; epsilon and back-off for the LMI; epsilon and rho for Riccati).
+
+With ``--suite`` it runs the reference suite instead
+(:mod:`studies.bench.synthesis_suite`): per problem, each method's certified
+gamma over the reference value minus 1 and its time, beside python-control's
+``mixsyn`` (in a killable subprocess) and GNU Octave's ``mixsyn`` (when
+``octave-cli`` exists), each peer's gamma re-certified by
+:func:`~hinfdesign.synthesis.result.certify` on the controller it returned
+(:mod:`studies.bench.peers`); the peer's own gamma is shown beside it, not used.
 """
 
 from __future__ import annotations
@@ -15,9 +22,10 @@ import time
 import warnings
 
 
-__all__ = ["run", "convergence_table"]
+__all__ = ["run", "convergence_table", "suite_rows"]
 
-
+#: Methods of the suite benchmark, each through ``synthesize``.
+SUITE_METHODS = ("auto", "youla", "lmi", "riccati")
 
 
 def _methods(problem, omega_a: float, inertia: float):
@@ -97,8 +105,80 @@ def mixed_table(omega_a: float, inertia: float) -> list[dict]:
         "gamma_reduced": r.certificate_reduced.gamma}, failed={"gamma": math.nan})
 
 
-def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False) -> dict:
+def _peer_row(reference, problem, runner, timeout: float) -> dict:
+    """One peer on one problem: its status, its own gamma and the toolkit's certificate of its controller."""
+    import control
+
+    from hinfdesign.synthesis.result import certify
+
+    peer = runner(reference.plant, reference.w1, reference.w2, reference.w3, timeout=timeout)
+    row = {"status": peer.status, "seconds": peer.seconds, "gamma_reported": peer.gamma_reported}
+    matrices = peer.matrices()
+    if matrices is None:
+        row["message"] = peer.message
+        return row
+    a, b, c, d = matrices
+    controller = control.ss(a, b, c, d) if a.size else control.ss([], [], [], d)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cert = certify(problem, controller)
+    row.update(gamma=cert.gamma, excess=cert.gamma / reference.reference_gamma - 1, stable=cert.closed_loop_stable)
+    return row
+
+
+def suite_rows(*, names=None, peers: bool = True, methods=SUITE_METHODS, peer_timeout: float = 30.0) -> list[dict]:
+    """One row per suite problem: reference, each method's and each peer's certified excess and time."""
+    from hinfdesign.errors import JointDesignError
+    from hinfdesign.synthesis.registry import synthesize
+
+    from studies.bench import peers as peer_runners
+    from studies.bench.synthesis_suite import REFERENCE_PROBLEMS, suite_problem
+
+    runners = {"python-control": peer_runners.python_control_mixsyn}
+    if peer_runners.octave_available():
+        runners["octave"] = peer_runners.octave_mixsyn
+    rows = []
+    for reference in REFERENCE_PROBLEMS:
+        if names is not None and reference.name not in names:
+            continue
+        problem = suite_problem(reference)
+        row = {"problem": reference.name, "kind": reference.reference_kind, "reference": reference.reference_gamma}
+        for method in methods:
+            started = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                try:
+                    gamma = synthesize(problem, method=method).gamma
+                    row[f"{method}_excess"] = gamma / reference.reference_gamma - 1
+                except (JointDesignError, ArithmeticError, RuntimeError, ValueError) as exc:
+                    row[f"{method}_excess"] = f"failed: {type(exc).__name__}"
+            row[f"{method}_s"] = time.perf_counter() - started
+        for name, runner in (runners.items() if peers else ()):
+            peer = _peer_row(reference, problem, runner, peer_timeout)
+            row[f"{name}_excess"] = peer.get("excess", peer["status"])
+            row[f"{name}_s"] = peer["seconds"]
+        rows.append(row)
+    return rows
+
+
+def _suite_payload() -> dict:
+    import statistics
+
+    rows = suite_rows()
+    auto_times = [row["auto_s"] for row in rows]
+    return {"benchmark": "synth --suite", "problems": len(rows), "results": rows,
+            "median_auto_s": statistics.median(auto_times),
+            "note": "excess = certified gamma / reference - 1 (negative: below a peer reference); a peer's gamma "
+                    "is the toolkit's certificate of the controller it returned; wall-clock seconds on a shared "
+                    "machine (python-control's include its child interpreter's start-up)"}
+
+
+def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False,
+        suite: bool = False) -> dict:
     from hinfdesign.synthesis.problem import paper_problem
+
+    if suite:
+        return _suite_payload()
 
     from studies.bench.timing import time_side_by_side
 

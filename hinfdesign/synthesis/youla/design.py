@@ -71,6 +71,10 @@ __all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_sy
 
 FORMULATIONS = ("socp", "kyp")
 DEFAULT_BASIS_SIZE = 16
+# Highest level of the automatic problem basis (hinfdesign.synthesis.youla.basis).
+DEFAULT_MAX_LEVEL = 2
+# The automatic basis stops growing when a level improves the certified gamma by less than this (relative).
+_LEVEL_RTOL = 1e-5
 _MAX_CUTS = 12
 # Decades beyond the corner frequencies of the dense grid that locates the design's local maxima.
 _DENSE_EXTRA_DECADES = 4.0
@@ -258,23 +262,100 @@ def _status_check(problem_status: str, solver: str, notes: list) -> None:
                       "closed-loop bandwidth, or the other formulation", solver=solver, status=str(problem_status))
 
 
+@dataclass(frozen=True)
+class BasisSolution:
+    """The certified optimum of the convex program over one basis.
+
+    Attributes
+    ----------
+    basis : LaguerreBasis or OrthonormalBasis
+        In scaled frequency.
+    coefficients : ndarray
+    certified_gamma : float
+        Certified norm of the design (:func:`~hinfdesign.synthesis.result.certify`).
+    solver_gamma : float
+        The convex program's own optimum (information only).
+    status : str
+    history : tuple of dict
+    solve_seconds : float
+    lmi_states : int or None
+        States of the bounded-real LMI (KYP formulation only).
+    """
+
+    basis: object
+    coefficients: np.ndarray
+    certified_gamma: float
+    solver_gamma: float
+    status: str
+    history: tuple
+    solve_seconds: float
+    lmi_states: int | None = None
+
+
+def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int, max_cuts: int, backoff: float,
+                    coprime_pole, notes: list) -> BasisSolution:
+    """Solve the SOCP (with cutting planes) or the KYP LMI over ``basis`` and certify the design."""
+    omega0 = problem.omega0
+    evaluator = _Evaluator(problem, fact, basis)
+
+    def certify_controller(controller):
+        return certify(problem, controller, coprime_pole=coprime_pole)
+
+    if formulation == "socp":
+        extra = [abs(complex(p)) * omega0 for p in getattr(basis, "poles", (-basis.pole,))]
+        corners_x = corner_frequencies(problem, (*extra, fact.coprime_pole * omega0)) / omega0
+        grid_x = frequency_grid(corners_x, grid_points)
+        decades = math.log10(corners_x.max() / corners_x.min()) + 2 * _DENSE_EXTRA_DECADES
+        x_dense = frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES)
+        found = cutting_plane_socp(
+            grid_x=grid_x, evaluator=evaluator, x_dense=x_dense,
+            controller_of=lambda c: youla_controller(fact, basis, c), certify_controller=certify_controller,
+            max_cuts=max_cuts, notes=notes, status_check=_status_check)
+        return BasisSolution(basis=basis, coefficients=found.coefficients, certified_gamma=found.certified_gamma,
+                             solver_gamma=found.solver_t, status=found.status, history=found.history,
+                             solve_seconds=found.solve_seconds)
+    t0 = time.perf_counter()
+    found = solve_kyp(evaluator.parts, basis, backoff, notes, _status_check)
+    seconds = time.perf_counter() - t0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        gamma = certify_controller(youla_controller(fact, basis, found.coefficients)).gamma
+    return BasisSolution(basis=basis, coefficients=found.coefficients, certified_gamma=gamma,
+                         solver_gamma=found.solver_gamma, status=found.status,
+                         history=({"round": 0, "solver_gamma": found.solver_gamma, "lmi_states": found.lmi_states},),
+                         solve_seconds=seconds, lmi_states=found.lmi_states)
+
+
+def _warm_start_poles(problem, controller) -> tuple:
+    """Closed-loop poles (rad/s) of ``controller`` on the plant, if it stabilises it (else none)."""
+    if controller is None:
+        return ()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        cert = certify(problem, controller)
+    return tuple(cert.closed_loop_poles) if cert.closed_loop_stable else ()
+
+
 def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "socp",
-                    basis_size: int = DEFAULT_BASIS_SIZE, basis_pole: float | None = None,
+                    basis_size: int | None = None, basis_pole: float | None = None,
                     coprime_pole: float | None = None, grid_points: int = 200, max_cuts: int = _MAX_CUTS,
-                    backoff: float = 0.0, reduction_rtol: float = 1e-4) -> SynthesisResult:
-    """Minimise ||[W1 S; W2 C S; W3 T]||_inf over Q in a Laguerre basis (module docstring).
+                    backoff: float = 0.0, reduction_rtol: float = 1e-4, warm_start=None,
+                    max_level: int = DEFAULT_MAX_LEVEL) -> SynthesisResult:
+    """Minimise ||[W1 S; W2 C S; W3 T]||_inf over Q in a finite basis (module docstring).
 
     Parameters
     ----------
     problem : MixedSensitivityProblem
     formulation : {"socp", "kyp"}
         Frequency-grid SOCP with cutting planes, or the bounded-real LMI.
-    basis_size : int
-        Number of Laguerre functions (a constant is always added).
-    basis_pole : float, optional
-        Laguerre pole (rad/s, > 0); default :func:`default_basis_pole` (W1's frequency scale).
+    basis_size, basis_pole : int, float, optional
+        If either is given, one Laguerre basis of ``basis_size`` functions (default 16) with
+        pole ``basis_pole`` (rad/s, default :func:`default_basis_pole`). By default the basis
+        is built from the problem (:mod:`hinfdesign.synthesis.youla.basis`) and grown level by
+        level until the certified gamma stops improving by more than 1e-6 (relative).
     coprime_pole : float, optional
-        Pole of the coprime factors / base controller (rad/s); default omega0.
+        Pole of the coprime factors / base controller (rad/s); default: the factors of
+        :func:`~hinfdesign.numerics.coprime.coprime_factorization` built from the plant's poles.
     grid_points : int
         Initial log grid (plus 0 and inf) for the SOCP.
     max_cuts : int
@@ -283,6 +364,11 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         Relative gamma back-off of the KYP formulation before minimising trace(P).
     reduction_rtol : float
         Balanced-truncation tolerance of the reduced controller.
+    warm_start : control.StateSpace or control.TransferFunction, optional
+        A stabilising controller (e.g. Riccati's or LMI's) whose closed-loop poles join the
+        problem basis, so that its Youla parameter is in the span (automatic basis only).
+    max_level : int
+        Highest level of the automatic basis (0 to 6).
 
     Returns
     -------
@@ -301,43 +387,48 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         raise InvalidArgumentError("grid_points", grid_points, "an integer >= 10")
     if isinstance(max_cuts, bool) or not isinstance(max_cuts, int) or max_cuts < 0:
         raise InvalidArgumentError("max_cuts", max_cuts, "an integer >= 0")
+    if isinstance(max_level, bool) or not isinstance(max_level, int) or not 0 <= max_level <= 6:
+        raise InvalidArgumentError("max_level", max_level, "an integer in [0, 6]")
     backoff = float(backoff)
     if not 0 <= backoff < 1:
         raise InvalidArgumentError("backoff", backoff, "a number in [0, 1)")
     omega0 = problem.omega0
     fact = problem.factorization(coprime_pole=coprime_pole)
-    basis = _scaled_basis(problem, basis_size, basis_pole)
-    evaluator = _Evaluator(problem, fact, basis)
     notes: list[str] = []
-
-    def certify_controller(controller):
-        return certify(problem, controller, coprime_pole=coprime_pole)
-
-    if formulation == "socp":
-        corners_x = corner_frequencies(problem, (basis.pole * omega0, fact.coprime_pole * omega0)) / omega0
-        grid_x = frequency_grid(corners_x, grid_points)
-        decades = math.log10(corners_x.max() / corners_x.min()) + 2 * _DENSE_EXTRA_DECADES
-        x_dense = frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES)
-        coefficients, solver_gamma, status, history, solve_seconds = cutting_plane_socp(
-            grid_x=grid_x, evaluator=evaluator, x_dense=x_dense,
-            controller_of=lambda c: youla_controller(fact, basis, c), certify_controller=certify_controller,
-            max_cuts=max_cuts, notes=notes, status_check=_status_check)
-        lmi_states = None
+    solve = dict(formulation=formulation, grid_points=grid_points, max_cuts=max_cuts, backoff=backoff,
+                 coprime_pole=coprime_pole, notes=notes)
+    levels = []
+    if basis_size is not None or basis_pole is not None:
+        basis = _scaled_basis(problem, DEFAULT_BASIS_SIZE if basis_size is None else basis_size, basis_pole)
+        best = _solve_on_basis(problem, fact, basis, **solve)
     else:
-        t0 = time.perf_counter()
-        coefficients, solver_gamma, status, lmi_states = solve_kyp(evaluator.parts, basis, backoff, notes,
-                                                                   _status_check)
-        solve_seconds = time.perf_counter() - t0
-        history = [{"round": 0, "solver_gamma": solver_gamma, "lmi_states": lmi_states}]
-    controller = youla_controller(fact, basis, coefficients)
+        from hinfdesign.synthesis.problem import problem_frequencies
+        from hinfdesign.synthesis.youla.basis import problem_basis
+        frequencies_x = np.asarray(problem_frequencies(problem.plant, list(problem.weights().values()))) / omega0
+        warm = _warm_start_poles(problem, warm_start)
+        best = None
+        for level in range(max_level + 1):
+            basis = problem_basis(problem, fact, level, warm_start_poles=warm, frequencies_x=frequencies_x)
+            found = _solve_on_basis(problem, fact, basis, **solve)
+            levels.append({"level": level, "basis_size": basis.size, "certified_gamma": found.certified_gamma,
+                           "solver_gamma": found.solver_gamma})
+            previous = math.inf if best is None else best.certified_gamma
+            if best is None or found.certified_gamma < best.certified_gamma:
+                best = found
+            if math.isfinite(previous) and found.certified_gamma > previous * (1.0 - _LEVEL_RTOL):
+                break
+    basis = best.basis
+    solver_gamma = best.solver_gamma
+    controller = youla_controller(fact, basis, best.coefficients)
     result = finish_result(method=f"youla-{formulation}", problem=problem, controller=controller, solver="CLARABEL",
-                           solver_status=status, solver_gamma=solver_gamma, solve_seconds=solve_seconds, options={
+                           solver_status=best.status, solver_gamma=solver_gamma, solve_seconds=best.solve_seconds,
+                           options={
                                "formulation": formulation, "basis_size": basis.size,
                                "basis_pole": basis.pole * omega0, "coprime_pole": fact.coprime_pole * omega0,
                                "omega0": omega0, "grid_points": grid_points,
-                               "backoff": backoff if formulation == "kyp" else None, "lmi_states": lmi_states,
-                               "coefficients": coefficients},
-                           history=history, notes=notes, reduction_rtol=reduction_rtol)
+                               "backoff": backoff if formulation == "kyp" else None, "lmi_states": best.lmi_states,
+                               "coefficients": best.coefficients, "levels": levels},
+                           history=best.history, notes=notes, reduction_rtol=reduction_rtol)
     if notes and solver_gamma > 0 and abs(result.gamma / solver_gamma - 1) > _INACCURATE_GAP:
         warnings.warn(notes[0] + f" (solver gamma {solver_gamma:.8g}, certified {result.gamma:.8g})",
                       RuntimeWarning, stacklevel=2)

@@ -36,6 +36,8 @@ back-off on gamma followed by min trace(P) trades optimality for conditioning.
 from __future__ import annotations
 
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg
 
@@ -43,7 +45,7 @@ from hinfdesign.numerics.coprime import realize_common_denominator
 from hinfdesign._convex import solve_with_clarabel
 from hinfdesign.synthesis.problem import OBJECTIVES
 
-__all__ = ["realize_affine_objectives", "solve_kyp"]
+__all__ = ["realize_affine_objectives", "solve_kyp", "KypSolution"]
 
 # Gramian eigenvalues below this fraction of the largest are uncontrollable modes (rounding level of the
 # Lyapunov solve on O(1)-scaled data is ~1e-14; 1e-11 keeps a margin and removes only dead directions).
@@ -129,8 +131,18 @@ def _controllable_input_normal(a, b):
     return t, t_inv
 
 
-def solve_kyp(parts: dict, basis, backoff: float, notes: list, status_check) -> tuple[np.ndarray, float, str, int]:
-    """Minimise gamma over (c, P) (module docstring); returns (c, solver gamma, status, LMI state dimension).
+@dataclass(frozen=True)
+class KypSolution:
+    """Coefficients c of the bounded-real LMI's optimum, its gamma, the solver status and the LMI's state count."""
+
+    coefficients: np.ndarray
+    solver_gamma: float
+    status: str
+    lmi_states: int
+
+
+def solve_kyp(parts: dict, basis, backoff: float, notes: list, status_check) -> KypSolution:
+    """Minimise gamma over (c, P) (module docstring).
 
     ``status_check(status, solver, notes)`` raises on a failed solve.
     """
@@ -169,4 +181,5 @@ def solve_kyp(parts: dict, basis, backoff: float, notes: list, status_check) -> 
         solve_with_clarabel(stage2, what=what)
         status_check(stage2.status, "CLARABEL", notes)
         status = str(stage2.status)
-    return np.asarray(coef.value) / col, float(gamma.value) * sigma, status, n
+    return KypSolution(coefficients=np.asarray(coef.value) / col, solver_gamma=float(gamma.value) * sigma,
+                       status=status, lmi_states=n)

@@ -36,13 +36,13 @@ from __future__ import annotations
 import math
 import time
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 
-from hinfdesign._convex import solve_with_clarabel
+from hinfdesign._convex import minimize_max_norm
 
-__all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_socp"]
+__all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_socp", "CuttingPlaneSolution"]
 
 # Decades added on each side of the problem's corner frequencies.
 _GRID_DECADES = 3.0
@@ -55,9 +55,16 @@ _STALE_ROUNDS = 2
 # A new cut closer than this (relative) to an existing grid point adds no information.
 _DUPLICATE_RTOL = 1e-9
 # Local maxima refined per round (the largest first): bounds the cost on ripply designs.
-_MAX_PEAKS = 40
+_MAX_PEAKS = 24
+# Zoom rounds and samples per bracket of the local-maximum refinement (bracket / 4 per round).
+_ZOOM_ROUNDS = 8
+_ZOOM_POINTS = 9
+# The certificate may exceed the dense-grid peak by this much (relative) before its peak is cut.
+_CERTIFIED_RTOL = 1e-8
 # Corner frequencies closer than this (relative) are one corner (a triple root is found to ~1e-5).
 _MERGE_RTOL = 1e-3
+# Singular values of the SOCP's data matrix below this (relative) are directions the grid does not see.
+_SVD_RTOL = 1e-13
 # Clarabel tolerances: tighter than its defaults, since the optimum is certified to 1e-9.
 
 
@@ -87,10 +94,15 @@ def frequency_grid(corners_x: np.ndarray, points: int, *, decades: float = _GRID
     return np.concatenate([[0.0], inner, [math.inf]])
 
 
-def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check) -> tuple[np.ndarray, float, str]:
-    """min_c max_k ||a_k + b_k c||_2 over grid points k; a (K, J), b (K, J, m) complex (module docstring)."""
-    import cvxpy as cp
-    sigma = max(float(np.max(np.linalg.norm(a, axis=1))), 1e-300)
+def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check, *,
+               scale: float | None = None) -> tuple[np.ndarray, float, str]:
+    """min_c max_k ||a_k + b_k c||_2 over grid points k; a (K, J), b (K, J, m) complex (module docstring).
+
+    The objective is divided by ``scale`` (default: its value at c = 0); the interior-point
+    tolerances are relative to it, so a scale near the optimum (the previous round's) keeps
+    them meaningful when the value at c = 0 is orders of magnitude larger.
+    """
+    sigma = max(float(np.max(np.linalg.norm(a, axis=1))) if scale is None else float(scale), 1e-300)
     col = np.max(np.abs(b), axis=(0, 1))
     col = np.where(col > 0, col, 1.0)
     a_n = a / sigma
@@ -98,30 +110,44 @@ def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check) -> tuple
     k, j, m = b_n.shape
     p0 = np.concatenate([a_n.real, a_n.imag], axis=1)  # (K, 2J)
     p1 = np.concatenate([b_n.real, b_n.imag], axis=1).reshape(k * 2 * j, m)
-    c = cp.Variable(m)
-    t = cp.Variable()
-    residual = p0 + cp.reshape(p1 @ c, (k, 2 * j), order="C")
-    prob = cp.Problem(cp.Minimize(t), [cp.norm(residual, 2, axis=1) <= t])
-    solve_with_clarabel(prob, what="the SOCP")
-    status_check(prob.status, "CLARABEL", notes)
-    return np.asarray(c.value) / col, float(t.value) * sigma, str(prob.status)
+    # orthonormal columns: p1 = U diag(s) V^T, variables z = diag(s) V^T c (the interior point
+    # otherwise stops "optimal" percent above the optimum on ill-conditioned grids)
+    u, singular, vt = np.linalg.svd(p1, full_matrices=False)
+    keep = singular > _SVD_RTOL * singular[0]
+    u, singular, vt = u[:, keep], singular[keep], vt[keep]
+    z, t, status = minimize_max_norm(p0, u.reshape(k, 2 * j, u.shape[1]), what="the SOCP")
+    status_check(status, "CLARABEL", notes)
+    c = vt.T @ (z / singular)
+    return c / col, t * sigma, status
 
 
-def _local_maxima(a_dense, b_dense, coefficients, x_dense, evaluate) -> tuple[float, np.ndarray]:
-    """Peak of the exact objective on the dense grid and every local maximum, each refined by Brent's method."""
+def _local_maxima(a_dense, b_dense, coefficients, x_dense, evaluator) -> tuple[float, np.ndarray]:
+    """Peak of the exact objective on the dense grid and every local maximum, refined by zooming.
+
+    Each of the largest ``_MAX_PEAKS`` local maxima is bracketed by its grid neighbours;
+    ``_ZOOM_ROUNDS`` times, the bracket is sampled at ``_ZOOM_POINTS`` log-spaced points (all
+    peaks in one evaluation) and shrunk to the best sample's neighbours.
+    """
     values = np.linalg.norm(a_dense + b_dense @ coefficients, axis=1)
     finite = values[1:-1]
     interior = np.flatnonzero((finite[1:-1] >= finite[:-2]) & (finite[1:-1] >= finite[2:])) + 1
     best = float(np.max(values))
-    found = []
+    interior = interior[np.argsort(-finite[interior])][:_MAX_PEAKS]
+    if not interior.size:
+        return best, np.zeros(0)
     log_x = np.log(x_dense[1:-1])
-    for i in interior[np.argsort(-finite[interior])][:_MAX_PEAKS]:
-        lo, hi = log_x[i - 1], log_x[i + 1]
-        res = scipy.optimize.minimize_scalar(lambda v: -evaluate(math.exp(v)), bounds=(lo, hi), method="bounded",
-                                             options={"xatol": 1e-10})
-        found.append(math.exp(res.x))
-        best = max(best, -float(res.fun))
-    return best, np.asarray(found)
+    lo, hi = log_x[interior - 1], log_x[interior + 1]
+    steps = np.linspace(0.0, 1.0, _ZOOM_POINTS)
+    for _ in range(_ZOOM_ROUNDS):
+        points = lo[:, None] + (hi - lo)[:, None] * steps[None, :]
+        a, b = evaluator(np.exp(points.ravel()))
+        sampled = np.linalg.norm(a + b @ coefficients, axis=1).reshape(points.shape)
+        index = np.argmax(sampled, axis=1)
+        best = max(best, float(np.max(sampled)))
+        rows = np.arange(points.shape[0])
+        lo = points[rows, np.maximum(index - 1, 0)]
+        hi = points[rows, np.minimum(index + 1, _ZOOM_POINTS - 1)]
+    return best, np.exp(0.5 * (lo + hi))
 
 
 def _new_cuts(grid_x: np.ndarray, candidates) -> np.ndarray:
@@ -137,44 +163,81 @@ def _new_cuts(grid_x: np.ndarray, candidates) -> np.ndarray:
     return np.asarray(out)
 
 
-def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_controller, max_cuts: int,
-                       notes: list, status_check):
-    """Solve, certify, cut at every peak; return the best certified design (module docstring).
+@dataclass(frozen=True)
+class CuttingPlaneSolution:
+    """The best certified design of the cutting-plane loop.
 
-    Returns
-    -------
-    (coefficients, solver_t, status, history, solve_seconds)
-        ``solver_t`` is the grid optimum of the round that produced the returned design
-        (a lower bound on the basis optimum when the grid is fine enough, never the achieved level).
+    Attributes
+    ----------
+    coefficients : ndarray
+        Basis coefficients of the returned design.
+    certified_gamma : float
+        Its certified norm (:func:`hinfdesign.synthesis.result.certify`).
+    solver_t : float
+        The grid optimum of the round that produced it (a lower bound on the basis
+        optimum when the grid is fine enough, never the achieved level).
+    status : str
+        The solver's status of that round.
+    history : tuple of dict
+        One entry per round.
+    solve_seconds : float
+        Time spent in the SOCP solver.
+    """
+
+    coefficients: np.ndarray
+    certified_gamma: float
+    solver_t: float
+    status: str
+    history: tuple
+    solve_seconds: float
+
+
+def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_controller, max_cuts: int,
+                       notes: list, status_check) -> CuttingPlaneSolution:
+    """Solve, cut at every peak of the exact objective, certify; return the best design (module docstring).
+
+    Rounds are driven by the exact objective of the basis parameterisation on the dense
+    grid (refined at its local maxima); the best design is then certified independently,
+    and if the certificate finds a higher peak elsewhere, that frequency is cut too and
+    the loop goes on.
     """
     a_grid, b_grid = evaluator(grid_x)
     a_dense, b_dense = evaluator(x_dense)
-    history, best, stale, solve_seconds = [], None, 0, 0.0
+    history, best, stale, solve_seconds, cert = [], None, 0, 0.0, None
+    t0 = time.perf_counter()
+    _, objective_scale, _ = solve_socp(a_grid, b_grid, notes, status_check)
+    solve_seconds += time.perf_counter() - t0
     for round_index in range(max(1, max_cuts + 1)):
         t0 = time.perf_counter()
-        coefficients, t_value, status = solve_socp(a_grid, b_grid, notes, status_check)
+        coefficients, t_value, status = solve_socp(a_grid, b_grid, notes, status_check, scale=objective_scale)
         solve_seconds += time.perf_counter() - t0
-        dense_peak, maxima = _local_maxima(a_dense, b_dense, coefficients, x_dense,
-                                           lambda x, c=coefficients: evaluator.norm_at(x, c))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            cert = certify_controller(controller_of(coefficients))
-        scale = evaluator.omega0
-        peak_x = cert.peak_frequency / scale if math.isfinite(cert.peak_frequency) else math.nan
+        objective_scale = t_value
+        dense_peak, maxima = _local_maxima(a_dense, b_dense, coefficients, x_dense, evaluator)
         history.append({"round": round_index, "grid_points": int(a_grid.shape[0]), "solver_t": t_value,
-                        "dense_peak": dense_peak, "certified_gamma": cert.gamma,
-                        "certified_peak_frequency": cert.peak_frequency})
-        improved = best is None or cert.gamma < best[0] * (1 - _CUT_RTOL)
-        if best is None or cert.gamma < best[0]:
-            best = (cert.gamma, coefficients, t_value, status)
+                        "dense_peak": dense_peak})
+        improved = best is None or dense_peak < best[0] * (1 - _CUT_RTOL)
+        if best is None or dense_peak < best[0]:
+            best, cert = (dense_peak, coefficients, t_value, status), None
         stale = 0 if improved else stale + 1
-        cuts = _new_cuts(grid_x,
-                         np.concatenate([maxima, [peak_x]]))
-        if cert.gamma <= t_value * (1 + _CUT_RTOL) or stale >= _STALE_ROUNDS or cuts.size == 0 \
-                or round_index == max_cuts:
+        cuts = _new_cuts(grid_x, maxima)
+        done = dense_peak <= t_value * (1 + _CUT_RTOL) or stale >= _STALE_ROUNDS or cuts.size == 0
+        if done and cert is None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                cert = certify_controller(controller_of(best[1]))
+            history[-1].update(certified_gamma=cert.gamma, certified_peak_frequency=cert.peak_frequency)
+            if cert.gamma > best[0] * (1 + _CERTIFIED_RTOL) and math.isfinite(cert.peak_frequency):
+                cuts = _new_cuts(grid_x, [cert.peak_frequency / evaluator.omega0])
+                done = cuts.size == 0
+        if done or round_index == max_cuts:
             break
         a_new, b_new = evaluator(cuts)
         grid_x = np.concatenate([grid_x, cuts])
         a_grid, b_grid = np.concatenate([a_grid, a_new]), np.concatenate([b_grid, b_new])
+    if cert is None:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            cert = certify_controller(controller_of(best[1]))
     _, coefficients, t_value, status = best
-    return coefficients, t_value, status, history, solve_seconds
+    return CuttingPlaneSolution(coefficients=coefficients, certified_gamma=cert.gamma, solver_t=t_value,
+                                status=status, history=tuple(history), solve_seconds=solve_seconds)

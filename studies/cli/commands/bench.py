@@ -38,6 +38,8 @@ def _synth_arguments(parser) -> None:
     parser.add_argument("--inertia-est", type=positive_float, default=0.71, metavar="I_HAT")
     parser.add_argument("--repeats", type=positive_int, default=3)
     parser.add_argument("--table", action="store_true", help="also compute the convergence table")
+    parser.add_argument("--suite", action="store_true",
+                        help="run the reference suite (studies/bench/synthesis_suite.py) with the peers instead")
 
 
 def _robust_arguments(parser) -> None:

@@ -58,3 +58,29 @@ def test_rejects_improper_or_unstable_weight():
 def test_rejects_pole_zero_cancellation():
     with pytest.raises(InfeasibleDesignError, match="share a root"):
         coprime_factorization(control.tf([1.0, -1.0], [1.0, 0.0, -1.0]), omega0=1.0)
+
+
+def test_stable_plant_gets_the_internal_model_factors():
+    # Module docstring: f = d for a stable plant, so M = 1, X = 1, Y = 0 exactly (Q = C S).
+    fact = coprime_factorization(control.tf([200.0], np.polymul([10.0, 1.0], [0.0025, 0.1, 1.0])), omega0=0.14)
+    r = fact.responses(OMEGA)
+    np.testing.assert_array_equal(fact.f, fact.d)  # M = d/f = 1 and X = x/h = 1 up to the division's rounding
+    np.testing.assert_array_equal(fact.x, fact.h)
+    np.testing.assert_allclose(r["M"], 1.0, atol=EXACT)
+    np.testing.assert_array_equal(r["Y"], 0.0)
+
+
+def test_unstable_and_axis_poles_are_mirrored_and_damped():
+    # f's roots: stable pole kept, RHP pole 1 mirrored to -1, integrator moved to -a (module docstring).
+    fact = coprime_factorization(control.tf([1.0], np.polymul([1.0, -1.0], [1.0, 5.0, 0.0])), omega0=1.0,
+                                 axis_pole=2.0)
+    np.testing.assert_allclose(np.sort(np.roots(fact.f).real), [-5.0, -2.0, -1.0], rtol=EXACT)
+    r = fact.responses(OMEGA)
+    np.testing.assert_allclose(r["X"] * r["M"] + r["Y"] * r["N"], 1.0, atol=EXACT)
+
+
+def test_spread_coefficients_are_no_cancellation():
+    # 1/((s-1)(0.1s+1)) at a frequency scale far from its poles: a coprime plant, so the Bezout equation holds.
+    fact = coprime_factorization(control.tf([1.0], [0.1, 0.9, -1.0]), omega0=1e-3)
+    r = fact.responses(OMEGA)
+    np.testing.assert_allclose(r["X"] * r["M"] + r["Y"] * r["N"], 1.0, atol=1e-9)
