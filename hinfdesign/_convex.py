@@ -10,10 +10,14 @@ with status ``"exception"``.
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass
+
+import numpy as np
 
 from hinfdesign.errors import SolverError
 
-__all__ = ["CLARABEL_TOLERANCE", "solve_with_clarabel", "minimize_max_norm", "small_matrix_threads"]
+__all__ = ["CLARABEL_TOLERANCE", "solve_with_clarabel", "minimize_max_norm", "small_matrix_threads",
+           "MaxNormSolution"]
 
 #: Gap and feasibility tolerance used for every synthesis program.
 CLARABEL_TOLERANCE = 1e-9
@@ -40,7 +44,16 @@ def solve_with_clarabel(problem, *, what: str, max_iter: int = 400) -> str:
     return str(problem.status)
 
 
-def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400):
+@dataclass(frozen=True)
+class MaxNormSolution:
+    """Minimiser ``x`` of a min-max of norms, the optimal value ``t`` and the status in cvxpy's words."""
+
+    x: np.ndarray
+    t: float
+    status: str
+
+
+def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400) -> MaxNormSolution:
     """min over z of max_k ||p0[k] + blocks[k] @ z||_2, straight to Clarabel's second-order cones.
 
     Clarabel (Goulart and Chen 2024) solves min q^T x s.t. b - A x in K; with x = (t, z)
@@ -50,7 +63,7 @@ def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400):
 
     Returns
     -------
-    (z, t, status)
+    MaxNormSolution
         ``status`` in cvxpy's words ("optimal", "optimal_inaccurate", or Clarabel's own).
 
     Raises
@@ -59,7 +72,6 @@ def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400):
         If Clarabel raises.
     """
     import clarabel
-    import numpy as np
     import scipy.sparse
 
     p0, blocks = np.asarray(p0, dtype=float), np.asarray(blocks, dtype=float)
@@ -85,7 +97,7 @@ def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400):
     name = str(solution.status)
     status = {"Solved": "optimal", "AlmostSolved": "optimal_inaccurate"}.get(name, name)
     x = np.asarray(solution.x, dtype=float)
-    return x[1:], float(x[0]), status
+    return MaxNormSolution(x=x[1:], t=float(x[0]), status=status)
 
 
 def small_matrix_threads():

@@ -45,7 +45,7 @@ __all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "f
 
 # Relative disagreement between the Hamiltonian and the pointwise grid that triggers a warning.
 _CROSS_CHECK_RTOL = 1e-6
-_GRID_POINTS = 4000
+_GRID_POINTS = 1500
 _GRID_DECADES = 5.0
 _MAX_REDUCTION_ATTEMPTS = 8
 
@@ -106,6 +106,24 @@ def _closed_loop_poles(fact, ctrl) -> np.ndarray:
     return np.linalg.eigvals(a) * fact.omega0 if a.size else np.zeros(0, dtype=complex)
 
 
+def _stabilising_feedback(a, b, margin: float) -> np.ndarray:
+    """K with A - B K stable, acting on A's unstable modes only (ordered real Schur form, then LQR).
+
+    With Z^T A Z = [[T11, T12], [0, T22]], T11 holding the eigenvalues with Re < -margin,
+    K = [0, K2] Z^T gives Z^T (A - B K) Z = [[T11, T12 - B1 K2], [0, T22 - B2 K2]], so only the
+    small block T22 needs a stabilising LQR gain (Zhou, Doyle and Glover 1996, Sec. 5.4).
+    """
+    import scipy.linalg
+
+    t, z, stable_count = scipy.linalg.schur(a, output="real", sort=lambda re, im: re < -margin)
+    b_rot = z.T @ b
+    t22, b2 = t[stable_count:, stable_count:], b_rot[stable_count:]
+    k2, _, _ = control.lqr(t22, b2, np.eye(t22.shape[0]), np.eye(1))
+    k_rot = np.zeros((1, a.shape[0]))
+    k_rot[:, stable_count:] = np.asarray(k2, dtype=float)
+    return k_rot @ z.T
+
+
 def _controller_factors(ctrl):
     """Right-coprime factors C = Nc Mc^-1 over RH-inf sharing one state (Zhou, Doyle and Glover 1996, Thm 5.9).
 
@@ -121,8 +139,7 @@ def _controller_factors(ctrl):
     if np.max(eig.real) < -_CONTROLLER_STABILITY_MARGIN * max(1.0, float(np.max(np.abs(eig)))):
         k = np.zeros((1, nc))
     else:
-        k, _, _ = control.lqr(ac, bc, np.eye(nc), np.eye(1))
-        k = np.asarray(k, dtype=float)
+        k = _stabilising_feedback(ac, bc, _CONTROLLER_STABILITY_MARGIN * max(1.0, float(np.max(np.abs(eig)))))
     a_k = ac - bc @ k
     return a_k, bc, -k, np.ones((1, 1)), cc - dc @ k, dc
 
@@ -339,22 +356,31 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
     target = cert.gamma * (1.0 + rtol)
     hsv = full.hankel_singular_values
     scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
-    attempts = 0
-    for order in range(hsv.size + 1):
-        tail = 2.0 * float(np.sum(hsv[order:]))
-        if tail > scale or attempts >= _MAX_REDUCTION_ATTEMPTS:
-            continue
-        attempts += 1
+    orders = [k for k in range(hsv.size + 1) if 2.0 * float(np.sum(hsv[k:])) <= scale]
+
+    def attempt(order):
         candidate = reduce_controller(controller, rtol=1.0, order=order)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
                 candidate_cert = certify(problem, candidate.system)
             except (ArithmeticError, np.linalg.LinAlgError):  # no coprime factors of this truncation: discard it
-                continue
-        if candidate_cert.closed_loop_stable and candidate_cert.gamma <= target:
-            return candidate, candidate_cert
-    return _unreduced(controller), cert
+                return None
+        return (candidate, candidate_cert) if candidate_cert.closed_loop_stable and candidate_cert.gamma <= target \
+            else None
+
+    # bisection for the lowest order that keeps the certificate (a larger truncation keeps more of the controller)
+    best, lo, hi = None, 0, len(orders) - 1
+    for _ in range(_MAX_REDUCTION_ATTEMPTS):
+        if lo > hi:
+            break
+        mid = (lo + hi) // 2
+        found = attempt(orders[mid])
+        if found is None:
+            lo = mid + 1
+        else:
+            best, hi = found, mid - 1
+    return best if best is not None else (_unreduced(controller), cert)
 
 
 def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, solver: str, solver_status: str,

@@ -13,8 +13,14 @@ controller is C = (Y + M Q)/(X - N Q) and the weighted maps are affine in Q:
 
 where W1 M and W2 M are computed with the weights' imaginary-axis poles
 cancelled exactly against M (the plant's poles), so nothing is regularised.
-Q = c_0 + sum_k c_{k+1} L_k(s) in the orthonormal Laguerre basis
-(:mod:`hinfdesign.laguerre`). Two convex programs give c (cvxpy + Clarabel):
+Q = c_0 + sum_k c_{k+1} phi_k(s) in an orthonormal basis: by default the
+problem basis of :mod:`hinfdesign.synthesis.youla.basis` (the factors' and
+weights' poles, mirrored plant zeros, a warm-start controller's closed-loop
+poles and log-spaced scales), grown one level at a time until the certified
+gamma improves by less than ``_LEVEL_RTOL``; each level contains the previous
+one, and the best certified design over the levels is returned. With
+``basis_size`` or ``basis_pole`` given, one Laguerre basis
+(:mod:`hinfdesign.numerics.laguerre`). Two convex programs give c (Clarabel):
 
 - ``formulation="socp"``: minimise t subject to ||z(j w_k; c)||_2 <= t on a
   frequency grid spanning the problem's corner frequencies, with cutting
@@ -26,9 +32,7 @@ Q = c_0 + sum_k c_{k+1} L_k(s) in the orthonormal Laguerre basis
 
 Both optimise over the same finite basis, so they agree to solver accuracy
 with each other; the basis optimum is above the true optimum by a basis
-truncation error that shrinks with the basis size and depends on the pole
-(on the mixed-sensitivity test case, a pole near omega_a does far better
-than the geometric-mean omega0, hence :func:`default_basis_pole`).
+truncation error that shrinks as the basis grows.
 
 Everything is solved in scaled frequency x = s/omega0, objective normalised by
 its value at c = 0 and coefficients by their column norms. The achieved gamma

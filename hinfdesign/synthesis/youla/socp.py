@@ -13,22 +13,26 @@ z(x_k) = a_k + B_k c (one row per weight: W1 S, W2 C S, W3 T), and
 is one second-order cone per frequency over the whole stacked vector, so the
 rows are combined exactly as in the H-infinity norm of the column. The
 optimal t on a finite grid is a *lower bound* on the optimum over the basis;
-the certified norm of the resulting controller is an upper bound, and the
-loop adds cuts until the two meet or the certified value stops improving.
-
-Fixes of the first version, whose full controller on a mixed-sensitivity case
-certified worse than it should because the loop stopped on the wrong signal:
+the norm of the resulting design is an upper bound, and the loop adds cuts
+until the two meet:
 
 - the grid spans every corner frequency of the problem (plant, weights,
   basis and coprime poles and zeros) +- ``_GRID_DECADES`` decades, and the
   corners themselves are grid points;
-- each round adds *all* local maxima of the exact objective on a dense grid
-  plus the peak frequency of the independent certificate
-  (:func:`hinfdesign.synthesis_result.certify`), so a peak outside the dense
-  grid is still cut;
-- the loop is driven by the certified gamma: it keeps the best certified
-  design and stops when the solver's t meets it or it has not improved for
-  ``_STALE_ROUNDS`` rounds; it never returns a design worse than one it saw.
+- each round evaluates the exact objective of the design on a dense grid,
+  refines its local maxima by zooming and adds them as cuts; it keeps the
+  best design and stops when t meets its peak or it has not improved for
+  ``_STALE_ROUNDS`` rounds;
+- the design kept is then certified independently
+  (:func:`hinfdesign.synthesis.result.certify`); if the certificate finds a
+  higher peak, that frequency is cut too and the loop goes on.
+
+The data matrix of the cones is orthonormalised first (thin SVD, c = V
+diag(1/s) z): on a grid where |W1| spans eight decades its condition number
+reaches 1e8, and an interior point method then stops "optimal" percent above
+the optimum; in z the same program is solved to its tolerances
+(:func:`hinfdesign._convex.minimize_max_norm`). The objective is scaled by the
+previous round's optimum, so the solver's tolerances are relative to it.
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hinfdesign._convex import minimize_max_norm
+from hinfdesign._convex import MaxNormSolution, minimize_max_norm
 
 __all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_socp", "CuttingPlaneSolution"]
 
@@ -95,7 +99,7 @@ def frequency_grid(corners_x: np.ndarray, points: int, *, decades: float = _GRID
 
 
 def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check, *,
-               scale: float | None = None) -> tuple[np.ndarray, float, str]:
+               scale: float | None = None) -> MaxNormSolution:
     """min_c max_k ||a_k + b_k c||_2 over grid points k; a (K, J), b (K, J, m) complex (module docstring).
 
     The objective is divided by ``scale`` (default: its value at c = 0); the interior-point
@@ -115,10 +119,10 @@ def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check, *,
     u, singular, vt = np.linalg.svd(p1, full_matrices=False)
     keep = singular > _SVD_RTOL * singular[0]
     u, singular, vt = u[:, keep], singular[keep], vt[keep]
-    z, t, status = minimize_max_norm(p0, u.reshape(k, 2 * j, u.shape[1]), what="the SOCP")
-    status_check(status, "CLARABEL", notes)
-    c = vt.T @ (z / singular)
-    return c / col, t * sigma, status
+    found = minimize_max_norm(p0, u.reshape(k, 2 * j, u.shape[1]), what="the SOCP")
+    status_check(found.status, "CLARABEL", notes)
+    c = vt.T @ (found.x / singular)
+    return MaxNormSolution(x=c / col, t=found.t * sigma, status=found.status)
 
 
 def _local_maxima(a_dense, b_dense, coefficients, x_dense, evaluator) -> tuple[float, np.ndarray]:
@@ -205,11 +209,12 @@ def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_con
     a_dense, b_dense = evaluator(x_dense)
     history, best, stale, solve_seconds, cert = [], None, 0, 0.0, None
     t0 = time.perf_counter()
-    _, objective_scale, _ = solve_socp(a_grid, b_grid, notes, status_check)
+    objective_scale = solve_socp(a_grid, b_grid, notes, status_check).t
     solve_seconds += time.perf_counter() - t0
     for round_index in range(max(1, max_cuts + 1)):
         t0 = time.perf_counter()
-        coefficients, t_value, status = solve_socp(a_grid, b_grid, notes, status_check, scale=objective_scale)
+        found = solve_socp(a_grid, b_grid, notes, status_check, scale=objective_scale)
+        coefficients, t_value, status = found.x, found.t, found.status
         solve_seconds += time.perf_counter() - t0
         objective_scale = t_value
         dense_peak, maxima = _local_maxima(a_dense, b_dense, coefficients, x_dense, evaluator)

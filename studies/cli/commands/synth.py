@@ -13,13 +13,15 @@ from studies.cli.arguments import add_json_flag, positive_float, positive_int
 
 __all__ = ["register", "run", "METHODS"]
 
-METHODS = ("analytic", "youla", "lmi", "riccati")
+METHODS = ("auto", "analytic", "youla", "lmi", "riccati")
 
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("synth", help="numerical H-infinity synthesis (Youla, LMI, Riccati), certified")
-    parser.add_argument("--method", choices=METHODS, default="youla",
-                        help="analytic: Eq. 22; youla: Laguerre-basis convex program on the exact problem; "
+    parser.add_argument("--method", choices=METHODS, default="auto",
+                        help="auto (default): the closed form where it applies, else Riccati and LMI starts "
+                             "refined by Youla, the certified best; analytic: Eq. 22; youla: convex program over "
+                             "the Youla parameter on the exact problem; "
                              "lmi: full-order Gahinet-Apkarian LMI with epsilon-shift; riccati: control.hinfsyn "
                              "on the regularised problem (comparison only)")
     parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S",
@@ -33,8 +35,9 @@ def register(subparsers) -> None:
     parser.add_argument("--w2", default=None, metavar="EXPR", help="weight on C S (control effort), e.g. "
                         "'1e-4*(s/300+1)/(s/3000+1)'")
     parser.add_argument("--w3", default=None, metavar="EXPR", help="weight on T (robustness / actuator roll-off)")
-    parser.add_argument("--basis", type=positive_int, default=16, metavar="N",
-                        help="youla: number of Laguerre functions (default 16)")
+    parser.add_argument("--basis", type=positive_int, default=None, metavar="N",
+                        help="youla: number of Laguerre functions (default: the problem basis, grown until the "
+                             "certified gamma stops improving)")
     parser.add_argument("--basis-pole", type=positive_float, default=None, metavar="RAD_S",
                         help="youla: Laguerre pole (default: the problem's frequency scale)")
     parser.add_argument("--formulation", choices=("socp", "kyp"), default="socp",
@@ -88,7 +91,7 @@ def _synthesize(args):
 def run(args) -> dict:
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
-    payload = {"method": args.method if args.method != "youla" else f"youla-{args.formulation}",
+    payload = {"method": result.method, "methods_tried": list(result.methods_tried),
                "gamma": result.gamma, "gamma_lower": result.gamma_lower if result.gamma_lower > 0 else None,
                "gamma_analytic": gamma_analytic,
                "gamma_excess": None if gamma_analytic is None else result.gamma / gamma_analytic - 1.0,
