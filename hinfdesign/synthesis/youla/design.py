@@ -284,6 +284,8 @@ class BasisSolution:
     solve_seconds : float
     lmi_states : int or None
         States of the bounded-real LMI (KYP formulation only).
+    grid_x : ndarray or None
+        The SOCP's final grid with its cuts (scaled frequency; SOCP only).
     """
 
     basis: object
@@ -294,11 +296,15 @@ class BasisSolution:
     history: tuple
     solve_seconds: float
     lmi_states: int | None = None
+    grid_x: np.ndarray | None = None
 
 
 def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int, max_cuts: int, backoff: float,
-                    coprime_pole, notes: list) -> BasisSolution:
-    """Solve the SOCP (with cutting planes) or the KYP LMI over ``basis`` and certify the design."""
+                    coprime_pole, notes: list, cuts=None) -> BasisSolution:
+    """Solve the SOCP (with cutting planes) or the KYP LMI over ``basis`` and certify the design.
+
+    ``cuts`` (scaled frequencies, e.g. a smaller basis's final grid) join the SOCP's initial grid.
+    """
     omega0 = problem.omega0
     evaluator = _Evaluator(problem, fact, basis)
 
@@ -309,6 +315,8 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
         extra = [abs(complex(p)) * omega0 for p in getattr(basis, "poles", (-basis.pole,))]
         corners_x = corner_frequencies(problem, (*extra, fact.coprime_pole * omega0)) / omega0
         grid_x = frequency_grid(corners_x, grid_points)
+        if cuts is not None:
+            grid_x = np.unique(np.concatenate([grid_x, cuts]))
         decades = math.log10(corners_x.max() / corners_x.min()) + 2 * _DENSE_EXTRA_DECADES
         x_dense = frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES)
         found = cutting_plane_socp(
@@ -317,7 +325,7 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
             max_cuts=max_cuts, notes=notes, status_check=_status_check)
         return BasisSolution(basis=basis, coefficients=found.coefficients, certified_gamma=found.certified_gamma,
                              solver_gamma=found.solver_t, status=found.status, history=found.history,
-                             solve_seconds=found.solve_seconds)
+                             solve_seconds=found.solve_seconds, grid_x=found.grid_x)
     t0 = time.perf_counter()
     found = solve_kyp(evaluator.parts, basis, backoff, notes, _status_check)
     seconds = time.perf_counter() - t0
@@ -413,7 +421,7 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         best = None
         for level in range(max_level + 1):
             basis = problem_basis(problem, fact, level, warm_start_poles=warm, frequencies_x=frequencies_x)
-            found = _solve_on_basis(problem, fact, basis, **solve)
+            found = _solve_on_basis(problem, fact, basis, cuts=None if best is None else best.grid_x, **solve)
             levels.append({"level": level, "basis_size": basis.size, "certified_gamma": found.certified_gamma,
                            "solver_gamma": found.solver_gamma})
             previous = math.inf if best is None else best.certified_gamma

@@ -186,6 +186,8 @@ class CuttingPlaneSolution:
         One entry per round.
     solve_seconds : float
         Time spent in the SOCP solver.
+    grid_x : ndarray
+        The final grid with every cut (scaled frequency): a warm start for a larger basis.
     """
 
     coefficients: np.ndarray
@@ -194,6 +196,7 @@ class CuttingPlaneSolution:
     status: str
     history: tuple
     solve_seconds: float
+    grid_x: np.ndarray
 
 
 def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_controller, max_cuts: int,
@@ -245,4 +248,4 @@ def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_con
             cert = certify_controller(controller_of(best[1]))
     _, coefficients, t_value, status = best
     return CuttingPlaneSolution(coefficients=coefficients, certified_gamma=cert.gamma, solver_t=t_value,
-                                status=status, history=tuple(history), solve_seconds=solve_seconds)
+                                status=status, history=tuple(history), solve_seconds=solve_seconds, grid_x=grid_x)
