@@ -83,15 +83,18 @@ def _auto(problem, **options):
         tried.append(f"{method}: {result.gamma:.10g}")
         results.append(result)
     start = min((r for r in results if math.isfinite(r.gamma)), key=lambda r: r.gamma, default=None)
-    try:
-        youla = _youla(problem, warm_start=None if start is None else start.controller, **options)
-    except JointDesignError as exc:
-        if start is None:
-            raise
-        tried.append(f"youla: failed ({type(exc).__name__})")
-    else:
+    for warm in ([start, None] if start is not None else [None]):
+        try:
+            youla = _youla(problem, warm_start=None if warm is None else warm.controller, **options)
+        except JointDesignError as exc:
+            if warm is None and not results:
+                raise
+            tried.append(f"youla{'' if warm is None else ' (warm start ' + warm.method + ')'}: failed "
+                         f"({type(exc).__name__})")
+            continue  # a warm start that spoils the convex program: Youla from the problem basis alone
         results.append(youla)
-        tried.append(f"{youla.method}: {youla.gamma:.10g}" + ("" if start is None else f" (warm start {start.method})"))
+        tried.append(f"{youla.method}: {youla.gamma:.10g}" + ("" if warm is None else f" (warm start {warm.method})"))
+        break
     best = min(results, key=lambda r: r.gamma)
     return dataclasses.replace(best, methods_tried=tuple(tried))
 
