@@ -24,9 +24,10 @@ BELOW = {"attained": 1e-8, "infimum": 1e-8, "peer": 1e-5}
 # Issue 4 acceptance on the paper's problem, Eq. 21.
 PAPER_RTOL = 1e-6
 
-# One of each kind: RHP zero, RHP zero and pole, T only, a textbook S/KS problem, the paper's family.
+# One of each kind, the fast ones (S&P Example 2.11 takes ~10 s, so it runs with the whole suite only):
+# RHP zero, RHP zero and pole, T only, an unstable plant's S/KS problem against a peer value, the paper's family.
 SUBSET = ("interp_rhp_zero_biproper_s", "interp_rhp_zero_pole_biproper_s", "interp_rhp_pole_t_only",
-          "sp_example_2_11_s_ks", "paper_b_5omega_a_at_omega_a_15")
+          "plant_unstable_s_ks", "paper_b_5omega_a_at_omega_a_15")
 # auto's warm-started basis contains the default one, so it is no worse up to the cutting planes' stopping
 # tolerance (grid optimum and certificate agree to ~1e-8; 1e-6 kept).
 AUTO_RTOL = 1e-6
