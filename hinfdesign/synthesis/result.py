@@ -41,7 +41,7 @@ from hinfdesign.numerics.norms import hinf_norm
 # through a right-coprime factorisation in the certificate (_controller_factors).
 _CONTROLLER_STABILITY_MARGIN = 1e-6
 from hinfdesign.numerics.polynomials import tf_coefficients
-from hinfdesign.numerics.reduction import ReducedSystem, balanced_realization, reduce_controller
+from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller
 
 __all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "finish_result"]
 
@@ -56,7 +56,7 @@ copyreg.pickle(control.StateSpace, _reduce_state_space)
 
 # Relative disagreement between the Hamiltonian and the pointwise grid that triggers a warning.
 _CROSS_CHECK_RTOL = 1e-6
-_GRID_POINTS = 4000
+_GRID_POINTS = 1500
 _GRID_DECADES = 5.0
 _MAX_REDUCTION_ATTEMPTS = 8
 
@@ -117,6 +117,24 @@ def _closed_loop_poles(fact, ctrl) -> np.ndarray:
     return np.linalg.eigvals(a) * fact.omega0 if a.size else np.zeros(0, dtype=complex)
 
 
+def _stabilising_feedback(a, b, margin: float) -> np.ndarray:
+    """K with A - B K stable, acting on A's unstable modes only (ordered real Schur form, then LQR).
+
+    With Z^T A Z = [[T11, T12], [0, T22]], T11 holding the eigenvalues with Re < -margin,
+    K = [0, K2] Z^T gives Z^T (A - B K) Z = [[T11, T12 - B1 K2], [0, T22 - B2 K2]], so only the
+    small block T22 needs a stabilising LQR gain (Zhou, Doyle and Glover 1996, Sec. 5.4).
+    """
+    import scipy.linalg
+
+    t, z, stable_count = scipy.linalg.schur(a, output="real", sort=lambda re, im: re < -margin)
+    b_rot = z.T @ b
+    t22, b2 = t[stable_count:, stable_count:], b_rot[stable_count:]
+    k2, _, _ = control.lqr(t22, b2, np.eye(t22.shape[0]), np.eye(1))
+    k_rot = np.zeros((1, a.shape[0]))
+    k_rot[:, stable_count:] = np.asarray(k2, dtype=float)
+    return k_rot @ z.T
+
+
 def _controller_factors(ctrl):
     """Right-coprime factors C = Nc Mc^-1 over RH-inf sharing one state (Zhou, Doyle and Glover 1996, Thm 5.9).
 
@@ -132,8 +150,7 @@ def _controller_factors(ctrl):
     if np.max(eig.real) < -_CONTROLLER_STABILITY_MARGIN * max(1.0, float(np.max(np.abs(eig)))):
         k = np.zeros((1, nc))
     else:
-        k, _, _ = control.lqr(ac, bc, np.eye(nc), np.eye(1))
-        k = np.asarray(k, dtype=float)
+        k = _stabilising_feedback(ac, bc, _CONTROLLER_STABILITY_MARGIN * max(1.0, float(np.max(np.abs(eig)))))
     a_k = ac - bc @ k
     return a_k, bc, -k, np.ones((1, 1)), cc - dc @ k, dc
 
@@ -230,16 +247,20 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
 
 
 def controller_to_dict(system) -> dict:
-    """num/den (may lose accuracy at high order) and A, B, C, D of a balanced realisation."""
+    """A, B, C, D of exactly the realisation given (the certified one) and its num/den.
+
+    No re-balancing or truncation happens here: a realisation changed after
+    certification could lose the properties certified (num/den, from the same
+    matrices, may lose accuracy at high order).
+    """
     if isinstance(system, control.TransferFunction):
         system = control.ss(system)
-    balanced = balanced_realization(system) if system.nstates else system
-    if balanced.nstates:
-        num, den = tf_coefficients(control.tf(balanced))
+    if system.nstates:
+        num, den = tf_coefficients(control.tf(system))
     else:
-        num, den = np.atleast_1d(np.asarray(balanced.D, dtype=float).ravel()), np.array([1.0])
-    return {"order": int(balanced.nstates), "num": num, "den": den, "A": np.asarray(balanced.A),
-            "B": np.asarray(balanced.B), "C": np.asarray(balanced.C), "D": np.asarray(balanced.D)}
+        num, den = np.atleast_1d(np.asarray(system.D, dtype=float).ravel()), np.array([1.0])
+    return {"order": int(system.nstates), "num": num, "den": den, "A": np.asarray(system.A),
+            "B": np.asarray(system.B), "C": np.asarray(system.C), "D": np.asarray(system.D)}
 
 
 @dataclass(frozen=True)
@@ -275,6 +296,8 @@ class SynthesisResult:
         Iterations (cutting planes, epsilon sweep, ...).
     notes : tuple of str
         Warnings raised during the design.
+    methods_tried : tuple of str
+        For ``method="auto"``: every method run, with its certified gamma or why it failed.
     """
 
     method: str
@@ -294,6 +317,7 @@ class SynthesisResult:
     history: tuple = ()
     notes: tuple = ()
     gamma_lower_exact: bool = False
+    methods_tried: tuple = ()
 
     @property
     def gamma(self) -> float:
@@ -318,6 +342,7 @@ class SynthesisResult:
                 "solver": self.solver, "solver_status": self.solver_status, "solver_gamma": self.solver_gamma,
                 "solve_seconds": self.solve_seconds,
                 "options": self.options, "history": list(self.history), "notes": list(self.notes),
+                "methods_tried": list(self.methods_tried),
                 "problem": self.problem.to_dict()}
 
     def __str__(self) -> str:
@@ -327,27 +352,49 @@ class SynthesisResult:
                 f"closed loop {'stable' if self.closed_loop_stable else 'UNSTABLE'}; {self.solver} {self.solver_status}")
 
 
+def _unreduced(controller) -> ReducedSystem:
+    order = int(controller.nstates)
+    return ReducedSystem(system=controller, order=order, original_order=order, error_bound=0.0,
+                         hankel_singular_values=np.zeros(0))
+
+
 def _performance_preserving_reduction(problem, controller, cert: Certificate, rtol: float):
-    """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's."""
-    full = reduce_controller(controller, rtol=min(rtol, 1e-3))
+    """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's.
+
+    A truncation that destabilises the loop or loses more than ``rtol`` is discarded; when
+    none qualifies the controller itself is returned as its own reduction (with its certificate).
+    """
     if not cert.closed_loop_stable:
-        return full, certify(problem, full.system)
+        return _unreduced(controller), cert
+    full = reduce_controller(controller, rtol=min(rtol, 1e-3))
     target = cert.gamma * (1.0 + rtol)
     hsv = full.hankel_singular_values
     scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
-    attempts = 0
-    for order in range(hsv.size + 1):
-        tail = 2.0 * float(np.sum(hsv[order:]))
-        if tail > scale or attempts >= _MAX_REDUCTION_ATTEMPTS:
-            continue
-        attempts += 1
+    orders = [k for k in range(hsv.size + 1) if 2.0 * float(np.sum(hsv[k:])) <= scale]
+
+    def attempt(order):
         candidate = reduce_controller(controller, rtol=1.0, order=order)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            candidate_cert = certify(problem, candidate.system)
-        if candidate_cert.closed_loop_stable and candidate_cert.gamma <= target:
-            return candidate, candidate_cert
-    return full, certify(problem, full.system)
+            try:
+                candidate_cert = certify(problem, candidate.system)
+            except (ArithmeticError, np.linalg.LinAlgError):  # no coprime factors of this truncation: discard it
+                return None
+        return (candidate, candidate_cert) if candidate_cert.closed_loop_stable and candidate_cert.gamma <= target \
+            else None
+
+    # bisection for the lowest order that keeps the certificate (a larger truncation keeps more of the controller)
+    best, lo, hi = None, 0, len(orders) - 1
+    for _ in range(_MAX_REDUCTION_ATTEMPTS):
+        if lo > hi:
+            break
+        mid = (lo + hi) // 2
+        found = attempt(orders[mid])
+        if found is None:
+            lo = mid + 1
+        else:
+            best, hi = found, mid - 1
+    return best if best is not None else (_unreduced(controller), cert)
 
 
 def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, solver: str, solver_status: str,

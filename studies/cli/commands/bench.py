@@ -48,6 +48,8 @@ def _synth_arguments(parser) -> None:
                         help="inertia estimate of the plant")
     parser.add_argument("--repeats", type=count(_MAX_REPEATS), default=3, help="timed repetitions of each method")
     parser.add_argument("--table", action="store_true", help="also compute the convergence table")
+    parser.add_argument("--suite", action="store_true",
+                        help="run the reference suite (studies/bench/synthesis_suite.py) with the peers instead")
 
 
 def _robust_arguments(parser) -> None:

@@ -21,10 +21,10 @@ def register(subparsers) -> None:
                         "--save design.json",
                         'jointdesign synth --method youla --w2 "1e-4*(s/300+1)/(s/3000+1)"'))
     parser.add_argument("--method", choices=METHODS, default="auto",
-                        help="auto: the closed form where it applies, else youla; analytic: Eq. 22; youla: "
-                             "Laguerre-basis convex program on the exact problem; lmi: full-order Gahinet-Apkarian "
-                             "LMI with epsilon-shift; riccati: control.hinfsyn on the regularised problem "
-                             "(comparison only)")
+                        help="auto: the closed form where it applies, else Riccati and LMI starts refined by "
+                             "Youla, the certified best; analytic: Eq. 22; youla: convex program over the Youla "
+                             "parameter on the exact problem; lmi: full-order Gahinet-Apkarian LMI with "
+                             "epsilon-shift; riccati: control.hinfsyn on the regularised problem (comparison only)")
     parser.add_argument("--plant", default=None, metavar="EXPR",
                         help="plant G(s) as an expression in s, e.g. '1/(s*(s+2))' (default 1/(I_hat s^2), Eq. 11)")
     parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S",
@@ -41,7 +41,8 @@ def register(subparsers) -> None:
     # The bound is hinfdesign.synthesis.youla.design.MAX_BASIS_SIZE (not imported here: --help stays light;
     # tests/studies/cli/test_synth.py checks that the two agree).
     parser.add_argument("--basis", type=count(64), default=None, metavar="N",
-                        help="youla: number of Laguerre functions (default: the method's, 16)")
+                        help="youla: number of basis functions (default: the problem basis, grown until the "
+                             "certified gamma stops improving)")
     parser.add_argument("--basis-pole", type=positive_float, default=None, metavar="RAD_S",
                         help="youla: Laguerre pole (default: the problem's frequency scale)")
     parser.add_argument("--formulation", choices=("socp", "kyp"), default=None,
@@ -126,8 +127,7 @@ def _synthesize(args):
 def run(args) -> dict:
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
-    method = result.method if args.method in ("youla", "auto") else args.method
-    payload = {"method": method,
+    payload = {"method": result.method, "methods_tried": list(result.methods_tried),
                "gamma": result.gamma, "gamma_lower": result.gamma_lower if result.gamma_lower > 0 else None,
                "gamma_lower_source": result.gamma_lower_source, "gamma_lower_exact": result.gamma_lower_exact,
                "gamma_gap": result.gamma / result.gamma_lower - 1.0 if result.gamma_lower > 0 else None,
