@@ -86,6 +86,8 @@ def _auto(problem, **options):
     for warm in ([start, None] if start is not None else [None]):
         try:
             youla = _youla(problem, warm_start=None if warm is None else warm.controller, **options)
+        except InvalidArgumentError:
+            raise  # the user's Youla options are refused, never swapped for another method's answer
         except JointDesignError as exc:
             if warm is None and not results:
                 raise
