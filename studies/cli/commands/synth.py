@@ -17,7 +17,7 @@ def register(subparsers) -> None:
                     "and report the controller with its certified gamma, the lower bound on the optimum and the "
                     "closed loop. Plant and weights are expressions in s, parsed without eval.",
         epilog=examples("jointdesign synth", "jointdesign synth --method youla --basis 16 --json",
-                        'jointdesign synth --plant "1/(s*(s+2))" --w1 "(s/2+5)/(s+0.05)" --basis-pole 20 '
+                        'jointdesign synth --plant "1/(s*(s+2))" --w1 "(s/2+5)/(s+0.05)" '
                         "--save design.json",
                         'jointdesign synth --method youla --w2 "1e-4*(s/300+1)/(s/3000+1)"'))
     parser.add_argument("--method", choices=METHODS, default="auto",

@@ -68,7 +68,8 @@ def test_exported_header_compiles(capsys, saved, tmp_path):
 
 
 def test_own_plant_comes_near_its_optimum(capsys):
-    """W1(inf) = 1/2 bounds the optimum from below (S(inf) = 1, strictly proper plant); the design comes within 5 %."""
-    out = _json(capsys, "synth", "--plant", "1/(s*(s+2))", "--w1", "(s/2+5)/(s+0.05)", "--basis-pole", "20")
+    """W1(inf) = 1/2 bounds the optimum from below (S(inf) = 1, strictly proper plant) and is its infimum;
+    with the default options the design comes within 1e-2 of it (issue 11's tolerance for an infimum)."""
+    out = _json(capsys, "synth", "--plant", "1/(s*(s+2))", "--w1", "(s/2+5)/(s+0.05)")
     assert out["gamma_lower"] == pytest.approx(0.5, rel=1e-12)
-    assert 0.5 <= out["gamma"] <= 0.5 * 1.05
+    assert 0.5 <= out["gamma"] <= 0.5 * (1 + 1e-2)
