@@ -20,6 +20,7 @@ __all__ = [
     "require_in_range",
     "require_finite_array",
     "require_choice",
+    "require_continuous_time",
 ]
 
 
@@ -173,3 +174,28 @@ def require_choice(name: str, value: object, choices: tuple[str, ...] | list[str
 
 def _is_real(value: object) -> bool:
     return not isinstance(value, bool) and isinstance(value, (Real, np.floating, np.integer))
+
+
+def require_continuous_time(name: str, system: object) -> object:
+    """Return ``system`` if it is a continuous-time LTI system (python-control ``dt`` 0 or unset), else raise.
+
+    Every design and analysis here is in continuous time (s-domain, Eqs. 11-22); a
+    discrete-time system (``dt`` > 0 or True) is refused instead of being read as
+    continuous. Discretise designs with :mod:`studies.export` instead.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name in the error message.
+    system : object
+        A python-control system (anything with a ``dt`` attribute is checked).
+
+    Returns
+    -------
+    object
+        ``system`` unchanged.
+    """
+    dt = getattr(system, "dt", 0)
+    if dt not in (0, None) and dt is not False:
+        raise InvalidArgumentError(name, f"a discrete-time system (dt={dt})", "a continuous-time system (dt = 0)")
+    return system

@@ -35,6 +35,7 @@ import scipy.linalg
 import scipy.optimize
 
 from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.validation import require_continuous_time
 from hinfdesign.numerics.polynomials import geometric_mean_magnitude
 
 __all__ = ["NormCertificate", "GridPeak", "hinf_norm", "frequency_response", "grid_peak"]
@@ -109,6 +110,8 @@ class NormCertificate:
 
 
 def _as_state_space(system) -> control.StateSpace:
+    if isinstance(system, (control.TransferFunction, control.StateSpace)):
+        require_continuous_time("system", system)
     if isinstance(system, control.TransferFunction):
         return control.ss(system)
     if isinstance(system, control.StateSpace):

@@ -12,6 +12,7 @@ import control
 import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.validation import require_continuous_time
 
 __all__ = [
     "tf_coefficients",
@@ -46,12 +47,13 @@ def tf_coefficients(system) -> tuple[np.ndarray, np.ndarray]:
     Raises
     ------
     InvalidArgumentError
-        If ``system`` is not a python-control LTI system or is not 1x1.
+        If ``system`` is not a continuous-time python-control LTI system or is not 1x1.
     """
     if isinstance(system, control.StateSpace):
         system = control.tf(system)
     if not isinstance(system, control.TransferFunction):
         raise InvalidArgumentError("system", type(system).__name__, "a control.TransferFunction or StateSpace")
+    require_continuous_time("system", system)
     if system.ninputs != 1 or system.noutputs != 1:
         raise InvalidArgumentError("system", f"{system.noutputs}x{system.ninputs}", "a SISO system (1x1)")
     return trim(np.atleast_1d(np.squeeze(system.num[0][0]))), trim(np.atleast_1d(np.squeeze(system.den[0][0])))

@@ -31,7 +31,7 @@ from hinfdesign.numerics.coprime import CoprimeFactorization, coprime_factorizat
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.plant import PAPER_INERTIA_ESTIMATE, joint_plant
 from hinfdesign.numerics.polynomials import geometric_mean_magnitude, scale_polynomial, tf_coefficients, trim
-from hinfdesign.validation import require_positive
+from hinfdesign.validation import require_positive, require_continuous_time
 from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
 
 __all__ = ["MixedSensitivityProblem", "PaperParameters", "mixed_sensitivity_problem", "paper_problem", "OBJECTIVES",
@@ -125,6 +125,7 @@ def _as_siso_tf(name: str, system) -> control.TransferFunction:
         system = parse_tf(system)
     if isinstance(system, (int, float)) and not isinstance(system, bool):
         system = control.tf([float(system)], [1.0])
+    require_continuous_time(name, system)
     try:
         num, den = tf_coefficients(system)
     except InvalidArgumentError:

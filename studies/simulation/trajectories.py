@@ -330,9 +330,12 @@ def make_trajectory(name: str, *, amplitude: float | None = None, frequency: flo
     Raises
     ------
     InvalidArgumentError
-        For an unknown name, invalid values, or ``"csv"`` without a path.
+        For an unknown name, invalid values, ``"csv"`` without a path, or a path with another
+        trajectory (it would be ignored).
     """
     center = require_finite("center", center)
+    if csv_path is not None and name != "csv":
+        raise InvalidArgumentError("csv", str(csv_path), f"given only with the 'csv' trajectory (not {name!r})")
     if name == "step":
         return StepTrajectory(amplitude=0.2 if amplitude is None else require_finite("amplitude", amplitude),
                               center=center)

@@ -64,3 +64,9 @@ def test_out_of_range_trajectory_is_rejected():
     with pytest.raises(InvalidArgumentError, match="trajectory"):
         make_trajectory("zigzag")
     assert math.isfinite(make_trajectory("step").sample(np.zeros(1)).position[0])
+
+
+def test_a_csv_path_with_another_trajectory_is_refused():
+    # Silently ignoring the file would simulate a motion the user did not ask for.
+    with pytest.raises(InvalidArgumentError, match="csv"):
+        make_trajectory("sine", csv_path="motion.csv")
