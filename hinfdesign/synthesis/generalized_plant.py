@@ -24,8 +24,10 @@ matrices but D22 = 0. A controller u = K0 y~ of P~ is u = K y of P with
 and the two closed loops are the same system, so stability and the norm
 carry over exactly; K exists iff I + D0 D22 is invertible.
 
-Everything is in the problem's scaled frequency x = s/omega0 with the plant
-gain removed (:mod:`hinfdesign.numerics.coprime`). The weights' (and, on
+Everything is in a scaled frequency x = s/omega0 (the problem's omega0 unless
+another is given) with the plant gain removed, G(omega0 x) = gain0 n(x)/d(x),
+d monic, as in :mod:`hinfdesign.numerics.coprime` but without its Bezout
+solve (the generalized plant needs only n, d and gain0). The weights' (and, on
 request, the plant's) imaginary-axis poles, modes no controller can
 stabilise, are moved to -epsilon (scaled), as the LMI and Riccati methods
 require; their controllers are certified on the exact problem.
@@ -40,6 +42,7 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError, SolverError
 from hinfdesign.numerics.coprime import realize_common_denominator, split_imaginary_axis_factor
+from hinfdesign.numerics.polynomials import scale_polynomial, tf_coefficients, trim
 from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
 from hinfdesign.validation import require_positive
 
@@ -126,8 +129,26 @@ def _shift_axis_poles(num, den, epsilon: float):
     return num, np.polymul(rest, shifted)
 
 
+@dataclass(frozen=True)
+class _ScaledPlant:
+    """G(omega0 x) = gain0 n(x)/d(x) with d monic and max |n| = 1 (the normalisation of the coprime factors)."""
+
+    n: np.ndarray
+    d: np.ndarray
+    omega0: float
+    gain0: float
+
+
+def _scaled_plant(problem: MixedSensitivityProblem, omega0: float) -> _ScaledPlant:
+    num, den = tf_coefficients(problem.plant)
+    num_s, den_s = scale_polynomial(num, omega0), scale_polynomial(den, omega0)
+    num_s, den_s = num_s / den_s[0], den_s / den_s[0]
+    gain0 = float(np.max(np.abs(num_s)))
+    return _ScaledPlant(n=trim(num_s / gain0), d=den_s, omega0=omega0, gain0=gain0)
+
+
 def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift_plant: bool = False,
-                      rho: float = 0.0) -> GeneralizedPlant:
+                      rho: float = 0.0, omega0: float | None = None) -> GeneralizedPlant:
     """Build the scaled generalized plant of the module docstring (D22 = -D_g, nonzero for a biproper plant).
 
     Parameters
@@ -138,6 +159,8 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
         Also move the plant's imaginary-axis poles (the Riccati method needs it).
     rho : float
         If > 0, append z = rho u (scaled) so that D12 has full column rank (Riccati method).
+    omega0 : float, optional
+        Frequency scale (rad/s) of x = s/omega0; the problem's by default.
 
     Raises
     ------
@@ -145,13 +168,14 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
         For a non-positive epsilon or a weight with right-half-plane poles.
     """
     epsilon = require_positive("epsilon", epsilon)
-    fact = problem.factorization()
+    omega0 = problem.omega0 if omega0 is None else require_positive("omega0", omega0)
+    fact = _scaled_plant(problem, omega0)
     n, d = fact.n, fact.d
     if shift_plant:
         n, d = _shift_axis_poles(n, d, epsilon)
     ag, bg, cg, dg = realize_common_denominator([n], d)
     d_g = float(dg[0, 0])
-    weights = problem.scaled_weights(fact)
+    weights = replace(problem, omega0=omega0).scaled_weights(fact)
     blocks = []
     for name in OBJECTIVES:
         if name in weights:

@@ -12,7 +12,7 @@ y = -o, control u = K y, i.e. u = C (r - y) with C = K):
 
 The weights' imaginary-axis poles (W1 = Eq. 20 has 1/s^2) are modes of the
 generalized plant that no controller can stabilise, which this formulation
-requires; they are shifted to -epsilon omega0 (+ j w). The shifted weight is
+requires; they are shifted to -epsilon w_s (+ j w), w_s the LMI's frequency scale. The shifted weight is
 smaller, so the LMI's gamma is below the exact one; the returned controller is
 certified on the exact, unshifted problem. A biproper plant (D22 != 0) is
 designed on its loop-shifted plant (D22 = 0) and the controller recovered as
@@ -32,18 +32,32 @@ and the controller is recovered from M N' = I - X Y (SVD split for conditioning)
 Minimising gamma drives I - X Y towards singularity, so a second solve fixes
 gamma <= (1 + backoff) gamma_min and minimises trace(X + Y).
 
+Frequency scales: the LMI's conditioning depends on the scale w_s of x = s/w_s
+much more than on the problem's omega0 (S&P Example 2.11 S/KS: LMI minimum
+1.46 at w_s = 1 rad/s, 1.36608 at 10, Clarabel fails at 100; reference
+1.36593). The generalized plant is built at w_s = 3 w_b, w_b and 10 w_b in
+turn, w_b the geometric mean of the pole and zero magnitudes of G and the
+weights that are at least 1e-3 times the largest (so a W1 pole at 2e-7 rad/s
+does not pull the scale decades below the loop's frequencies); a scale where
+Clarabel fails is skipped, and no further scale is tried once a certified
+gamma is within 1e-4 of an exact lower bound
+(:func:`hinfdesign.synthesis.bounds.lower_bound`).
+
 Solve and reconstruction (:mod:`hinfdesign.synthesis.lmi.sgc`): the system matrix
 [[A, B], [C, 0]] is diagonally balanced, stage 1 is re-solved once in
 coordinates where its X, Y are balanced, the back-off stage is retried at a
 larger back-off when Clarabel fails, and both the explicit SGC formulas and a
 fixed-Lyapunov bounded-real LMI in the controller matrices (Gahinet-Apkarian
-1994 Sec. 4) are tried in each coordinate system; every candidate is certified
+1994 Sec. 4) are tried in each coordinate system, then the level gamma is
+bisected between the LMI's minimum and the best certified gamma with the
+certificate as judge; every candidate is certified
 on the exact problem and the best one is returned, after its modes beyond
 1e6 omega0 (artefacts of a nearly singular I - X Y) are residualised
 (:mod:`hinfdesign.synthesis.parasitic`). If no candidate stabilises the exact
 loop, :class:`~hinfdesign.errors.SolverError` is raised with the LMI's status.
 
-Measured (certified gamma / solver's minimum on the shifted problem):
+Measured on the paper's problem with the solve at its own omega0 (certified
+gamma / solver's minimum on the shifted problem):
 
 ================  =========  ======================  =====================================
 problem           epsilon    certified (exact)       LMI minimum (shifted)
@@ -83,91 +97,176 @@ from __future__ import annotations
 import time
 import warnings
 
+import dataclasses
+
 import control
 import numpy as np
 
-from hinfdesign.errors import InvalidArgumentError, SolverError
+from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, SolverError
+from hinfdesign.numerics.polynomials import geometric_mean_magnitude, tf_coefficients, trim
 from hinfdesign.synthesis.generalized_plant import generalized_plant, undo_loop_shift
 from hinfdesign.synthesis.lmi.sgc import solve_sgc
 from hinfdesign.synthesis.parasitic import PARASITIC_CUTOFF, residualize_fast_modes
 from hinfdesign.synthesis.problem import MixedSensitivityProblem
+from hinfdesign.synthesis.bounds import lower_bound
 from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_positive
 
-__all__ = ["lmi_synthesis", "lmi_epsilon_sweep", "DEFAULT_BACKOFF", "DEFAULT_EPSILON"]
+__all__ = ["lmi_synthesis", "lmi_epsilon_sweep", "lmi_frequency_scales", "DEFAULT_BACKOFF", "DEFAULT_EPSILON"]
 
 # Only epsilon ~ 0.1 omega0 gives a usable controller on the paper's problem (see the convergence table).
 DEFAULT_EPSILON = 1e-1
 DEFAULT_BACKOFF = 1e-2
+# Frequency scales tried, relative to the geometric mean of the problem's poles and zeros (module docstring).
+_SCALE_FACTORS = (3.0, 1.0, 10.0)
+_SLOW_ROOT_RATIO = 1e-3
+# No further scale once the certified gamma is this close above an exact lower bound.
+_STOP_RTOL = 1e-4
 
 
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
                   backoff: float = DEFAULT_BACKOFF, variable_bound: float | None = None,
-                  reduction_rtol: float = 1e-4) -> SynthesisResult:
+                  reduction_rtol: float = 1e-4, scales: tuple | None = None) -> SynthesisResult:
     """Full-order LMI synthesis (module docstring); gamma certified on the exact, unshifted problem.
 
     Parameters
     ----------
     epsilon : float
-        Shift of the weights' imaginary-axis poles, relative to omega0 (> 0).
+        Shift of the weights' imaginary-axis poles, relative to the LMI's frequency scale (> 0).
     backoff : float
         Relative gamma back-off of the conditioning solve, in [0, 1).
     variable_bound : float, optional
         If given, X, Y <= variable_bound I (balanced, normalised plant). Measured on the
         paper's problem: 1e6 makes epsilon = 1e-3 solvable but only at gamma ~ 1e2, i.e.
         the optimum needs ||X||, ||Y|| > 1e6 there (module docstring).
+    scales : tuple of float, optional
+        Frequency scales (rad/s) of the generalized plant, each solved in turn; by default
+        :func:`lmi_frequency_scales`.
 
     Raises
     ------
     InfeasibleDesignError
-        If Clarabel proves the LMI infeasible.
+        If Clarabel proves the LMI infeasible at every scale.
     SolverError
-        If Clarabel fails on the LMI, or no reconstructed controller stabilises the exact loop
-        (``status`` is Clarabel's).
+        If Clarabel fails on the LMI at every scale, or no reconstructed controller stabilises
+        the exact loop (``status`` is Clarabel's).
     """
     backoff = float(backoff)
     if not 0 <= backoff < 1:
         raise InvalidArgumentError("backoff", backoff, "a number in [0, 1)")
     if variable_bound is not None:
         variable_bound = require_positive("variable_bound", variable_bound)
-    plant = generalized_plant(problem, epsilon=epsilon)
+    scales = lmi_frequency_scales(problem) if scales is None else \
+        tuple(require_positive("scales", w) for w in np.atleast_1d(np.asarray(scales, dtype=float)))
+    if not scales:
+        raise InvalidArgumentError("scales", scales, "at least one positive frequency scale")
     notes: list[str] = []
-    if plant.biproper:
-        notes.append(f"biproper plant: designed on the loop-shifted plant (D22 = {float(plant.d22[0, 0]):.6g} "
-                     "removed), K = K0 (1 + D22 K0)^-1")
+    problem = _certification_problem(problem, scales[0], notes)
+    target = _stop_level(problem)
+    certified, solutions, failures = {}, [], []
     t0 = time.perf_counter()
-    solution = solve_sgc(plant.loop_shifted(), backoff, notes, variable_bound)
-    solve_seconds = time.perf_counter() - t0
-    w0, g0 = plant.omega0, plant.gain0
-    certified = {}
-    for name, shifted in solution.candidates.items():
+    for w_lmi in scales:
+        plant = generalized_plant(problem, epsilon=epsilon, omega0=w_lmi)
+        judge = _Judge(problem, plant, f"omega {w_lmi:.4g}", certified, notes)
         try:
-            k = undo_loop_shift(shifted, plant.d22)
-        except SolverError as exc:
-            notes.append(f"candidate {name!r} dropped: {exc}")
+            solution = solve_sgc(plant.loop_shifted(), backoff, notes, variable_bound, judge=judge)
+        except (SolverError, InfeasibleDesignError) as exc:
+            failures.append(exc)
+            notes.append(f"the LMI at frequency scale {w_lmi:.4g} rad/s failed: {exc}")
             continue
-        ak, bk, ck, dk = residualize_fast_modes(k.a, k.b, k.c, k.d, cutoff=PARASITIC_CUTOFF)
-        if ak.shape[0] < k.a.shape[0]:
-            notes.append(f"candidate {name!r}: {k.a.shape[0] - ak.shape[0]} mode(s) beyond "
-                         f"{PARASITIC_CUTOFF:g} omega0 residualised")
-        controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            certified[name] = (certify(problem, controller).gamma, controller)
+        for name, shifted in solution.candidates.items():
+            judge(shifted, name)
+        solutions.append((w_lmi, plant, solution))
+        if certified and min(v[0] for v in certified.values()) <= target:
+            break
+    solve_seconds = time.perf_counter() - t0
+    if not solutions:
+        raise failures[-1]
     stable = {k: v for k, v in certified.items() if np.isfinite(v[0])}
     if not stable:
+        w_lmi, plant, solution = solutions[0]
         raise SolverError(f"the LMI was solved (gamma {solution.solver_gamma:.6g} on the epsilon-shifted plant) but "
                           "no reconstructed controller stabilises the exact loop; change epsilon or the back-off",
                           solver="CLARABEL", status=solution.status)
     # every reconstruction is certified on the exact problem; the best one is returned
     chosen = min(stable, key=lambda k: stable[k][0])
-    options = {"epsilon": epsilon, "backoff": backoff, "omega0": w0, "generalized_plant_order": plant.a.shape[0],
-               "solver_gamma_min": solution.gamma_min, "coupling_condition": solution.coupling_condition,
+    w_lmi, plant, solution = next(item for item in solutions if chosen.endswith(f"omega {item[0]:.4g}"))
+    options = {"epsilon": epsilon, "backoff": backoff, "omega0": w_lmi, "scales": scales,
+               "generalized_plant_order": plant.a.shape[0],
+               "solver_gamma_min": min(item[2].gamma_min for item in solutions),
+               "coupling_condition": solution.coupling_condition,
                "reconstruction": chosen, "variable_bound": variable_bound, "loop_shift_d22": float(plant.d22[0, 0]),
                "certified_by_reconstruction": {k: v[0] for k, v in certified.items()}}
     return finish_result(method="lmi", problem=problem, controller=stable[chosen][1], solver="CLARABEL",
                          solver_status=solution.status, solver_gamma=solution.solver_gamma,
                          solve_seconds=solve_seconds, options=options, notes=notes, reduction_rtol=reduction_rtol)
+
+
+class _Judge:
+    """Certifies controllers of one scaled generalized plant on the exact problem, keeping every verdict."""
+
+    def __init__(self, problem, plant, where: str, certified: dict, notes: list):
+        self.problem, self.plant, self.where, self.certified, self.notes = problem, plant, where, certified, notes
+        self.seen = {}
+
+    def __call__(self, shifted, name: str) -> float:
+        if id(shifted) in self.seen:
+            return self.seen[id(shifted)]
+        gamma = self.seen[id(shifted)] = self._certify(shifted, name)
+        return gamma
+
+    def _certify(self, shifted, name: str) -> float:
+        try:
+            k = undo_loop_shift(shifted, self.plant.d22)
+        except SolverError as exc:
+            self.notes.append(f"candidate {name!r} ({self.where}) dropped: {exc}")
+            return np.inf
+        ak, bk, ck, dk = residualize_fast_modes(k.a, k.b, k.c, k.d, cutoff=PARASITIC_CUTOFF)
+        if ak.shape[0] < k.a.shape[0]:
+            self.notes.append(f"candidate {name!r} ({self.where}): {k.a.shape[0] - ak.shape[0]} mode(s) beyond "
+                              f"{PARASITIC_CUTOFF:g} omega0 residualised")
+        w0, g0 = self.plant.omega0, self.plant.gain0
+        controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            gamma = certify(self.problem, controller).gamma
+        self.certified[f"{name}, {self.where}"] = (gamma, controller)
+        return gamma
+
+
+def _stop_level(problem: MixedSensitivityProblem) -> float:
+    """The certified gamma at which no further scale is tried: _STOP_RTOL above an exact lower bound, else 0."""
+    bound = lower_bound(problem)
+    return bound.value * (1 + _STOP_RTOL) if bound.exact else 0.0
+
+
+def lmi_frequency_scales(problem: MixedSensitivityProblem) -> tuple[float, ...]:
+    """The LMI's own frequency scales (rad/s): ``_SCALE_FACTORS`` times a base scale (module docstring).
+
+    The base is the geometric mean of the pole and zero magnitudes of G and the weights that are at
+    least ``_SLOW_ROOT_RATIO`` times the largest: near-integrators (a W1 pole at 2e-7 rad/s) would
+    otherwise pull it decades below the frequencies where the loop is shaped.
+    """
+    systems = (problem.plant, *problem.weights().values())
+    roots = np.concatenate([np.roots(trim(p)) for system in systems for p in tf_coefficients(system)
+                            if trim(p).size > 1] or [np.zeros(0)])
+    mags = np.abs(roots[np.isfinite(roots)])
+    mags = mags[mags > 0]
+    if mags.size == 0:
+        return tuple(_SCALE_FACTORS)
+    base = geometric_mean_magnitude(mags[mags >= _SLOW_ROOT_RATIO * mags.max()])
+    return tuple(base * f for f in _SCALE_FACTORS)
+
+
+def _certification_problem(problem: MixedSensitivityProblem, omega0: float, notes: list) -> MixedSensitivityProblem:
+    """``problem``, or the same problem at ``omega0`` if its coprime factors fail at its own frequency scale."""
+    try:
+        problem.factorization()
+    except InfeasibleDesignError as exc:
+        notes.append(f"certified at omega0 = {omega0:.6g} rad/s: the coprime factors fail at the problem's "
+                     f"omega0 = {problem.omega0:.6g} ({exc})")
+        return dataclasses.replace(problem, omega0=omega0)
+    return problem
 
 
 def lmi_epsilon_sweep(problem: MixedSensitivityProblem, epsilons=(1e-1, 1e-2, 1e-3, 1e-4), *,

@@ -22,8 +22,16 @@ module solves it for a generalized plant with D22 = 0 in three steps:
    ``_BACKOFF_GROWTH`` (at most ``_BACKOFF_RETRIES`` times), and if every
    attempt fails the stage-1 variables are used (each recorded in the notes).
 
+4. *Level bisection* (when the caller passes a ``judge`` that certifies a
+   controller on the exact problem): between the LMI's minimum and the best
+   certified gamma, each level's conditioning solve gives one more candidate;
+   an accepted level lowers the upper end to the smaller of the level and its
+   certified gamma, a failed one raises the lower end (``_BISECTION_STEPS``
+   solves at most). On S&P Example 2.11 (S/KS) the certified gamma ends
+   2.4e-5 above the reference.
+
 Every candidate controller (explicit SGC formulas and fixed-Lyapunov LMI, for
-each coordinate system) is returned; the caller certifies each on the exact
+each coordinate system, and the bisection's) is returned; the caller certifies each on the exact
 problem and keeps the best.
 
 Why (measured on the mixed-sensitivity case of issue 4, W1 = Eq. 20, W2 effort
@@ -63,6 +71,9 @@ _BACKOFF_RETRIES = 2
 # problems with RHP zeros/poles the certified gamma follows the back-off (5.6e-3 above the optimum at 1e-2,
 # 5.7e-4 at 1e-3), while on the paper's problem 1e-3 certifies 0.18 above gamma* against 2e-2 at 1e-2.
 _FINE_BACKOFF_RATIO = 0.1
+# Level bisection (step 4): at most this many conditioning solves, down to this relative bracket.
+_BISECTION_STEPS = 8
+_BISECTION_RTOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -210,8 +221,11 @@ def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list)
 
 
 def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
-              variable_bound: float | None = None) -> SgcSolution:
+              variable_bound: float | None = None, judge=None) -> SgcSolution:
     """Solve the SGC LMI for a generalized plant with D22 = 0 (loop-shift a biproper one first).
+
+    ``judge``, if given, maps a candidate controller to its certified gamma (inf if it does
+    not stabilise) and drives the level bisection of step 4 (module docstring).
 
     Raises
     ------
@@ -267,9 +281,41 @@ def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
                 notes.append("X is not positive definite; no re-balancing")
                 break
             plant = _transform(plant, t)
+    if judge is not None and np.isfinite(gamma_min):
+        candidates.update(_bisect_levels(program, plant, gamma_min, sigma, candidates, judge))
     # the controller's input y and output u are untouched by the state transformations
     return SgcSolution(candidates=candidates, solver_gamma=solver_gamma, gamma_min=gamma_min * sigma,
                        status=last_status, coupling_condition=cond)
+
+
+def _bisect_levels(program: _SgcProgram, plant: GeneralizedPlant, gamma_min: float, sigma: float,
+                   candidates: dict, judge) -> dict:
+    """Step 4: bisection on the level gamma between the LMI's minimum and the best certified gamma.
+
+    At each level the conditioning solve (minimise trace(X + Y), gamma <= level)
+    gives a controller (explicit formulas), certified by ``judge``. A level the
+    solver accepts moves the upper end down, one it fails on moves the lower end
+    up; the certified gammas only ever keep the best candidate, so a solver
+    inaccuracy can cost accuracy but never a false claim.
+    """
+    import cvxpy as cp
+    best = min((judge(k, name) for name, k in candidates.items()), default=np.inf) / sigma
+    lo, hi = gamma_min, best if np.isfinite(best) else gamma_min * (1 + _BACKOFF_GROWTH * _FINE_BACKOFF_RATIO)
+    found = {}
+    for step in range(_BISECTION_STEPS):
+        if hi <= lo * (1 + _BISECTION_RTOL):
+            break
+        level = 0.5 * (lo + hi)
+        status = program.solve(cp.trace(program.x) + cp.trace(program.y), [program.gamma <= level])
+        if not is_accepted(status):
+            lo = level
+            continue
+        controller = _explicit_controller(plant, program.values(), [])
+        name = f"explicit, level {level * sigma:.8g}"
+        found[name] = controller
+        certified = judge(controller, name) / sigma
+        hi = level if not np.isfinite(certified) else min(level, certified)
+    return found
 
 
 def _raise_stage1_failure(status: str):

@@ -46,15 +46,16 @@ def test_lmi_and_youla_agree_where_the_bound_is_attained():
 def test_lmi_shifted_optimum_and_youla_bracket_the_unattained_infimum():
     # b = 2.5 omega_a: the infimum |W(inf)| is not attained (hinfdesign.youla docstring). The shifted
     # problem keeps W(inf), so its LMI optimum is >= |W(inf)|; measured 5e-4 above it at epsilon = 0.1.
-    # Youla's certified gamma (an upper bound on the optimum) is below the LMI's certified one
-    # (measured 1.13e-2 vs 1.35e-2): the LMI's reconstruction loses more than the basis truncation.
+    # Both certified gammas are upper bounds on the infimum and cannot attain it; with the level bisection
+    # (hinfdesign.synthesis.lmi.sgc) the LMI certifies 5.6e-3 above it (Youla N = 8: 3.4e-2), inside the
+    # issue's 1e-2 acceptance for an infimum.
     from hinfdesign.synthesis.youla.design import youla_synthesis
     problem = paper_problem(b=2.5 * 15.0)
     lmi = lmi_synthesis(problem, epsilon=0.1)
     youla = youla_synthesis(problem, basis_size=8)
     bound = lmi.gamma_lower
     assert bound * (1 - 1e-8) <= lmi.options["solver_gamma_min"] <= bound * (1 + 1e-3)
-    assert bound < youla.gamma <= lmi.gamma
+    assert bound < youla.gamma and bound < lmi.gamma <= bound * (1 + 1e-2)
 
 
 # Mixed-sensitivity case of issue 4 (tests/hinfdesign/test_youla.py): W1 = Eq. 20, W2 effort, W3 actuator roll-off.
@@ -112,7 +113,7 @@ def test_no_stabilising_reconstruction_raises_a_solver_error_with_the_lmi_status
     from hinfdesign.synthesis.problem import mixed_sensitivity_problem
     zero = StateSpaceMatrices(a=np.zeros((0, 0)), b=np.zeros((0, 1)), c=np.zeros((1, 0)), d=np.zeros((1, 1)))
 
-    def fake_solve(plant, backoff, notes, variable_bound=None):
+    def fake_solve(plant, backoff, notes, variable_bound=None, judge=None):
         return sgc.SgcSolution(candidates={"zero": zero}, solver_gamma=1.0, gamma_min=1.0, status="optimal",
                                coupling_condition=1.0)
     monkeypatch.setattr(design, "solve_sgc", fake_solve)
@@ -123,12 +124,13 @@ def test_no_stabilising_reconstruction_raises_a_solver_error_with_the_lmi_status
 
 
 def test_fast_unstable_reconstruction_mode_is_residualised_not_returned():
-    # RobustAndOptimalControl.jl's DC-servo S/KS example (test/test_hinf_design.jl, the plant's poles shifted off
-    # the axis): at omega0 = 10 rad/s the explicit reconstruction has a pole at +1.3e7 rad/s (I - X Y nearly
-    # singular), which made the certified gamma inf. Residualised (hinfdesign.synthesis.parasitic), the returned
-    # controller stabilises (certificate and python-control's feedback poles) and certifies within 1e-3 of the
-    # LMI's own minimum (nothing is shifted: no imaginary-axis weight pole). That minimum is the full-order
-    # optimum only to Clarabel's accuracy on this badly conditioned LMI: measured 3e-6 above the certified value.
+    # RobustAndOptimalControl.jl's DC-servo S/KS example (examples/hinf_example_DC.jl, the plant's integrator
+    # shifted to -1e-5): the explicit reconstructions have poles beyond 1e6 times the LMI's frequency scale
+    # (I - X Y nearly singular), once at +1.3e7 rad/s, which made the certified gamma inf. Residualised
+    # (hinfdesign.synthesis.parasitic), the returned controller stabilises (certificate and python-control's
+    # feedback poles) and certifies within 1e-3 of the reference 4.4631885638 (2-Riccati bisection, bracket
+    # [4.4631885594, 4.4631885638], python-control/slycot 4.4631877; trusted to ~1e-4, so a stabilising
+    # controller may not certify below it by more than that).
     import control
     import numpy as np
     from hinfdesign.synthesis.problem import mixed_sensitivity_problem
@@ -137,5 +139,5 @@ def test_fast_unstable_reconstruction_mode_is_residualised_not_returned():
     result = lmi_synthesis(problem)
     loop = control.feedback(control.ss(problem.plant) * result.controller, 1)
     assert result.closed_loop_stable and np.max(loop.poles().real) < 0
-    optimum = result.options["solver_gamma_min"]
-    assert result.gamma == pytest.approx(optimum, rel=1e-3)
+    reference = 4.4631885638
+    assert reference * (1 - 1e-4) <= result.gamma <= reference * (1 + 1e-3)
