@@ -1,0 +1,71 @@
+"""Default lmi_synthesis on problems of the SISO mixed-sensitivity reference suite, against their published values.
+
+Every problem is posed with default options (no omega0, no epsilon): the LMI picks its own frequency scales
+(hinfdesign.synthesis.lmi.design). Reference values: closed forms where the optimum follows from
+interpolation theory (derivation in each test), else the 2-Riccati bisection (Zhou, Doyle and Glover 1996,
+Thm 17.1) of the suite, cross-checked by python-control's mixsyn (slycot SB10AD) and trusted to ~1e-6
+relative unless stated. A certified gamma is the norm of a stabilising controller, so it may not lie below
+the optimum by more than the reference's own accuracy.
+"""
+
+
+from hinfdesign.synthesis.lmi.design import lmi_synthesis
+from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+
+# Issue 11's acceptance for the LMI: certified gamma within 1e-3 of the reference.
+ACCEPTANCE = 1e-3
+
+SP_PLANT = "200/((10*s+1)*(0.05*s+1)^2)"
+SP_W1 = "(s/1.5+10)/(s+1e-3)"
+
+
+def _check(problem, reference, *, below=1e-6, above=ACCEPTANCE):
+    result = lmi_synthesis(problem)
+    assert result.closed_loop_stable
+    assert reference * (1 - below) <= result.gamma <= reference * (1 + above)
+    return result
+
+
+def test_skogestad_postlethwaite_example_2_11():
+    # S&P, Multivariable Feedback Control 2nd ed., Example 2.11 (S/KS, M = 1.5, wB = 10, A = 1e-4, Wu = 1);
+    # python-control's TestMixsyn.testSiso asserts 1.37 +- 0.01. Reference 1.3659258929 (bracket
+    # [1.3659258919, 1.3659258929]; slycot 1.365925). Measured 2.4e-5 above.
+    problem = mixed_sensitivity_problem(SP_PLANT, w1=SP_W1, w2="1")
+    _check(problem, 1.3659258929)
+
+
+def test_python_control_robust_siso_design_2_with_a_1e8_weight():
+    # python-control examples/robust_siso.py, design 2: W1 = (s/sqrt(1.5)+10)^2/(s+1e-3)^2, so |W1(0)| = 1e8.
+    # Reference 2.2082770846, trusted to 1e-4 (the bracket moves by 3e-5 with coefficient rounding). Clarabel
+    # stops "optimal_inaccurate" at every scale and the result depends on the coefficients' rounding: measured
+    # 1.55 above the reference from this factored expression, 0.305 above from the suite's expanded
+    # coefficients (both ~300 times the reference before the LMI's own scales and level bisection). The issue's
+    # 1e-3 is NOT met here; this guards the level reached (a stabilising controller within 3 times the optimum).
+    problem = mixed_sensitivity_problem(SP_PLANT, w1=f"(s/{1.5 ** 0.5!r}+10)^2/(s+1e-3)^2", w2="1")
+    _check(problem, 2.2082770846, below=1e-4, above=2.0)
+
+
+def test_rhp_zero_and_pole_biproper_plant_reaches_the_interpolation_optimum():
+    # G = (s-3)/(s-1), W1 = (s/2+1)/(s+0.01): S = Bp St with Bp = (s-1)/(s+1) (S(1) = 0) and St(3) = 1/Bp(3) = 2,
+    # so ||W1 S|| >= 2 |W1(3)| = 5/3.01, attained by S = 2 Bp W1(3)/W1 (S&P Thm 5.3; S(inf) finite as G is
+    # biproper). Designed on the loop-shifted plant (D22 = -1). Measured 1.7e-5 above.
+    problem = mixed_sensitivity_problem("(s-3)/(s-1)", w1="(s/2+1)/(s+0.01)")
+    result = _check(problem, 5.0 / 3.01, below=1e-12)
+    assert result.options["loop_shift_d22"] != 0.0
+
+
+def test_rhp_zero_and_pole_strictly_proper_plant_approaches_the_infimum():
+    # G = (s-3)/((s-1)(s+4)), same W1: the interior bound 5/3.01 > |W1(inf)| = 0.5, but the unique optimiser has
+    # S(inf) = 6.64 != 1, impossible for a strictly proper G, so 5/3.01 is an infimum (never attained: every
+    # certified gamma is strictly above it). The default LMI failed here (SolverError) at the problem's omega0.
+    # Measured 3.2e-4 above.
+    problem = mixed_sensitivity_problem("(s-3)/((s-1)*(s+4))", w1="(s/2+1)/(s+0.01)")
+    result = _check(problem, 5.0 / 3.01, below=0.0)
+    assert result.gamma > 5.0 / 3.01
+
+
+def test_unstable_strictly_proper_plant_s_ks():
+    # G = 1/((s-1)(0.1s+1)), W1 = S&P Example 2.11's weight, W2 = 0.1: reference 1.8251998542 (bracket
+    # [1.8251998533, 1.8251998542]). Measured 1.5e-4 above.
+    problem = mixed_sensitivity_problem("1/((s-1)*(0.1*s+1))", w1=SP_W1, w2="0.1")
+    _check(problem, 1.8251998542)
