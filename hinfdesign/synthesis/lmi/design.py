@@ -38,7 +38,10 @@ much more than on the problem's omega0 (S&P Example 2.11 S/KS: LMI minimum
 1.36593). The generalized plant is built at w_s = 3 w_b, w_b and 10 w_b in
 turn, w_b the geometric mean of the pole and zero magnitudes of G and the
 weights that are at least 1e-3 times the largest (so a W1 pole at 2e-7 rad/s
-does not pull the scale decades below the loop's frequencies); a scale where
+does not pull the scale decades below the loop's frequencies); while the best
+certified gamma comes from the largest (smallest) scale tried, one more scale
+3 times larger (smaller) is tried, twice at most (an S/KS/T problem whose W3
+pole is at 5000 rad/s is best solved at 440 rad/s); a scale where
 Clarabel fails is skipped, and no further scale is tried once a certified
 gamma is within 1e-4 of an exact lower bound
 (:func:`hinfdesign.synthesis.bounds.lower_bound`).
@@ -120,6 +123,10 @@ DEFAULT_BACKOFF = 1e-2
 # Frequency scales tried, relative to the geometric mean of the problem's poles and zeros (module docstring).
 _SCALE_FACTORS = (3.0, 1.0, 10.0)
 _SLOW_ROOT_RATIO = 1e-3
+# While the best certified gamma comes from the largest (smallest) scale tried, one more scale _SCALE_STEP times
+# larger (smaller) is tried, at most _SCALE_EXTENSIONS times.
+_SCALE_STEP = 3.0
+_SCALE_EXTENSIONS = 2
 # No further scale once the certified gamma is this close above an exact lower bound.
 _STOP_RTOL = 1e-4
 
@@ -156,6 +163,7 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
         raise InvalidArgumentError("backoff", backoff, "a number in [0, 1)")
     if variable_bound is not None:
         variable_bound = require_positive("variable_bound", variable_bound)
+    extend = scales is None
     scales = lmi_frequency_scales(problem) if scales is None else \
         tuple(require_positive("scales", w) for w in np.atleast_1d(np.asarray(scales, dtype=float)))
     if not scales:
@@ -163,22 +171,32 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     notes: list[str] = []
     problem = _certification_problem(problem, scales[0], notes)
     target = _stop_level(problem)
-    certified, solutions, failures = {}, [], []
+    certified, solutions, failures, best_at = {}, [], [], {}
+    queue, extensions = list(scales), 0
     t0 = time.perf_counter()
-    for w_lmi in scales:
+    while queue:
+        w_lmi = queue.pop(0)
         plant = generalized_plant(problem, epsilon=epsilon, omega0=w_lmi)
+        before = set(certified)
         judge = _Judge(problem, plant, f"omega {w_lmi:.4g}", certified, notes)
         try:
             solution = solve_sgc(plant.loop_shifted(), backoff, notes, variable_bound, judge=judge)
         except (SolverError, InfeasibleDesignError) as exc:
             failures.append(exc)
             notes.append(f"the LMI at frequency scale {w_lmi:.4g} rad/s failed: {exc}")
+            best_at[w_lmi] = np.inf
             continue
         for name, shifted in solution.candidates.items():
             judge(shifted, name)
         solutions.append((w_lmi, plant, solution))
-        if certified and min(v[0] for v in certified.values()) <= target:
+        best_at[w_lmi] = min((certified[k][0] for k in set(certified) - before), default=np.inf)
+        if min(best_at.values()) <= target:
             break
+        if extend and not queue and extensions < _SCALE_EXTENSIONS:
+            queue = _extended_scale(best_at)
+            extensions += len(queue)
+    solve_seconds = time.perf_counter() - t0
+    scales = tuple(best_at)
     solve_seconds = time.perf_counter() - t0
     if not solutions:
         raise failures[-1]
@@ -232,6 +250,18 @@ class _Judge:
             gamma = certify(self.problem, controller).gamma
         self.certified[f"{name}, {self.where}"] = (gamma, controller)
         return gamma
+
+
+def _extended_scale(best_at: dict) -> list:
+    """One more scale, ``_SCALE_STEP`` beyond the tried ones, if the best certified gamma came from an end scale."""
+    if not np.isfinite(min(best_at.values())):
+        return []
+    best = min(best_at, key=best_at.get)
+    if best == max(best_at):
+        return [best * _SCALE_STEP]
+    if best == min(best_at):
+        return [best / _SCALE_STEP]
+    return []
 
 
 def _stop_level(problem: MixedSensitivityProblem) -> float:
