@@ -24,7 +24,8 @@ module solves it for a generalized plant with D22 = 0 in three steps:
 
 4. *Level bisection* (when the caller passes a ``judge`` that certifies a
    controller on the exact problem): between the LMI's minimum and the best
-   certified gamma, each level's conditioning solve gives one more candidate;
+   certified gamma, each level's conditioning solve (minimise max(lambda_max(X),
+   lambda_max(Y))) gives one more candidate;
    an accepted level lowers the upper end to the smaller of the level and its
    certified gamma, a failed one raises the lower end (``_BISECTION_STEPS``
    solves at most). On S&P Example 2.11 (S/KS) the certified gamma ends
@@ -292,29 +293,38 @@ def _bisect_levels(program: _SgcProgram, plant: GeneralizedPlant, gamma_min: flo
                    candidates: dict, judge) -> dict:
     """Step 4: bisection on the level gamma between the LMI's minimum and the best certified gamma.
 
-    At each level the conditioning solve (minimise trace(X + Y), gamma <= level)
-    gives a controller (explicit formulas), certified by ``judge``. A level the
-    solver accepts moves the upper end down, one it fails on moves the lower end
-    up; the certified gammas only ever keep the best candidate, so a solver
+    At each level two conditioning solves (gamma <= level; minimise trace(X + Y),
+    and minimise the largest eigenvalue of X and Y) give one controller each
+    (explicit formulas), certified by ``judge``; neither objective is better on
+    every problem (DC-motor S/KS/T: 1.4e-3 and 8.7e-4 above the reference; a
+    strictly proper RHP zero and pole: 3.2e-4 and 1.3e-3). A level the solver
+    accepts moves the upper end down, one it fails on moves the lower end up;
+    the certified gammas only ever keep the best candidate, so a solver
     inaccuracy can cost accuracy but never a false claim.
     """
     import cvxpy as cp
     best = min((judge(k, name) for name, k in candidates.items()), default=np.inf) / sigma
     lo, hi = gamma_min, best if np.isfinite(best) else gamma_min * (1 + _BACKOFF_GROWTH * _FINE_BACKOFF_RATIO)
     found = {}
+    bound, eye = cp.Variable(), np.eye(program.x.shape[0])
+    objectives = {"trace": (cp.trace(program.x) + cp.trace(program.y), []),
+                  "max eigenvalue": (bound, [program.x << bound * eye, program.y << bound * eye])}
     for step in range(_BISECTION_STEPS):
         if hi <= lo * (1 + _BISECTION_RTOL):
             break
         level = 0.5 * (lo + hi)
-        status = program.solve(cp.trace(program.x) + cp.trace(program.y), [program.gamma <= level])
-        if not is_accepted(status):
+        solved, certified = False, np.inf
+        for what, (objective, extra) in objectives.items():
+            if not is_accepted(program.solve(objective, [program.gamma <= level, *extra])):
+                continue
+            solved = True
+            name = f"explicit, level {level * sigma:.8g} ({what})"
+            found[name] = _explicit_controller(plant, program.values(), [])
+            certified = min(certified, judge(found[name], name) / sigma)
+        if not solved:
             lo = level
-            continue
-        controller = _explicit_controller(plant, program.values(), [])
-        name = f"explicit, level {level * sigma:.8g}"
-        found[name] = controller
-        certified = judge(controller, name) / sigma
-        hi = level if not np.isfinite(certified) else min(level, certified)
+        else:
+            hi = min(level, certified)
     return found
 
 
