@@ -46,6 +46,11 @@ Clarabel fails is skipped, and no further scale is tried once a certified
 gamma is within 1e-4 of an exact lower bound
 (:func:`hinfdesign.synthesis.bounds.lower_bound`).
 
+Each stable weight is realised in balanced coordinates (measured on the suite:
+an unstable-plant S/KS/T problem from 1.8e-3 to 1.5e-4 above its reference,
+python-control's design 2 with |W1(0)| = 1e8 from 0.3 to 2.8 above: neither
+realisation solves that one).
+
 Solve and reconstruction (:mod:`hinfdesign.synthesis.lmi.sgc`): the system matrix
 [[A, B], [C, 0]] is diagonally balanced, stage 1 is re-solved once in
 coordinates where its X, Y are balanced, the back-off stage is retried at a
@@ -176,7 +181,7 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     t0 = time.perf_counter()
     while queue:
         w_lmi = queue.pop(0)
-        plant = generalized_plant(problem, epsilon=epsilon, omega0=w_lmi)
+        plant = generalized_plant(problem, epsilon=epsilon, omega0=w_lmi, balanced_weights=True)
         before = set(certified)
         judge = _Judge(problem, plant, f"omega {w_lmi:.4g}", certified, notes)
         try:
