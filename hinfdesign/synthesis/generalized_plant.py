@@ -24,8 +24,10 @@ matrices but D22 = 0. A controller u = K0 y~ of P~ is u = K y of P with
 and the two closed loops are the same system, so stability and the norm
 carry over exactly; K exists iff I + D0 D22 is invertible.
 
-Everything is in the problem's scaled frequency x = s/omega0 with the plant
-gain removed (:mod:`hinfdesign.numerics.coprime`). The weights' (and, on
+Everything is in a scaled frequency x = s/omega0 (the problem's omega0 unless
+another is given) with the plant gain removed, G(omega0 x) = gain0 n(x)/d(x),
+d monic, as in :mod:`hinfdesign.numerics.coprime` but without its Bezout
+solve (the generalized plant needs only n, d and gain0). The weights' (and, on
 request, the plant's) imaginary-axis poles, modes no controller can
 stabilise, are moved to -epsilon (scaled), as the LMI and Riccati methods
 require; their controllers are certified on the exact problem.
@@ -40,6 +42,8 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError, SolverError
 from hinfdesign.numerics.coprime import realize_common_denominator, split_imaginary_axis_factor
+from hinfdesign.numerics.polynomials import scale_polynomial, tf_coefficients, trim
+from hinfdesign.numerics.reduction import balanced_realization
 from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
 from hinfdesign.validation import require_positive
 
@@ -118,6 +122,17 @@ def undo_loop_shift(controller: StateSpaceMatrices, d22: np.ndarray) -> StateSpa
                               c=r @ c0, d=r @ d0)
 
 
+def _weight_realization(wn, wd, *, balanced: bool):
+    """(A, B, C, D) of one weight: controllable canonical form, or balanced (Moore 1981) when asked and stable."""
+    aw, bw, cw, dw = realize_common_denominator([wn], wd)
+    if not balanced or aw.shape[0] == 0 or np.max(np.linalg.eigvals(aw).real) >= 0:
+        return aw, bw, cw, dw
+    system = balanced_realization(control.ss(aw, bw, cw, dw))
+    if system.nstates != aw.shape[0]:
+        return aw, bw, cw, dw
+    return tuple(np.asarray(m, dtype=float) for m in (system.A, system.B, system.C, system.D))
+
+
 def _shift_axis_poles(num, den, epsilon: float):
     axis, rest, roots = split_imaginary_axis_factor(den)
     if axis.size == 1:
@@ -126,8 +141,27 @@ def _shift_axis_poles(num, den, epsilon: float):
     return num, np.polymul(rest, shifted)
 
 
+@dataclass(frozen=True)
+class _ScaledPlant:
+    """G(omega0 x) = gain0 n(x)/d(x) with d monic and max |n| = 1 (the normalisation of the coprime factors)."""
+
+    n: np.ndarray
+    d: np.ndarray
+    omega0: float
+    gain0: float
+
+
+def _scaled_plant(problem: MixedSensitivityProblem, omega0: float) -> _ScaledPlant:
+    num, den = tf_coefficients(problem.plant)
+    num_s, den_s = scale_polynomial(num, omega0), scale_polynomial(den, omega0)
+    num_s, den_s = num_s / den_s[0], den_s / den_s[0]
+    gain0 = float(np.max(np.abs(num_s)))
+    return _ScaledPlant(n=trim(num_s / gain0), d=den_s, omega0=omega0, gain0=gain0)
+
+
 def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift_plant: bool = False,
-                      rho: float = 0.0) -> GeneralizedPlant:
+                      rho: float = 0.0, omega0: float | None = None,
+                      balanced_weights: bool = False) -> GeneralizedPlant:
     """Build the scaled generalized plant of the module docstring (D22 = -D_g, nonzero for a biproper plant).
 
     Parameters
@@ -138,6 +172,14 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
         Also move the plant's imaginary-axis poles (the Riccati method needs it).
     rho : float
         If > 0, append z = rho u (scaled) so that D12 has full column rank (Riccati method).
+    omega0 : float, optional
+        Frequency scale (rad/s) of x = s/omega0; the problem's by default.
+    balanced_weights : bool
+        Realise each weight without imaginary-axis poles in balanced coordinates instead of
+        the controllable canonical form (a W1 pole at 1e-3 rad/s gives companion entries
+        spanning 1e-6 to 1); a weight whose poles were shifted by epsilon keeps the canonical
+        form (measured with the LMI on the paper's problem: 7.3e-4 above gamma* against
+        4.0e-3 balanced).
 
     Raises
     ------
@@ -145,20 +187,22 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
         For a non-positive epsilon or a weight with right-half-plane poles.
     """
     epsilon = require_positive("epsilon", epsilon)
-    fact = problem.factorization()
+    omega0 = problem.omega0 if omega0 is None else require_positive("omega0", omega0)
+    fact = _scaled_plant(problem, omega0)
     n, d = fact.n, fact.d
     if shift_plant:
         n, d = _shift_axis_poles(n, d, epsilon)
     ag, bg, cg, dg = realize_common_denominator([n], d)
     d_g = float(dg[0, 0])
-    weights = problem.scaled_weights(fact)
+    weights = replace(problem, omega0=omega0).scaled_weights(fact)
     blocks = []
     for name in OBJECTIVES:
         if name in weights:
             wn, wd = _shift_axis_poles(*weights[name], epsilon)
+            shifted = wd is not weights[name][1]
             if wd.size > 1 and np.any(np.roots(wd).real > 0):
                 raise InvalidArgumentError(name[:2], "unstable poles", "a weight with no right-half-plane poles")
-            blocks.append((name, realize_common_denominator([wn], wd)))
+            blocks.append((name, _weight_realization(wn, wd, balanced=balanced_weights and not shifted)))
     ng = ag.shape[0]
     sizes = [blk[1][0].shape[0] for blk in blocks]
     n_total = ng + sum(sizes)
