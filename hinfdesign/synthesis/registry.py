@@ -49,19 +49,27 @@ def _analytic(problem, **options):
                          options={"omega_a": params.omega_a, "b": design.b})
 
 
-def _youla(problem, **options):
+def _youla_function():
     from hinfdesign.synthesis.youla.design import youla_synthesis
-    return youla_synthesis(problem, **options)
+    return youla_synthesis
 
 
-def _lmi(problem, **options):
+def _lmi_function():
     from hinfdesign.synthesis.lmi.design import lmi_synthesis
-    return lmi_synthesis(problem, **options)
+    return lmi_synthesis
 
 
-def _riccati(problem, **options):
+def _riccati_function():
     from hinfdesign.synthesis.riccati import riccati_synthesis
-    return riccati_synthesis(problem, **options)
+    return riccati_synthesis
+
+
+# The numerical methods, each as the function that imports it on first use (imports stay lazy).
+_NUMERICAL = {"youla": _youla_function, "lmi": _lmi_function, "riccati": _riccati_function}
+
+
+def _youla(problem, **options):
+    return _youla_function()(problem, **options)
 
 
 def _auto(problem, **options):
@@ -101,7 +109,7 @@ def _auto(problem, **options):
     return dataclasses.replace(best, methods_tried=tuple(tried))
 
 
-_METHODS = {"auto": _auto, "analytic": _analytic, "youla": _youla, "lmi": _lmi, "riccati": _riccati}
+_COMPOSED = {"auto": _auto, "analytic": _analytic}
 
 
 def synthesize(problem, *, method: str = "auto", **options):
@@ -133,20 +141,15 @@ def synthesize(problem, *, method: str = "auto", **options):
                                    + (", ".join(sorted(allowed)) or "none"))
     from hinfdesign._convex import small_matrix_threads
     with small_matrix_threads():
-        return _METHODS[method](problem, **options)
+        if method in _NUMERICAL:
+            return _NUMERICAL[method]()(problem, **options)
+        return _COMPOSED[method](problem, **options)
 
 
 def _allowed_options(method: str) -> set[str]:
-    """Keyword options the method accepts (read from the method's own signature)."""
+    """Keyword options the method accepts (read from the method's own signature; auto takes Youla's)."""
     if method == "analytic":
         return set()
     import inspect
-    if method == "auto":
-        method = "youla"
-    function = {"youla": "hinfdesign.synthesis.youla.design:youla_synthesis",
-                "lmi": "hinfdesign.synthesis.lmi.design:lmi_synthesis",
-                "riccati": "hinfdesign.synthesis.riccati:riccati_synthesis"}[method]
-    module_name, name = function.split(":")
-    import importlib
-    target = getattr(importlib.import_module(module_name), name)
+    target = _NUMERICAL["youla" if method == "auto" else method]()
     return {p.name for p in inspect.signature(target).parameters.values() if p.kind is p.KEYWORD_ONLY}

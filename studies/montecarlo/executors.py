@@ -110,13 +110,17 @@ def ticking(bar, *, interval: float = 1.0):
         thread.join()
 
 
+def usable_cpus() -> int:
+    """The CPUs this process may run on (its affinity on Linux, else the machine's count), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
 def max_workers() -> int:
     """Most local worker processes: four per CPU this process may use (more only share the same CPUs)."""
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cpus = os.cpu_count() or 1
-    return 4 * max(1, cpus)
+    return 4 * usable_cpus()
 
 
 def _check_workers(workers) -> None:
@@ -171,12 +175,7 @@ class ProcessExecutor:
 
     @property
     def worker_count(self) -> int:
-        if self.workers is not None:
-            return self.workers
-        try:
-            return max(1, len(os.sched_getaffinity(0)))
-        except AttributeError:  # not on Linux
-            return max(1, os.cpu_count() or 1)
+        return usable_cpus() if self.workers is None else self.workers
 
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
         """``[fn(t) for t in tasks]`` in a pool of worker processes (``fn`` must be picklable).
