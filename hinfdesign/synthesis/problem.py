@@ -30,7 +30,7 @@ import numpy as np
 from hinfdesign.numerics.coprime import CoprimeFactorization, coprime_factorization, rational_response
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.plant import PAPER_INERTIA_ESTIMATE, joint_plant
-from hinfdesign.numerics.polynomials import geometric_mean_magnitude, scale_polynomial, tf_coefficients, trim
+from hinfdesign.numerics.polynomials import frequency_scale, scale_polynomial, tf_coefficients, trim
 from hinfdesign.validation import require_positive, require_continuous_time
 from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
 
@@ -151,9 +151,12 @@ def _root_magnitudes(*systems) -> list[float]:
     return [m for m in mags if m > 0 and math.isfinite(m)]
 
 
-def _frequency_scale(*systems) -> float:
-    """Geometric mean of the nonzero pole and zero moduli of ``systems`` (1 if there are none)."""
-    return geometric_mean_magnitude(np.asarray(_root_magnitudes(*systems)))
+def system_frequency_scale(*systems) -> float:
+    """Geometric mean of the nonzero pole and zero moduli of ``systems`` (1 if there are none).
+
+    :func:`hinfdesign.numerics.polynomials.frequency_scale` with ``each="root"`` on their coefficients.
+    """
+    return frequency_scale(*(poly for system in systems for poly in tf_coefficients(system)), each="root")
 
 
 def unit_crossovers(weight) -> list[float]:
@@ -217,7 +220,7 @@ def mixed_sensitivity_problem(plant, *, w1=None, w2=None, w3=None, omega0: float
     scale = problem_scale(plant, present)
     # the closed-loop bandwidth W1 asks for: its largest unit crossover (S&P 2005, Sec. 2.8), else its own band
     bandwidth = scale if weights[0] is None else \
-        max(unit_crossovers(weights[0]), default=_frequency_scale(weights[0]))
+        max(unit_crossovers(weights[0]), default=system_frequency_scale(weights[0]))
     omega0 = scale if omega0 is None else require_positive("omega0", omega0)
     return MixedSensitivityProblem(plant=plant, w1=weights[0], w2=weights[1], w3=weights[2], omega0=omega0,
                                    label=label, bandwidth=bandwidth)

@@ -180,8 +180,8 @@ def default_basis_pole(problem: MixedSensitivityProblem) -> float:
     lower bound 0.2): pole 10: 0.2113, 15: 0.2135, 19.7 (this rule): 0.2163,
     26: 0.2205, 40: 0.2313, omega0 = 202: 0.5428.
     """
-    from hinfdesign.synthesis.problem import _frequency_scale
-    return problem.omega0 if problem.w1 is None else _frequency_scale(problem.w1)
+    from hinfdesign.synthesis.problem import system_frequency_scale
+    return problem.omega0 if problem.w1 is None else system_frequency_scale(problem.w1)
 
 
 def _scaled_basis(problem: MixedSensitivityProblem, size: int, pole: float | None) -> LaguerreBasis:
