@@ -24,13 +24,13 @@ import signal
 import sys
 import threading
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Callable, Protocol, Sequence
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_choice
 
-__all__ = ["EXECUTOR_NAMES", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor",
-           "progress_bar", "ticking", "dask_available", "max_workers"]
+__all__ = ["EXECUTOR_NAMES", "Executor", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor",
+           "progress_bar", "ticking", "dask_available", "max_workers", "usable_cpus"]
 
 EXECUTOR_NAMES = ("serial", "process", "dask")
 #: Seconds a Dask scheduler has to answer before the run is refused.
@@ -129,19 +129,18 @@ def _check_workers(workers) -> None:
         raise InvalidArgumentError("workers", workers, f"an integer in [1, {max_workers()}] (4 per CPU)")
 
 
-@dataclass(frozen=True)
-class SerialExecutor:
-    """Run the tasks one after the other in this process."""
+class Executor(Protocol):
+    """What every executor of this module is: a name and an ordered map over tasks."""
 
-    name = "serial"
+    name: str
 
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
-        """``[fn(t) for t in tasks]``, one after the other.
+        """``[fn(t) for t in tasks]``, in task order whatever order the tasks finish in.
 
         Parameters
         ----------
         fn : callable
-            A function of one task.
+            A module-level (picklable) function of one task.
         tasks : sequence
             The tasks.
         progress : callable, optional
@@ -151,6 +150,19 @@ class SerialExecutor:
         -------
         list
             The results, in the order of ``tasks``.
+        """
+
+
+@dataclass(frozen=True)
+class SerialExecutor:
+    """Run the tasks one after the other in this process."""
+
+    name = "serial"
+
+    def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
+        """``[fn(t) for t in tasks]``, one after the other.
+
+        As :meth:`Executor.map` (``fn`` need not be picklable here).
         """
         out = []
         for task in tasks:
@@ -180,19 +192,7 @@ class ProcessExecutor:
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
         """``[fn(t) for t in tasks]`` in a pool of worker processes (``fn`` must be picklable).
 
-        Parameters
-        ----------
-        fn : callable
-            A module-level function of one task.
-        tasks : sequence
-            The tasks.
-        progress : callable, optional
-            Called with 1 after each task.
-
-        Returns
-        -------
-        list
-            The results, in the order of ``tasks``.
+        As :meth:`Executor.map`.
         """
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -238,19 +238,7 @@ class DaskExecutor:
     def map(self, fn: Callable, tasks: Sequence, *, progress: Callable[[int], None] | None = None) -> list:
         """``[fn(t) for t in tasks]`` on a Dask cluster (the scheduler given, or a local one).
 
-        Parameters
-        ----------
-        fn : callable
-            A module-level function of one task.
-        tasks : sequence
-            The tasks.
-        progress : callable, optional
-            Called with 1 after each task.
-
-        Returns
-        -------
-        list
-            The results, in the order of ``tasks``.
+        As :meth:`Executor.map`.
         """
         from distributed import Client, LocalCluster
 

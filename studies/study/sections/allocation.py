@@ -23,17 +23,7 @@ _REFERENCE_RTOL = 1e-6
 def run(config, context) -> SectionResult:
     """Run this section: the allocation claims of Section 3 (Eqs. 8-10) (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     settings = config.allocation
     geometry = geometry_from_config(config)

@@ -39,17 +39,7 @@ def geometry_from_config(config) -> JointGeometry:
 def run(config, context) -> SectionResult:
     """Run this section: the kinematics claims (Eqs. 1-7) (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     geometry = geometry_from_config(config)
     lo, hi = geometry.angle_range

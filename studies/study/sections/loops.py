@@ -26,17 +26,7 @@ _HINF_PM_RANGE = (50.0, 55.0)
 def run(config, context) -> SectionResult:
     """Run this section: margins, Figure 4 and the Bode plots of the three loops (Sections 4.1-4.2) (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     controllers = context.controllers
     analyses = {name: analyze_loop(c, inertia=config.inertia.nominal) for name, c in controllers.items()}

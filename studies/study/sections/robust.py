@@ -20,17 +20,7 @@ __all__ = ["run"]
 def run(config, context) -> SectionResult:
     """Run this section: the robustness of the study's controllers over the inertia range (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     from hinfdesign.robust.inertia_range import InertiaRange
 

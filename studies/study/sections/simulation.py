@@ -39,17 +39,7 @@ DETERIORATION_FACTOR = 10.0
 def run(config, context) -> SectionResult:
     """Run this section: the Section 5 experiments (Figures 5 and 6) (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     settings = config.simulation
     trajectory = study_trajectory(config)

@@ -16,17 +16,7 @@ __all__ = ["run"]
 def run(config, context) -> SectionResult:
     """Run this section: the inertia sweep of the study's controllers (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     settings = config.sweep
     require_sweep_fits(settings.points, settings.frequencies)  # before the ratios are built

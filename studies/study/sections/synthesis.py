@@ -34,17 +34,7 @@ _RICCATI_TIMEOUT_S = 20.0
 def run(config, context) -> SectionResult:
     """Run this section: the numerical H-infinity synthesis against the closed form (Section 4.2) (module docstring).
 
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-    context : StudyContext
-        The output directory, flags, controllers and shared cache.
-
-    Returns
-    -------
-    SectionResult
-        The section's text, tables, figures, claims and data for results.json.
+    The section protocol (arguments and result) is stated in :mod:`studies.study.sections`.
     """
     from hinfdesign.synthesis.registry import synthesize
 
