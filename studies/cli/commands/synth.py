@@ -68,7 +68,7 @@ def build_problem(args):
     from hinfdesign.synthesis.problem import mixed_sensitivity_problem, paper_problem
     from hinfdesign.errors import InvalidArgumentError
     from hinfdesign.paper.plant import joint_plant
-    from hinfdesign.paper.weights import B_RANGE, OMEGA_A_RANGE
+    from hinfdesign.paper.weights import B_RANGE, OMEGA_A_RANGE, weight_at_infinity
     from hinfdesign.synthesis.tf_expression import parse_tf
 
     w1, w2, w3 = (None if text is None else parse_tf(text, name=flag)
@@ -95,7 +95,7 @@ def build_problem(args):
                                                 label="user plant" if args.plant is not None else "user weights")
     closed_form = (args.w1 is None and args.plant is None and args.w2 is None and args.w3 is None
                    and abs(args.b_ratio - 3.0) <= 1e-12)
-    return problem, (3.0 / args.omega_a**2 if closed_form else None)
+    return problem, (weight_at_infinity(args.omega_a) if closed_form else None)  # gamma* of Eq. 21
 
 
 def _synthesize(args):
