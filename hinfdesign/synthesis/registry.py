@@ -12,11 +12,10 @@ on the exact problem, independently of the solver.
 - ``"lmi"``: full-order LMI synthesis (Gahinet and Apkarian 1994);
 - ``"riccati"``: python-control's ``hinfsyn`` on the regularised problem;
 - ``"auto"``: the closed form where it applies (the paper's problem with
-  b = 3 omega_a); else Riccati and LMI as starting points, then Youla over
-  the problem basis warm-started from the better of them (their closed-loop
-  poles join the basis, so the Youla optimum can do no worse), and the
-  certified best of all; ``methods_tried`` lists each with its certified
-  gamma or why it failed.
+  b = 3 omega_a); else Youla with its default warm start (the problem basis,
+  restarted centred at the LMI design when the basis has not converged) and
+  Riccati beside it, and the certified best; ``methods_tried`` lists each
+  with its certified gamma or why it failed.
 """
 
 from __future__ import annotations
@@ -74,37 +73,32 @@ def _youla(problem, **options):
 
 def _auto(problem, **options):
     import dataclasses
-    import math
 
     from hinfdesign.errors import JointDesignError
 
     if problem.paper is not None and not options and abs(problem.paper.b / problem.paper.omega_a - 3.0) <= 1e-12:
         return dataclasses.replace(_analytic(problem), methods_tried=("analytic",))
-    results, tried = [], []
-    for method in ("riccati", "lmi"):
-        try:
-            result = synthesize(problem, method=method)
-        except (JointDesignError, ArithmeticError, RuntimeError, ValueError) as exc:
-            # a start that fails (an SB10AD arithmetic error included) leaves Youla from the problem basis
-            tried.append(f"{method}: failed ({type(exc).__name__})")
-            continue
-        tried.append(f"{method}: {result.gamma:.10g}")
-        results.append(result)
-    start = min((r for r in results if math.isfinite(r.gamma)), key=lambda r: r.gamma, default=None)
-    for warm in ([start, None] if start is not None else [None]):
-        try:
-            youla = _youla(problem, warm_start=None if warm is None else warm.controller, **options)
-        except InvalidArgumentError:
-            raise  # the user's Youla options are refused, never swapped for another method's answer
-        except JointDesignError as exc:
-            if warm is None and not results:
-                raise
-            tried.append(f"youla{'' if warm is None else ' (warm start ' + warm.method + ')'}: failed "
-                         f"({type(exc).__name__})")
-            continue  # a warm start that spoils the convex program: Youla from the problem basis alone
+    results, tried, failure = [], [], None
+    try:
+        youla = _youla(problem, **options)  # first: the user's Youla options are refused before anything runs
+    except InvalidArgumentError:
+        raise
+    except (JointDesignError, ArithmeticError, ValueError) as exc:
+        tried.append(f"youla: failed ({type(exc).__name__})")
+        failure = exc
+    else:
         results.append(youla)
-        tried.append(f"{youla.method}: {youla.gamma:.10g}" + ("" if warm is None else f" (warm start {warm.method})"))
-        break
+        centre = youla.options.get("centred_at")
+        tried.append(f"{youla.method}: {youla.gamma:.10g}" + (f" (centred at the {centre} design)" if centre else ""))
+    try:
+        riccati = synthesize(problem, method="riccati")
+    except (JointDesignError, ArithmeticError, RuntimeError, ValueError) as exc:
+        tried.append(f"riccati: failed ({type(exc).__name__})")  # an SB10AD arithmetic error included
+    else:
+        results.append(riccati)
+        tried.append(f"riccati: {riccati.gamma:.10g}")
+    if not results:
+        raise failure
     best = min(results, key=lambda r: r.gamma)
     return dataclasses.replace(best, methods_tried=tuple(tried))
 

@@ -4,7 +4,7 @@ References: Boyd and Barratt, *Linear Controller Design: Limits of
 Performance* (1991), Ch. 7 and 15 (Q-parameterisation, Ritz approximation);
 Zhou, Doyle and Glover (1996), Sec. 5.4 and Thm 21.1 (bounded-real lemma).
 
-With the coprime factors of :mod:`hinfdesign.coprime`, every stabilising
+With the coprime factors of :mod:`hinfdesign.numerics.coprime`, every stabilising
 controller is C = (Y + M Q)/(X - N Q) and the weighted maps are affine in Q:
 
     W1 S   = (W1 M)(X - N Q),
@@ -18,7 +18,13 @@ problem basis of :mod:`hinfdesign.synthesis.youla.basis` (the factors' and
 weights' poles, mirrored plant zeros, a warm-start controller's closed-loop
 poles and log-spaced scales), grown one level at a time until the certified
 gamma improves by less than ``_LEVEL_RTOL``; each level contains the previous
-one, and the best certified design over the levels is returned. With
+one, and the best certified design over the levels is returned. Warm start:
+the factors can instead be centred at a stabilising controller C0
+(:mod:`hinfdesign.numerics.central_factorization`), so that Q = 0 is C0 and the
+result is never worse than it; by default, when the last level still improved
+the certified gamma by more than ``_RESTART_RTOL`` (the basis has not
+converged), the levels are run again centred at the LMI design and the better
+design is kept. With
 ``basis_size`` or ``basis_pole`` given, one Laguerre basis
 (:mod:`hinfdesign.numerics.laguerre`). Two convex programs give c (Clarabel):
 
@@ -86,6 +92,11 @@ BASIS_POLE_RANGE = (1e-4, 1e4)
 DEFAULT_MAX_LEVEL = 2
 # The automatic basis stops growing when a level improves the certified gamma by less than this (relative).
 _LEVEL_RTOL = 1e-5
+# A last level that still improved by more than this (relative) leaves the basis unconverged: warm_start="auto"
+# then restarts centred at the LMI design (a truncation error shrinking ten-fold per level, or a problem whose
+# constant part must cancel |W1(0)| = 1e8 to eight digits, is not worth more levels).
+_RESTART_RTOL = 1e-3
+WARM_STARTS = ("auto", "lmi", "none")
 _MAX_CUTS = 12
 # Decades beyond the corner frequencies of the dense grid that locates the design's local maxima.
 _DENSE_EXTRA_DECADES = 4.0
@@ -246,6 +257,10 @@ def youla_controller(factorization: CoprimeFactorization, basis: LaguerreBasis, 
     fact = factorization
     aq, bq, cq, dq = basis.parameter(coefficients)
     ah, bh, ch, dh = realize_common_denominator([fact.y, fact.x], fact.h)
+    if ah.size:
+        # diagonal balancing of the companion form: a central factorisation's h has roots spanning decades
+        _, (scaling, _) = scipy.linalg.matrix_balance(ah, permute=False, separate=True)
+        ah, bh, ch = ah * (1.0 / scaling)[:, None] * scaling[None, :], bh / scaling[:, None], ch * scaling[None, :]
     af, bf, cf, df = realize_common_denominator([fact.d, -fact.n], fact.f)
     nh, nq = ah.shape[0], aq.shape[0]
     a = scipy.linalg.block_diag(ah, aq, af)
@@ -352,20 +367,88 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
                          solve_seconds=seconds, lmi_states=found.lmi_states)
 
 
-def _warm_start_poles(problem, controller) -> tuple:
-    """Closed-loop poles (rad/s) of ``controller`` on the plant, if it stabilises it (else none)."""
-    if controller is None:
-        return ()
+def _warm_start_certificate(problem, controller):
+    """The certificate of ``controller`` on the problem if it stabilises the plant, else None."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         cert = certify(problem, controller)
-    return tuple(cert.closed_loop_poles) if cert.closed_loop_stable else ()
+    return cert if cert.closed_loop_stable and math.isfinite(cert.gamma) else None
+
+
+@dataclass(frozen=True)
+class _Growth:
+    """The best design over the levels of the automatic basis, the levels' record and whether it converged."""
+
+    best: BasisSolution
+    levels: tuple
+    converged: bool
+    factorization: CoprimeFactorization
+
+
+def _grow_basis(problem, base, *, warm_start, max_level: int, solve: dict) -> _Growth:
+    """Solve over the problem basis level by level (module docstring), centred at ``warm_start`` if given.
+
+    With a stabilising ``warm_start`` the factors are centred at it
+    (:func:`~hinfdesign.numerics.central_factorization.factorization_about`), so Q = 0 is that
+    controller, the design to beat; a level whose program fails then keeps the best so far.
+    """
+    from hinfdesign.synthesis.problem import problem_frequencies
+    from hinfdesign.synthesis.youla.basis import problem_basis
+
+    notes = solve["notes"]
+    fact, warm, warm_certificate = base, (), None
+    if warm_start is not None:
+        warm_certificate = _warm_start_certificate(problem, warm_start)
+        if warm_certificate is None:
+            raise InvalidArgumentError("warm_start", "a controller that does not stabilise the plant",
+                                       "a stabilising controller (e.g. a Riccati or LMI design)")
+        from hinfdesign.numerics.central_factorization import factorization_about
+        warm = tuple(warm_certificate.closed_loop_poles)
+        fact = factorization_about(base, warm_start)
+    frequencies_x = np.asarray(problem_frequencies(problem.plant, list(problem.weights().values()))) / problem.omega0
+    best, previous, levels, converged = None, math.inf, [], False
+    for level in range(max_level + 1):
+        basis = problem_basis(problem, base, level, warm_start_poles=warm, frequencies_x=frequencies_x)
+        if best is None and warm_certificate is not None:
+            best = BasisSolution(basis=basis, coefficients=np.zeros(basis.dimension),
+                                 certified_gamma=warm_certificate.gamma, solver_gamma=math.nan,
+                                 status="warm start", history=(), solve_seconds=0.0)
+        try:
+            found = _solve_on_basis(problem, fact, basis, cuts=None if best is None else best.grid_x, **solve)
+        except SolverError as exc:
+            if best is None:
+                raise
+            notes.append(f"level {level} of the problem basis was not solved ({exc.status}): the best design "
+                         "of the smaller basis (or the warm start) is kept")
+            break
+        levels.append({"level": level, "basis_size": basis.size, "certified_gamma": found.certified_gamma,
+                       "solver_gamma": found.solver_gamma})
+        if best is None or found.certified_gamma < best.certified_gamma:
+            best = found
+        if math.isfinite(previous) and found.certified_gamma > previous * (1.0 - _LEVEL_RTOL):
+            converged = True
+            break
+        converged = max_level == 0 or (math.isfinite(previous)
+                                       and found.certified_gamma > previous * (1.0 - _RESTART_RTOL))
+        previous = min(previous, found.certified_gamma)
+    return _Growth(best=best, levels=tuple(levels), converged=converged, factorization=fact)
+
+
+def _lmi_warm_start(problem, notes: list):
+    """The LMI design's controller for a centred restart, or None (with a note) if LMI fails."""
+    from hinfdesign.errors import JointDesignError
+    from hinfdesign.synthesis.lmi.design import lmi_synthesis
+    try:
+        return lmi_synthesis(problem).controller
+    except (JointDesignError, ArithmeticError, ValueError) as exc:
+        notes.append(f"the LMI warm start failed ({type(exc).__name__}); the problem basis alone is used")
+        return None
 
 
 def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "socp",
                     basis_size: int | None = None, basis_pole: float | None = None,
                     coprime_pole: float | None = None, grid_points: int = 200, max_cuts: int = _MAX_CUTS,
-                    backoff: float = 0.0, reduction_rtol: float = 1e-4, warm_start=None,
+                    backoff: float = 0.0, reduction_rtol: float = 1e-4, warm_start="auto",
                     max_level: int = DEFAULT_MAX_LEVEL) -> SynthesisResult:
     """Minimise ||[W1 S; W2 C S; W3 T]||_inf over Q in a finite basis (module docstring).
 
@@ -378,7 +461,7 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         If either is given, one Laguerre basis of ``basis_size`` functions (default 16) with
         pole ``basis_pole`` (rad/s, default :func:`default_basis_pole`). By default the basis
         is built from the problem (:mod:`hinfdesign.synthesis.youla.basis`) and grown level by
-        level until the certified gamma stops improving by more than 1e-6 (relative).
+        level until the certified gamma improves by less than 1e-5 (relative).
     coprime_pole : float, optional
         Pole of the coprime factors / base controller (rad/s); default: the factors of
         :func:`~hinfdesign.numerics.coprime.coprime_factorization` built from the plant's poles.
@@ -390,9 +473,14 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         Relative gamma back-off of the KYP formulation before minimising trace(P).
     reduction_rtol : float
         Balanced-truncation tolerance of the reduced controller.
-    warm_start : control.StateSpace or control.TransferFunction, optional
-        A stabilising controller (e.g. Riccati's or LMI's) whose closed-loop poles join the
-        problem basis, so that its Youla parameter is in the span (automatic basis only).
+    warm_start : {"auto", "lmi", "none"} or control.StateSpace or control.TransferFunction
+        A stabilising controller (e.g. Riccati's or LMI's) at which the parameterisation is
+        centred (Q = 0 is that controller, so the result is never worse than it); ``"lmi"``
+        centres it at :func:`~hinfdesign.synthesis.lmi.design.lmi_synthesis`'s design;
+        ``"auto"`` (automatic basis only): the problem's own factors first and, when the
+        basis levels have not converged (the last level still improved by more than 1e-3),
+        again centred at the LMI design, keeping the better; ``"none"``: the problem's own
+        factors only.
     max_level : int
         Highest level of the automatic basis (0 to 6).
 
@@ -404,7 +492,8 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
     Raises
     ------
     InvalidArgumentError
-        Bad options or weights (see :func:`youla_affine_maps`).
+        Bad options or weights (see :func:`youla_affine_maps`), or a warm start that does not
+        stabilise the plant.
     SolverError
         If Clarabel fails.
     """
@@ -415,34 +504,50 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         raise InvalidArgumentError("max_cuts", max_cuts, "an integer >= 0")
     if isinstance(max_level, bool) or not isinstance(max_level, int) or not 0 <= max_level <= 6:
         raise InvalidArgumentError("max_level", max_level, "an integer in [0, 6]")
+    if isinstance(warm_start, str):
+        warm_start = require_choice("warm_start", warm_start, WARM_STARTS)
     backoff = float(backoff)
     if not 0 <= backoff < 1:
         raise InvalidArgumentError("backoff", backoff, "a number in [0, 1)")
     omega0 = problem.omega0
-    fact = problem.factorization(coprime_pole=coprime_pole)
+    base = problem.factorization(coprime_pole=coprime_pole)
     notes: list[str] = []
     solve = dict(formulation=formulation, grid_points=grid_points, max_cuts=max_cuts, backoff=backoff,
                  coprime_pole=coprime_pole, notes=notes)
-    levels = []
+    levels, centred_at = [], None
+    fact = base
     if basis_size is not None or basis_pole is not None:
+        if not isinstance(warm_start, str):
+            raise InvalidArgumentError("warm_start", "a controller", "'auto' or 'none' with basis_size or "
+                                       "basis_pole (a warm start centres the automatic basis)")
         basis = _scaled_basis(problem, DEFAULT_BASIS_SIZE if basis_size is None else basis_size, basis_pole)
         best = _solve_on_basis(problem, fact, basis, **solve)
     else:
-        from hinfdesign.synthesis.problem import problem_frequencies
-        from hinfdesign.synthesis.youla.basis import problem_basis
-        frequencies_x = np.asarray(problem_frequencies(problem.plant, list(problem.weights().values()))) / omega0
-        warm = _warm_start_poles(problem, warm_start)
-        best = None
-        for level in range(max_level + 1):
-            basis = problem_basis(problem, fact, level, warm_start_poles=warm, frequencies_x=frequencies_x)
-            found = _solve_on_basis(problem, fact, basis, cuts=None if best is None else best.grid_x, **solve)
-            levels.append({"level": level, "basis_size": basis.size, "certified_gamma": found.certified_gamma,
-                           "solver_gamma": found.solver_gamma})
-            previous = math.inf if best is None else best.certified_gamma
-            if best is None or found.certified_gamma < best.certified_gamma:
-                best = found
-            if math.isfinite(previous) and found.certified_gamma > previous * (1.0 - _LEVEL_RTOL):
-                break
+        first = None if warm_start in ("auto", "none", "lmi") else warm_start
+        if warm_start == "lmi":
+            first = _lmi_warm_start(problem, notes)
+            centred_at = None if first is None else "LMI"
+        elif first is not None:
+            centred_at = "warm-start"
+        try:
+            growth = _grow_basis(problem, base, warm_start=first, max_level=max_level, solve=solve)
+        except SolverError as exc:
+            if warm_start != "auto":
+                raise
+            growth, failure = None, exc
+        if warm_start == "auto" and (growth is None or not growth.converged):
+            centre = _lmi_warm_start(problem, notes)
+            if centre is not None:
+                try:
+                    again = _grow_basis(problem, base, warm_start=centre, max_level=max_level, solve=solve)
+                except (SolverError, InvalidArgumentError) as exc:
+                    notes.append(f"the restart centred at the LMI design failed ({exc})")
+                else:
+                    if growth is None or again.best.certified_gamma < growth.best.certified_gamma:
+                        growth, centred_at = again, "LMI"
+        if growth is None:
+            raise failure
+        best, levels, fact = growth.best, list(growth.levels), growth.factorization
     basis = best.basis
     solver_gamma = best.solver_gamma
     controller = youla_controller(fact, basis, best.coefficients)
@@ -453,7 +558,8 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
                                "basis_pole": basis.pole * omega0, "coprime_pole": fact.coprime_pole * omega0,
                                "omega0": omega0, "grid_points": grid_points,
                                "backoff": backoff if formulation == "kyp" else None, "lmi_states": best.lmi_states,
-                               "coefficients": best.coefficients, "levels": levels},
+                               "coefficients": best.coefficients, "levels": levels,
+                               "centred_at": centred_at},
                            history=best.history, notes=notes, reduction_rtol=reduction_rtol)
     if notes and solver_gamma > 0 and abs(result.gamma / solver_gamma - 1) > _INACCURATE_GAP:
         warnings.warn(notes[0] + f" (solver gamma {solver_gamma:.8g}, certified {result.gamma:.8g})",
