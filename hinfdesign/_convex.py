@@ -68,13 +68,15 @@ class MaxNormSolution:
     status: str
 
 
-def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400) -> MaxNormSolution:
+def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400,
+                      tolerance: float = CLARABEL_TOLERANCE) -> MaxNormSolution:
     """min over z of max_k ||p0[k] + blocks[k] @ z||_2, straight to Clarabel's second-order cones.
 
     Clarabel (Goulart and Chen 2024) solves min q^T x s.t. b - A x in K; with x = (t, z)
     and one cone (t, p0[k] + blocks[k] z) in SOC(1 + rows) per k the program is built in
     one sparse matrix, without cvxpy's per-call canonicalisation (the cost that dominates
-    a cutting-plane loop of small programs). ``p0`` has shape (K, R), ``blocks`` (K, R, m).
+    a cutting-plane loop of small programs). ``p0`` has shape (K, R), ``blocks`` (K, R, m);
+    ``tolerance`` is Clarabel's gap and feasibility tolerance.
 
     Returns
     -------
@@ -91,20 +93,23 @@ def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400) -> MaxNormS
 
     p0, blocks = np.asarray(p0, dtype=float), np.asarray(blocks, dtype=float)
     k, r, m = blocks.shape
-    a = np.zeros((k, 1 + r, 1 + m))
-    a[:, 0, 0] = -1.0
-    a[:, 1:, 1:] = -blocks
+    # A = -[e_t, blocks] per cone, built column by column in CSC form (the blocks are dense)
+    rows_z = (np.arange(k)[:, None] * (1 + r) + 1 + np.arange(r)[None, :]).ravel()
+    indices = np.concatenate([np.arange(k) * (1 + r), np.tile(rows_z, m)])
+    data = np.concatenate([-np.ones(k), -blocks.reshape(k * r, m).T.ravel()])
+    indptr = np.concatenate([[0], k + k * r * np.arange(m + 1)])
+    a = scipy.sparse.csc_matrix((data, indices, indptr), shape=(k * (1 + r), 1 + m))
     b = np.zeros((k, 1 + r))
     b[:, 1:] = p0
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.max_iter = max_iter
-    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = CLARABEL_TOLERANCE
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = tolerance
     q = np.zeros(1 + m)
     q[0] = 1.0
     try:
         solver = clarabel.DefaultSolver(scipy.sparse.csc_matrix((1 + m, 1 + m)), q,
-                                        scipy.sparse.csc_matrix(a.reshape(k * (1 + r), 1 + m)), b.ravel(),
+                                        a, b.ravel(),
                                         [clarabel.SecondOrderConeT(1 + r)] * k, settings)
         solution = solver.solve()
     except Exception as exc:  # Clarabel raises plain exceptions (PanicException) on bad data

@@ -59,6 +59,8 @@ _CROSS_CHECK_RTOL = 1e-6
 _GRID_POINTS = 1500
 _GRID_DECADES = 5.0
 _MAX_REDUCTION_ATTEMPTS = 8
+# Frequencies of the necessary check that rejects a truncation before its full certificate.
+_SCREEN_POINTS = 200
 
 
 @dataclass(frozen=True)
@@ -358,6 +360,22 @@ def _unreduced(controller) -> ReducedSystem:
                          hankel_singular_values=np.zeros(0))
 
 
+def _exceeds_on(problem, controller, omega, target: float) -> bool:
+    """Whether a stabilising ``controller`` is proven to have gamma > ``target`` by its gain on ``omega``.
+
+    For a stable loop every pointwise value |[W1 S; W2 C S; W3 T](j w)| is a lower bound on
+    the H-infinity norm, so a value above ``target`` rejects the controller without the full
+    certificate; an unstable loop (gamma = inf) is rejected too. False means "not rejected",
+    never "certified".
+    """
+    fact = problem.factorization()
+    poles = _closed_loop_poles(fact, _scaled_controller(controller, fact.omega0, fact.gain0))
+    if poles.size and np.max(poles.real) >= 0.0:
+        return True
+    gains = np.sqrt(np.sum(np.abs(stacked_response(problem, controller, omega)) ** 2, axis=1))
+    return bool(np.nanmax(gains) > target)
+
+
 def _performance_preserving_reduction(problem, controller, cert: Certificate, rtol: float):
     """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's.
 
@@ -372,11 +390,17 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
     scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
     orders = [k for k in range(hsv.size + 1) if 2.0 * float(np.sum(hsv[k:])) <= scale]
 
+    screen = problem.omega0 * np.geomspace(10 ** -_GRID_DECADES, 10 ** _GRID_DECADES, _SCREEN_POINTS)
+    if math.isfinite(cert.peak_frequency) and cert.peak_frequency > 0:
+        screen = np.append(screen, cert.peak_frequency)
+
     def attempt(order):
         candidate = reduce_controller(controller, rtol=1.0, order=order)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
+                if _exceeds_on(problem, candidate.system, screen, target):
+                    return None
                 candidate_cert = certify(problem, candidate.system)
             except (ArithmeticError, np.linalg.LinAlgError):  # no coprime factors of this truncation: discard it
                 return None

@@ -20,9 +20,13 @@ until the two meet:
   basis and coprime poles and zeros) +- ``_GRID_DECADES`` decades, and the
   corners themselves are grid points;
 - each round evaluates the exact objective of the design on a dense grid,
-  refines its local maxima by zooming and adds them as cuts; it keeps the
-  best design and stops when t meets its peak or it has not improved for
-  ``_STALE_ROUNDS`` rounds;
+  refines its local maxima by zooming and adds them as cuts, each with a
+  point halfway (in log frequency) to its nearest grid point on either side:
+  the grid optimum puts its peaks midway between grid points, so a cut at the
+  peak alone only halves the interval the next peak sits in (the gap t to
+  peak shrinks 4x per round), the two extra points quarter it (16x);
+  it keeps the best design and stops when t meets its peak or it has not
+  improved for ``_STALE_ROUNDS`` rounds;
 - the design kept is then certified independently
   (:func:`hinfdesign.synthesis.result.certify`); if the certificate finds a
   higher peak, that frequency is cut too and the loop goes on.
@@ -32,7 +36,10 @@ diag(1/s) z): on a grid where |W1| spans eight decades its condition number
 reaches 1e8, and an interior point method then stops "optimal" percent above
 the optimum; in z the same program is solved to its tolerances
 (:func:`hinfdesign._convex.minimize_max_norm`). The objective is scaled by the
-previous round's optimum, so the solver's tolerances are relative to it.
+previous round's optimum (the first round's by a loose solve on a quarter of
+the grid), so the solver's tolerances are relative to it, and they are
+tighter than Clarabel's usual ones (``_SOCP_TOLERANCE``; the usual ones
+when it does not reach them): the stop test compares t with the peak to 1e-9.
 """
 
 from __future__ import annotations
@@ -44,7 +51,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hinfdesign._convex import MaxNormSolution, minimize_max_norm
+from hinfdesign.errors import SolverError
+from hinfdesign.solver_status import ACCEPTED, verdict
+from hinfdesign._convex import CLARABEL_TOLERANCE, MaxNormSolution, minimize_max_norm
 
 __all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_socp", "CuttingPlaneSolution"]
 
@@ -58,6 +67,8 @@ _CUT_RTOL = 1e-9
 _STALE_ROUNDS = 2
 # A new cut closer than this (relative) to an existing grid point adds no information.
 _DUPLICATE_RTOL = 1e-9
+# Cuts placed on either side of each peak, evenly (in log frequency) towards its nearest grid points.
+_NEIGHBOURS = 1
 # Local maxima refined per round (the largest first): bounds the cost on ripply designs.
 _MAX_PEAKS = 24
 # Zoom rounds and samples per bracket of the local-maximum refinement (bracket / 4 per round).
@@ -65,11 +76,18 @@ _ZOOM_ROUNDS = 8
 _ZOOM_POINTS = 9
 # The certificate may exceed the dense-grid peak by this much (relative) before its peak is cut.
 _CERTIFIED_RTOL = 1e-8
+# The stop test "peak meets t" needs a solve scaled by at most this multiple of its t.
+_SCALE_RATIO = 2.0
+# Clarabel's gap and feasibility tolerance for the SOCP: at 1e-9 its optimum was measured up to 3e-7 above
+# the grid optimum on 800-900 cones (at 1e-10: 5e-8, 1e-11: 2e-9), which stalls the cuts at that level.
+_SOCP_TOLERANCE = 1e-10
+# The first round's objective scale: a loose solve on every _SCALE_STRIDE-th grid point.
+_SCALE_STRIDE = 4
+_SCALE_TOLERANCE = 1e-7
 # Corner frequencies closer than this (relative) are one corner (a triple root is found to ~1e-5).
 _MERGE_RTOL = 1e-3
 # Singular values of the SOCP's data matrix below this (relative) are directions the grid does not see.
 _SVD_RTOL = 1e-13
-# Clarabel tolerances: tighter than its defaults, since the optimum is certified to 1e-9.
 
 
 def corner_frequencies(problem, extra=()) -> np.ndarray:
@@ -99,7 +117,7 @@ def frequency_grid(corners_x: np.ndarray, points: int, *, decades: float = _GRID
 
 
 def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check, *,
-               scale: float | None = None) -> MaxNormSolution:
+               scale: float | None = None, tolerance: float = CLARABEL_TOLERANCE) -> MaxNormSolution:
     """min_c max_k ||a_k + b_k c||_2 over grid points k; a (K, J), b (K, J, m) complex (module docstring).
 
     The objective is divided by ``scale`` (default: its value at c = 0); the interior-point
@@ -119,7 +137,7 @@ def solve_socp(a: np.ndarray, b: np.ndarray, notes: list, status_check, *,
     u, singular, vt = np.linalg.svd(p1, full_matrices=False)
     keep = singular > _SVD_RTOL * singular[0]
     u, singular, vt = u[:, keep], singular[keep], vt[keep]
-    found = minimize_max_norm(p0, u.reshape(k, 2 * j, u.shape[1]), what="the SOCP")
+    found = minimize_max_norm(p0, u.reshape(k, 2 * j, u.shape[1]), what="the SOCP", tolerance=tolerance)
     status_check(found.status, "CLARABEL", notes)
     c = vt.T @ (found.x / singular)
     return MaxNormSolution(x=c / col, t=found.t * sigma, status=found.status)
@@ -167,6 +185,49 @@ def _new_cuts(grid_x: np.ndarray, candidates) -> np.ndarray:
     return np.asarray(out)
 
 
+def _strict_status(status: str, solver: str, notes: list) -> None:
+    if verdict(status) != ACCEPTED:
+        raise SolverError(f"{solver} did not reach its tolerance", solver=solver, status=str(status))
+
+
+def _solve_round(a, b, notes: list, status_check, scale: float) -> MaxNormSolution:
+    """:func:`solve_socp` at ``_SOCP_TOLERANCE``; if Clarabel does not reach it, again at its usual tolerance."""
+    try:
+        return solve_socp(a, b, notes, _strict_status, scale=scale, tolerance=_SOCP_TOLERANCE)
+    except SolverError:
+        return solve_socp(a, b, notes, status_check, scale=scale)
+
+
+def _objective_scale(a_grid: np.ndarray, b_grid: np.ndarray) -> float:
+    """An estimate of the grid optimum: the SOCP on every ``_SCALE_STRIDE``-th grid point at a loose tolerance.
+
+    Only the scale of the first full solve (its tolerances are relative to it); any failure
+    falls back to the objective's value at c = 0, :func:`solve_socp`'s own default.
+    """
+    at_zero = max(float(np.max(np.linalg.norm(a_grid, axis=1))), 1e-300)
+    try:
+        t = solve_socp(a_grid[::_SCALE_STRIDE], b_grid[::_SCALE_STRIDE], [], lambda *_: None,
+                       tolerance=_SCALE_TOLERANCE).t
+    except SolverError:
+        return at_zero
+    return t if math.isfinite(t) and 0 < t <= at_zero else at_zero
+
+
+def _with_neighbours(grid_x: np.ndarray, maxima: np.ndarray) -> np.ndarray:
+    """Each local maximum and ``_NEIGHBOURS`` points on either side, log-spaced towards its nearest grid points."""
+    finite = np.sort(grid_x[np.isfinite(grid_x) & (grid_x > 0)])
+    if not maxima.size or not finite.size:
+        return maxima
+    i = np.searchsorted(finite, maxima)
+    left = finite[np.clip(i - 1, 0, finite.size - 1)]
+    right = finite[np.clip(i, 0, finite.size - 1)]
+    fractions = np.arange(1, _NEIGHBOURS + 1) / (_NEIGHBOURS + 1)
+    out = [maxima]
+    for near in (left, right):
+        out.append((maxima[:, None] * (near / maxima)[:, None] ** fractions[None, :]).ravel())
+    return np.concatenate(out)
+
+
 @dataclass(frozen=True)
 class CuttingPlaneSolution:
     """The best certified design of the cutting-plane loop.
@@ -211,36 +272,41 @@ def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_con
     a_grid, b_grid = evaluator(grid_x)
     a_dense, b_dense = evaluator(x_dense)
     history, best, stale, solve_seconds, cert = [], None, 0, 0.0, None
-    t0 = time.perf_counter()
-    objective_scale = solve_socp(a_grid, b_grid, notes, status_check).t
-    solve_seconds += time.perf_counter() - t0
+    objective_scale = _objective_scale(a_grid, b_grid)
+    peak_cuts = grid_x  # the grid without the neighbour points: the warm start returned for a larger basis
     for round_index in range(max(1, max_cuts + 1)):
         t0 = time.perf_counter()
-        found = solve_socp(a_grid, b_grid, notes, status_check, scale=objective_scale)
+        found = _solve_round(a_grid, b_grid, notes, status_check, objective_scale)
         coefficients, t_value, status = found.x, found.t, found.status
         solve_seconds += time.perf_counter() - t0
-        objective_scale = t_value
+        objective_scale_used, objective_scale = objective_scale, t_value
         dense_peak, maxima = _local_maxima(a_dense, b_dense, coefficients, x_dense, evaluator)
+        # t meets the peak only if t itself is accurate: the solve was scaled by about t
+        accurate = objective_scale_used <= _SCALE_RATIO * t_value
         history.append({"round": round_index, "grid_points": int(a_grid.shape[0]), "solver_t": t_value,
                         "dense_peak": dense_peak})
         improved = best is None or dense_peak < best[0] * (1 - _CUT_RTOL)
         if best is None or dense_peak < best[0]:
             best, cert = (dense_peak, coefficients, t_value, status), None
         stale = 0 if improved else stale + 1
-        cuts = _new_cuts(grid_x, maxima)
-        done = dense_peak <= t_value * (1 + _CUT_RTOL) or stale >= _STALE_ROUNDS or cuts.size == 0
+        peaks = _new_cuts(grid_x, maxima)
+        cuts = _new_cuts(grid_x, _with_neighbours(grid_x, peaks))
+        met = accurate and dense_peak <= t_value * (1 + _CUT_RTOL)
+        # a solve scaled far from its t is repeated at its own scale, with or without new cuts
+        done = met or stale >= _STALE_ROUNDS or (cuts.size == 0 and accurate)
         if done and cert is None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 cert = certify_controller(controller_of(best[1]))
             history[-1].update(certified_gamma=cert.gamma, certified_peak_frequency=cert.peak_frequency)
             if cert.gamma > best[0] * (1 + _CERTIFIED_RTOL) and math.isfinite(cert.peak_frequency):
-                cuts = _new_cuts(grid_x, [cert.peak_frequency / evaluator.omega0])
+                peaks = cuts = _new_cuts(grid_x, [cert.peak_frequency / evaluator.omega0])
                 done = cuts.size == 0
         if done or round_index == max_cuts:
             break
         a_new, b_new = evaluator(cuts)
         grid_x = np.concatenate([grid_x, cuts])
+        peak_cuts = np.concatenate([peak_cuts, peaks])
         a_grid, b_grid = np.concatenate([a_grid, a_new]), np.concatenate([b_grid, b_new])
     if cert is None:
         with warnings.catch_warnings():
@@ -248,4 +314,4 @@ def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_con
             cert = certify_controller(controller_of(best[1]))
     _, coefficients, t_value, status = best
     return CuttingPlaneSolution(coefficients=coefficients, certified_gamma=cert.gamma, solver_t=t_value,
-                                status=status, history=tuple(history), solve_seconds=solve_seconds, grid_x=grid_x)
+                                status=status, history=tuple(history), solve_seconds=solve_seconds, grid_x=peak_cuts)
