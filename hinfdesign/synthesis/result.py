@@ -59,6 +59,9 @@ _CROSS_CHECK_RTOL = 1e-6
 _GRID_POINTS = 1500
 _GRID_DECADES = 5.0
 _MAX_REDUCTION_ATTEMPTS = 8
+# Certificates remembered by certify() (most recent first), and how many.
+_RECENT: list = []
+_RECENT_CERTIFICATES = 4
 # Frequencies of the necessary check that rejects a truncation before its full certificate.
 _SCREEN_POINTS = 200
 
@@ -220,7 +223,32 @@ def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
 
 
 def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float | None = None) -> Certificate:
-    """Certify ``controller`` on ``problem`` independently of how it was designed (module docstring)."""
+    """Certify ``controller`` on ``problem`` independently of how it was designed (module docstring).
+
+    The last few consistent certificates are remembered by problem (the object itself) and the
+    controller's exact matrices: a synthesis certifies its design while choosing it and again
+    when it returns it, and the same inputs give the same certificate.
+    """
+    key = _certificate_key(problem, controller, coprime_pole)
+    for known, cert in _RECENT:
+        if key is not None and known[0] is problem and known[1] == key[1] and \
+                all(np.array_equal(x, y) for x, y in zip(known[2], key[2])):
+            return cert
+    cert = _certify(problem, controller, coprime_pole)
+    if key is not None and cert.consistent:
+        _RECENT.insert(0, (key, cert))
+        del _RECENT[_RECENT_CERTIFICATES:]
+    return cert
+
+
+def _certificate_key(problem, controller, coprime_pole):
+    if not isinstance(controller, control.StateSpace):
+        return None
+    return problem, coprime_pole, tuple(np.array(x, dtype=float) for x in
+                                        (controller.A, controller.B, controller.C, controller.D))
+
+
+def _certify(problem: MixedSensitivityProblem, controller, coprime_pole) -> Certificate:
     fact = problem.factorization(coprime_pole=coprime_pole)
     ctrl = _scaled_controller(controller, fact.omega0, fact.gain0)
     poles = _closed_loop_poles(fact, ctrl)
@@ -241,7 +269,7 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
         abs(cert.value - grid_value) <= 1e-3 * gamma
     if not consistent:
         warnings.warn(f"weighted-norm certificate inconsistent: Hamiltonian {cert.value:.10g} "
-                      f"(upper {cert.upper:.10g}), pointwise grid {grid_value:.10g}", RuntimeWarning, stacklevel=2)
+                      f"(upper {cert.upper:.10g}), pointwise grid {grid_value:.10g}", RuntimeWarning, stacklevel=3)
     peak = cert.peak_frequency * fact.omega0 if cert.value >= grid_value else \
         (math.inf if at_inf >= np.max(grid) else float(omega[int(np.argmax(grid))]))
     return Certificate(gamma=gamma, gamma_upper=max(cert.upper, gamma), gamma_grid=grid_value, peak_frequency=peak,

@@ -61,8 +61,11 @@ __all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_
 _GRID_DECADES = 3.0
 # Points per decade of the dense grid used to locate the exact objective's local maxima.
 _DENSE_PER_DECADE = 150
-# Stop when the certified gamma meets the grid optimum t to this relative tolerance (certificate accuracy ~1e-9).
+# A design improves on the best when its peak is lower by this much (relative; certificate accuracy ~1e-9).
 _CUT_RTOL = 1e-9
+# Stop when the design's peak meets the grid optimum t to this relative tolerance: Clarabel's t itself
+# moves by up to ~5e-8 between rounds at _SOCP_TOLERANCE, so closer agreement is chance.
+_STOP_RTOL = 1e-8
 # Rounds without a certified improvement of at least _CUT_RTOL before stopping.
 _STALE_ROUNDS = 2
 # A new cut closer than this (relative) to an existing grid point adds no information.
@@ -291,7 +294,7 @@ def cutting_plane_socp(*, grid_x, evaluator, x_dense, controller_of, certify_con
         stale = 0 if improved else stale + 1
         peaks = _new_cuts(grid_x, maxima)
         cuts = _new_cuts(grid_x, _with_neighbours(grid_x, peaks))
-        met = accurate and dense_peak <= t_value * (1 + _CUT_RTOL)
+        met = accurate and dense_peak <= t_value * (1 + _STOP_RTOL)
         # a solve scaled far from its t is repeated at its own scale, with or without new cuts
         done = met or stale >= _STALE_ROUNDS or (cuts.size == 0 and accurate)
         if done and cert is None:

@@ -92,3 +92,18 @@ def test_reduction_screen_rejects_only_what_the_certificate_would(omega_a):
     assert _exceeds_on(problem, lead, omega, gamma_star * (1 - 1e-6))
     assert _exceeds_on(problem, -lead, omega, math.inf)
     assert not certify(problem, -lead).closed_loop_stable
+
+
+def test_a_remembered_certificate_is_the_certificate_of_the_same_realisation():
+    # certify() remembers recent certificates by problem and exact matrices; a fresh computation on a new but
+    # identical realisation must give the same numbers, and any change of the matrices a new certificate
+    # (Eq. 22's lead gives |S W| = 3/omega_a^2; the gain 1.01 lead does not).
+    from hinfdesign.synthesis.result import _certify
+    problem = paper_problem(omega_a=15.0)
+    first = certify(problem, control.ss(lead_controller(15.0, 0.71)))
+    again = certify(problem, control.ss(lead_controller(15.0, 0.71)))
+    fresh = _certify(problem, control.ss(lead_controller(15.0, 0.71)), None)
+    assert again.gamma == first.gamma == fresh.gamma and again.peak_frequency == fresh.peak_frequency
+    changed = certify(problem, control.ss(1.01 * lead_controller(15.0, 0.71)))
+    assert changed.gamma != first.gamma
+    assert changed.gamma == _certify(problem, control.ss(1.01 * lead_controller(15.0, 0.71)), None).gamma
