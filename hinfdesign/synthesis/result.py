@@ -59,6 +59,11 @@ _CROSS_CHECK_RTOL = 1e-6
 _GRID_POINTS = 1500
 _GRID_DECADES = 5.0
 _MAX_REDUCTION_ATTEMPTS = 8
+# Certificates remembered by certify() (most recent first), and how many.
+_RECENT: list = []
+_RECENT_CERTIFICATES = 4
+# Frequencies of the necessary check that rejects a truncation before its full certificate.
+_SCREEN_POINTS = 200
 
 
 @dataclass(frozen=True)
@@ -218,7 +223,32 @@ def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
 
 
 def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float | None = None) -> Certificate:
-    """Certify ``controller`` on ``problem`` independently of how it was designed (module docstring)."""
+    """Certify ``controller`` on ``problem`` independently of how it was designed (module docstring).
+
+    The last few consistent certificates are remembered by problem (the object itself) and the
+    controller's exact matrices: a synthesis certifies its design while choosing it and again
+    when it returns it, and the same inputs give the same certificate.
+    """
+    key = _certificate_key(problem, controller, coprime_pole)
+    for known, cert in _RECENT:
+        if key is not None and known[0] is problem and known[1] == key[1] and \
+                all(np.array_equal(x, y) for x, y in zip(known[2], key[2])):
+            return cert
+    cert = _certify(problem, controller, coprime_pole)
+    if key is not None and cert.consistent:
+        _RECENT.insert(0, (key, cert))
+        del _RECENT[_RECENT_CERTIFICATES:]
+    return cert
+
+
+def _certificate_key(problem, controller, coprime_pole):
+    if not isinstance(controller, control.StateSpace):
+        return None
+    return problem, coprime_pole, tuple(np.array(x, dtype=float) for x in
+                                        (controller.A, controller.B, controller.C, controller.D))
+
+
+def _certify(problem: MixedSensitivityProblem, controller, coprime_pole) -> Certificate:
     fact = problem.factorization(coprime_pole=coprime_pole)
     ctrl = _scaled_controller(controller, fact.omega0, fact.gain0)
     poles = _closed_loop_poles(fact, ctrl)
@@ -239,7 +269,7 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
         abs(cert.value - grid_value) <= 1e-3 * gamma
     if not consistent:
         warnings.warn(f"weighted-norm certificate inconsistent: Hamiltonian {cert.value:.10g} "
-                      f"(upper {cert.upper:.10g}), pointwise grid {grid_value:.10g}", RuntimeWarning, stacklevel=2)
+                      f"(upper {cert.upper:.10g}), pointwise grid {grid_value:.10g}", RuntimeWarning, stacklevel=3)
     peak = cert.peak_frequency * fact.omega0 if cert.value >= grid_value else \
         (math.inf if at_inf >= np.max(grid) else float(omega[int(np.argmax(grid))]))
     return Certificate(gamma=gamma, gamma_upper=max(cert.upper, gamma), gamma_grid=grid_value, peak_frequency=peak,
@@ -358,6 +388,22 @@ def _unreduced(controller) -> ReducedSystem:
                          hankel_singular_values=np.zeros(0))
 
 
+def _exceeds_on(problem, controller, omega, target: float) -> bool:
+    """Whether a stabilising ``controller`` is proven to have gamma > ``target`` by its gain on ``omega``.
+
+    For a stable loop every pointwise value |[W1 S; W2 C S; W3 T](j w)| is a lower bound on
+    the H-infinity norm, so a value above ``target`` rejects the controller without the full
+    certificate; an unstable loop (gamma = inf) is rejected too. False means "not rejected",
+    never "certified".
+    """
+    fact = problem.factorization()
+    poles = _closed_loop_poles(fact, _scaled_controller(controller, fact.omega0, fact.gain0))
+    if poles.size and np.max(poles.real) >= 0.0:
+        return True
+    gains = np.sqrt(np.sum(np.abs(stacked_response(problem, controller, omega)) ** 2, axis=1))
+    return bool(np.nanmax(gains) > target)
+
+
 def _performance_preserving_reduction(problem, controller, cert: Certificate, rtol: float):
     """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's.
 
@@ -372,11 +418,17 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
     scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
     orders = [k for k in range(hsv.size + 1) if 2.0 * float(np.sum(hsv[k:])) <= scale]
 
+    screen = problem.omega0 * np.geomspace(10 ** -_GRID_DECADES, 10 ** _GRID_DECADES, _SCREEN_POINTS)
+    if math.isfinite(cert.peak_frequency) and cert.peak_frequency > 0:
+        screen = np.append(screen, cert.peak_frequency)
+
     def attempt(order):
         candidate = reduce_controller(controller, rtol=1.0, order=order)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
+                if _exceeds_on(problem, candidate.system, screen, target):
+                    return None
                 candidate_cert = certify(problem, candidate.system)
             except (ArithmeticError, np.linalg.LinAlgError):  # no coprime factors of this truncation: discard it
                 return None
