@@ -67,7 +67,9 @@ class StateSpaceMatrices:
 class GeneralizedPlant:
     """P = (A, B1, B2, C1, C2, D11, D12, D21, D22) in scaled frequency (x = s/omega0).
 
-    ``outputs`` names the rows of z; ``epsilon`` is the shift applied (scaled units).
+    ``outputs`` names the rows of z; ``epsilon`` is the shift applied (scaled units); ``blocks``
+    gives each weight's states as (name, first, stop) indices of the state vector (the plant's
+    states come first).
     """
 
     a: np.ndarray
@@ -83,6 +85,7 @@ class GeneralizedPlant:
     epsilon: float
     omega0: float
     gain0: float
+    blocks: tuple = ()
 
     @property
     def biproper(self) -> bool:
@@ -211,10 +214,11 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
     b1 = np.zeros((n_total, 1))
     b2 = np.zeros((n_total, 1))
     b2[:ng] = bg
-    rows_c1, rows_d11, rows_d12, outputs = [], [], [], []
+    rows_c1, rows_d11, rows_d12, outputs, spans = [], [], [], [], []
     offset = ng
     for (name, (aw, bw, cw, dw)), size in zip(blocks, sizes):
         sl = slice(offset, offset + size)
+        spans.append((name, offset, offset + size))
         a[sl, sl] = aw
         c1 = np.zeros(n_total)
         c1[sl] = cw[0]
@@ -242,4 +246,5 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
     c2 = -np.concatenate([cg[0], np.zeros(n_total - ng)])[None, :]
     return GeneralizedPlant(a=a, b1=b1, b2=b2, c1=np.array(rows_c1), c2=c2, d11=np.array(rows_d11)[:, None],
                             d12=np.array(rows_d12)[:, None], d21=np.array([[-1.0]]), d22=np.array([[-d_g if d_g else 0.0]]),
-                            outputs=tuple(outputs), epsilon=epsilon, omega0=fact.omega0, gain0=fact.gain0)
+                            outputs=tuple(outputs), epsilon=epsilon, omega0=fact.omega0, gain0=fact.gain0,
+                            blocks=tuple(spans))

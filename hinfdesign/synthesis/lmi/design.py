@@ -1,9 +1,11 @@
-r"""Full-order LMI H-infinity synthesis of the generalized plant, with the epsilon-shift it needs.
+r"""Full-order LMI H-infinity synthesis of the generalized plant, certified on the exact problem.
 
 References: Gahinet and Apkarian, "A linear matrix inequality approach to
 H-infinity control", Int. J. Robust Nonlinear Control 4 (1994) 421-448;
 Scherer, Gahinet and Chilali, "Multiobjective output-feedback control via LMI
-optimization", IEEE TAC 42 (1997) 896-911 (the change of variables used here).
+optimization", IEEE TAC 42 (1997) 896-911 (the change of variables used here);
+Sefton and Glover, Systems & Control Letters 14 (1990) 295-306 (the optimal
+S/KS controller contains the poles of W1, :mod:`hinfdesign.synthesis.lmi.weight_states`).
 
 Generalized plant (output disturbance w = d, o = d + G u, measurement
 y = -o, control u = K y, i.e. u = C (r - y) with C = K):
@@ -12,10 +14,11 @@ y = -o, control u = K y, i.e. u = C (r - y) with C = K):
 
 The weights' imaginary-axis poles (W1 = Eq. 20 has 1/s^2) are modes of the
 generalized plant that no controller can stabilise, which this formulation
-requires; they are shifted to -epsilon w_s (+ j w), w_s the LMI's frequency scale. The shifted weight is
-smaller, so the LMI's gamma is below the exact one; the returned controller is
-certified on the exact, unshifted problem. A biproper plant (D22 != 0) is
-designed on its loop-shifted plant (D22 = 0) and the controller recovered as
+requires; they are shifted to -epsilon w_s (+ j w), w_s the LMI's frequency
+scale. The shifted weight is pointwise smaller (|j w + e| >= |w|), so the
+LMI's minimum is a lower bound on the exact optimum while every certified
+gamma is an upper bound. A biproper plant (D22 != 0) is designed on its
+loop-shifted plant (D22 = 0) and the controller recovered as
 K = K0 (I + D22 K0)^-1 (:mod:`hinfdesign.synthesis.generalized_plant`; Zhou,
 Doyle and Glover 1996, Sec. 17.2), which leaves the closed loop unchanged.
 
@@ -28,76 +31,49 @@ With variables X, Y, A^, B^, C^, D^ (SGC 1997, Sec. IV) the bound
      [C1 X + D12 C^,               C1 + D12 D^ C2,                 D11 + D12 D^ D21, -gamma I]] < 0,
     [[X, I], [I, Y]] > 0,
 
-and the controller is recovered from M N' = I - X Y (SVD split for conditioning).
-Minimising gamma drives I - X Y towards singularity, so a second solve fixes
-gamma <= (1 + backoff) gamma_min and minimises trace(X + Y).
+and the controller is recovered from M N' = I - X Y (:mod:`hinfdesign.synthesis.lmi.sgc`:
+scaling, gamma minimisation, conditioning solves, level bisection, two reconstructions).
 
-Frequency scales: the LMI's conditioning depends on the scale w_s of x = s/w_s
-much more than on the problem's omega0 (S&P Example 2.11 S/KS: LMI minimum
-1.46 at w_s = 1 rad/s, 1.36608 at 10, Clarabel fails at 100; reference
-1.36593). The generalized plant is built at w_s = 3 w_b, w_b and 10 w_b in
-turn, w_b the geometric mean of the pole and zero magnitudes of G and the
-weights that are at least 1e-3 times the largest (so a W1 pole at 2e-7 rad/s
-does not pull the scale decades below the loop's frequencies); while the best
-certified gamma comes from the largest (smallest) scale tried, one more scale
-3 times larger (smaller) is tried, twice at most (an S/KS/T problem whose W3
-pole is at 5000 rad/s is best solved at 440 rad/s); a scale where
-Clarabel fails is skipped, and no further scale is tried once a certified
-gamma is within 1e-4 of an exact lower bound
-(:func:`hinfdesign.synthesis.bounds.lower_bound`).
+Formulations, tried in turn:
 
-Each stable weight is realised in balanced coordinates (measured on the suite:
-an unstable-plant S/KS/T problem from 1.8e-3 to 1.5e-4 above its reference,
-python-control's design 2 with |W1(0)| = 1e8 from 0.3 to 2.8 above: neither
-realisation solves that one).
+1. *W1's states measured* (:mod:`hinfdesign.synthesis.lmi.weight_states`), every
+   weight in its controllable canonical form. W1 is a filter of y, so the
+   controller can run a copy of it; measuring its states leaves the optimum
+   unchanged and keeps the copy out of the LMI's unknowns. Without it the
+   optimal closed loop has near-uncontrollable, near-unobservable modes at the
+   W1 poles, and with |W1(0)| = 1e8 at a 1e-3 rad/s double pole Clarabel's
+   minimum stops at 4.8 times the optimum at every scale and realisation.
+2. *Every stable weight balanced, nothing measured*, only while the best
+   certified gamma differs from the smallest LMI minimum by more than
+   ``_FALLBACK_GAP`` relative: above it the reconstruction lost what the LMI
+   reached (an unstable plant with a W3 pole at 5000 rad/s and a W1 pole at
+   1e-3 rad/s), below it the LMI's minimum is inaccurate (the paper's problem
+   with W2 and W3 at epsilon = 1e-3: minimum 0.271, certified 0.253, against
+   0.2125 in this formulation).
 
-Solve and reconstruction (:mod:`hinfdesign.synthesis.lmi.sgc`): the system matrix
-[[A, B], [C, 0]] is diagonally balanced, stage 1 is re-solved once in
-coordinates where its X, Y are balanced, the back-off stage is retried at a
-larger back-off when Clarabel fails, and both the explicit SGC formulas and a
-fixed-Lyapunov bounded-real LMI in the controller matrices (Gahinet-Apkarian
-1994 Sec. 4) are tried in each coordinate system, then the level gamma is
-bisected between the LMI's minimum and the best certified gamma with the
-certificate as judge; every candidate is certified
-on the exact problem and the best one is returned, after its modes beyond
-1e6 omega0 (artefacts of a nearly singular I - X Y) are residualised
-(:mod:`hinfdesign.synthesis.parasitic`). If no candidate stabilises the exact
+Frequency scales: the LMI's conditioning depends on the scale w_s of
+x = s/w_s much more than on the problem's omega0. The generalized plant is
+built at w_s = 3 w_b, w_b and 10 w_b in turn, w_b the geometric mean of the
+pole and zero magnitudes of G and the weights that are at least 1e-3 times
+the largest (a W1 pole at 2e-7 rad/s must not pull the scale decades below
+the loop's frequencies); while the best certified gamma comes from the
+largest (smallest) scale tried, one more scale 3 times larger (smaller) is
+tried, twice at most. A scale where Clarabel fails is skipped. No further
+scale is tried once the best certified gamma is within ``_STOP_RTOL`` of an
+exact lower bound (:func:`hinfdesign.synthesis.bounds.lower_bound`), or
+within [1 - ``_GAP_FLOOR``, 1 + ``_GAP_STOP``] times the smallest LMI minimum
+(a certified gamma further below that minimum shows an inaccurate solve, which
+is not trusted).
+
+Every candidate controller is certified on the exact problem
+(:func:`hinfdesign.synthesis.result.certify`) after its modes beyond 1e6
+omega0 (artefacts of a nearly singular I - X Y) are residualised
+(:mod:`hinfdesign.synthesis.parasitic`); the best one is returned with its
+certified gamma, never the solver's. If no candidate stabilises the exact
 loop, :class:`~hinfdesign.errors.SolverError` is raised with the LMI's status.
-
-Measured on the paper's problem with the solve at its own omega0 (certified
-gamma / solver's minimum on the shifted problem):
-
-================  =========  ======================  =====================================
-problem           epsilon    certified (exact)       LMI minimum (shifted)
-================  =========  ======================  =====================================
-paper, b=3 w_a    0.1        gamma* (1 + 2.0e-2)     gamma* (1 + 3e-8)
-paper, b=3 w_a    0.01       gamma* (1 + 4.7e-3)     gamma* (1 + 2e-5)
-paper, b=3 w_a    1e-3       unstable                gamma* (1 + 0.13)
-paper, b=4 w_a    0.1        |W(inf)| (attained)     |W(inf)|
-paper, b=2.5 w_a  0.1        |W(inf)| (1 + 0.22)     |W(inf)| (1 + 5e-4)
-paper, b=2.5 w_a  0.01       |W(inf)| (1 + 8.6e-3)   |W(inf)| (1 + 2.5e-3)
-mixed (W2, W3)    0.1        0.949                   0.20041
-mixed (W2, W3)    0.01       0.893                   0.20053
-mixed (W2, W3)    1e-3       0.21251                 0.20953
-================  =========  ======================  =====================================
-
-Mixed case (issue 4; omega0 = 202 rad/s, so epsilon = 0.1 moves the 1/s^2
-of W1 to -20 rad/s, beyond omega_a = 15): the shifted W1 is pointwise below
-W1 (|j w + e|^2 >= w^2) and the full-order LMI attains the shifted optimum,
-so its minimum is a *lower bound* on the exact optimum, while every certified
-gamma is an upper bound. At epsilon = 1e-3 this brackets the exact optimum in
-[0.2095, 0.2125], against the interpolation bound 0.2 = |W3(0)| and Youla's
-0.2135 (N = 16, pole 15). At larger epsilon the shifted problem no longer
-asks for the low-frequency gain that W1's double pole needs, and the
-controllers certify far worse (0.56-0.95). Before the system-matrix
-balancing Clarabel failed at every epsilon (:mod:`hinfdesign.synthesis.lmi.sgc`).
-
-On the paper's problem [[X, I], [I, Y]] has condition 1e9-1e11: the problem
-is singular (D12 = 0 for the paper's weight) and the shifted weight modes
-need Lyapunov variables growing as epsilon -> 0, so no reconstruction
-recovers a controller near the LMI's value at epsilon = 1e-3. The Youla
-method is the reference; this one is the cross-check the issue asks for, with
-its bounds stated as above.
+On the paper's problem the singular D12 = 0 and the shifted double integrator
+leave only epsilon ~ 0.1 usable (:data:`DEFAULT_EPSILON`); the Youla method is
+the reference there.
 """
 
 from __future__ import annotations
@@ -106,6 +82,7 @@ import time
 import warnings
 
 import dataclasses
+from dataclasses import dataclass, field
 
 import control
 import numpy as np
@@ -114,6 +91,7 @@ from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, Solve
 from hinfdesign.numerics.polynomials import geometric_mean_magnitude, tf_coefficients, trim
 from hinfdesign.synthesis.generalized_plant import generalized_plant, undo_loop_shift
 from hinfdesign.synthesis.lmi.sgc import solve_sgc
+from hinfdesign.synthesis.lmi.weight_states import measure_weight_states
 from hinfdesign.synthesis.parasitic import PARASITIC_CUTOFF, residualize_fast_modes
 from hinfdesign.synthesis.problem import MixedSensitivityProblem
 from hinfdesign.synthesis.bounds import lower_bound
@@ -122,7 +100,7 @@ from hinfdesign.validation import require_positive
 
 __all__ = ["lmi_synthesis", "lmi_epsilon_sweep", "lmi_frequency_scales", "DEFAULT_BACKOFF", "DEFAULT_EPSILON"]
 
-# Only epsilon ~ 0.1 omega0 gives a usable controller on the paper's problem (see the convergence table).
+# The shift of imaginary-axis weight poles relative to w_s (module docstring; lmi_epsilon_sweep measures others).
 DEFAULT_EPSILON = 1e-1
 DEFAULT_BACKOFF = 1e-2
 # Frequency scales tried, relative to the geometric mean of the problem's poles and zeros (module docstring).
@@ -132,8 +110,17 @@ _SLOW_ROOT_RATIO = 1e-3
 # larger (smaller) is tried, at most _SCALE_EXTENSIONS times.
 _SCALE_STEP = 3.0
 _SCALE_EXTENSIONS = 2
-# No further scale once the certified gamma is this close above an exact lower bound.
+# No further scale once the certified gamma is this close above an exact lower bound, or within
+# [1 - _GAP_FLOOR, 1 + _GAP_STOP] times the smallest LMI minimum (module docstring). Measured on the reference
+# suite (studies.bench.synthesis_suite): the gap stop halves the median time (1.6 s to 0.9 s CPU) and keeps every
+# problem within 1e-3 of its reference; without the floor, an LMI minimum 1e-2 too high stopped one problem at
+# 8.5e-3 above its reference.
 _STOP_RTOL = 1e-4
+_GAP_STOP = 1e-4
+_GAP_FLOOR = 1e-5
+# The next formulation is tried only while the certified gamma is further than this from the smallest LMI
+# minimum, above (a reconstruction lost accuracy) or below (the LMI's minimum is inaccurate).
+_FALLBACK_GAP = 1e-3
 
 
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
@@ -176,84 +163,132 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     notes: list[str] = []
     problem = _certification_problem(problem, scales[0], notes)
     target = _stop_level(problem)
-    certified, solutions, failures, best_at = {}, [], [], {}
-    queue, extensions = list(scales), 0
+    run = _Run(problem=problem, epsilon=epsilon, backoff=backoff, variable_bound=variable_bound, notes=notes)
     t0 = time.perf_counter()
-    while queue:
-        w_lmi = queue.pop(0)
-        plant = generalized_plant(problem, epsilon=epsilon, omega0=w_lmi, balanced_weights=True)
-        before = set(certified)
-        judge = _Judge(problem, plant, f"omega {w_lmi:.4g}", certified, notes)
-        try:
-            solution = solve_sgc(plant.loop_shifted(), backoff, notes, variable_bound, judge=judge)
-        except (SolverError, InfeasibleDesignError) as exc:
-            failures.append(exc)
-            notes.append(f"the LMI at frequency scale {w_lmi:.4g} rad/s failed: {exc}")
-            best_at[w_lmi] = np.inf
-            continue
-        for name, shifted in solution.candidates.items():
-            judge(shifted, name)
-        solutions.append((w_lmi, plant, solution))
-        best_at[w_lmi] = min((certified[k][0] for k in set(certified) - before), default=np.inf)
-        if min(best_at.values()) <= target:
+    for formulation in _FORMULATIONS:
+        run.over_scales(formulation, scales, extend, target)
+        if run.best() <= target or abs(run.best() / run.gamma_min() - 1) <= _FALLBACK_GAP:
             break
-        if extend and not queue and extensions < _SCALE_EXTENSIONS:
-            queue = _extended_scale(best_at)
-            extensions += len(queue)
     solve_seconds = time.perf_counter() - t0
-    scales = tuple(best_at)
-    solve_seconds = time.perf_counter() - t0
-    if not solutions:
-        raise failures[-1]
-    stable = {k: v for k, v in certified.items() if np.isfinite(v[0])}
+    if not run.solutions:
+        raise run.failures[-1]
+    stable = {k: v for k, v in run.certified.items() if np.isfinite(v[0])}
     if not stable:
-        w_lmi, plant, solution = solutions[0]
+        plant, solution = next(iter(run.solutions.values()))
         raise SolverError(f"the LMI was solved (gamma {solution.solver_gamma:.6g} on the epsilon-shifted plant) but "
                           "no reconstructed controller stabilises the exact loop; change epsilon or the back-off",
                           solver="CLARABEL", status=solution.status)
     # every reconstruction is certified on the exact problem; the best one is returned
     chosen = min(stable, key=lambda k: stable[k][0])
-    w_lmi, plant, solution = next(item for item in solutions if chosen.endswith(f"omega {item[0]:.4g}"))
-    options = {"epsilon": epsilon, "backoff": backoff, "omega0": w_lmi, "scales": scales,
-               "generalized_plant_order": plant.a.shape[0],
-               "solver_gamma_min": min(item[2].gamma_min for item in solutions),
+    plant, solution = run.solutions[stable[chosen][2]]
+    w_lmi = plant.omega0
+    options = {"epsilon": epsilon, "backoff": backoff, "omega0": w_lmi,
+               "scales": tuple(w for w, label in run.tried if label == _FORMULATIONS[0].label),
+               "formulations": tuple(dict.fromkeys(label for _, label in run.tried)),
+               "generalized_plant_order": plant.a.shape[0], "formulation": stable[chosen][2][1],
+               "solver_gamma_min": run.gamma_min(),
                "coupling_condition": solution.coupling_condition,
                "reconstruction": chosen, "variable_bound": variable_bound, "loop_shift_d22": float(plant.d22[0, 0]),
-               "certified_by_reconstruction": {k: v[0] for k, v in certified.items()}}
+               "certified_by_reconstruction": {k: v[0] for k, v in run.certified.items()}}
     return finish_result(method="lmi", problem=problem, controller=stable[chosen][1], solver="CLARABEL",
                          solver_status=solution.status, solver_gamma=solution.solver_gamma,
                          solve_seconds=solve_seconds, options=options, notes=notes, reduction_rtol=reduction_rtol)
 
 
-class _Judge:
-    """Certifies controllers of one scaled generalized plant on the exact problem, keeping every verdict."""
+@dataclass(frozen=True)
+class _Formulation:
+    """How the generalized plant is posed to the LMI (module docstring)."""
 
-    def __init__(self, problem, plant, where: str, certified: dict, notes: list):
-        self.problem, self.plant, self.where, self.certified, self.notes = problem, plant, where, certified, notes
+    label: str
+    balanced_weights: bool
+    measured: tuple
+
+
+@dataclass
+class _Run:
+    """The solves of one :func:`lmi_synthesis` call: every certified candidate, keyed by reconstruction and origin."""
+
+    problem: MixedSensitivityProblem
+    epsilon: float
+    backoff: float
+    variable_bound: float | None
+    notes: list
+    certified: dict = field(default_factory=dict)
+    solutions: dict = field(default_factory=dict)
+    failures: list = field(default_factory=list)
+    tried: list = field(default_factory=list)
+
+    def best(self) -> float:
+        return min((v[0] for v in self.certified.values()), default=np.inf)
+
+    def gamma_min(self) -> float:
+        """The smallest LMI minimum over the solves (on the epsilon-shifted plants)."""
+        return min((solution.gamma_min for _, solution in self.solutions.values()), default=np.inf)
+
+    def over_scales(self, formulation: _Formulation, scales, extend: bool, target: float) -> None:
+        """Solve at each scale (extended as in the module docstring) until the stop level is reached."""
+        best_at, queue, extensions = {}, list(scales), 0
+        while queue:
+            w_lmi = queue.pop(0)
+            origin = (w_lmi, formulation.label)
+            self.tried.append(origin)
+            plant = generalized_plant(self.problem, epsilon=self.epsilon, omega0=w_lmi,
+                                      balanced_weights=formulation.balanced_weights)
+            measured, weight_filter = measure_weight_states(plant, formulation.measured)
+            before = set(self.certified)
+            judge = _Judge(self, origin, plant, measured.d22, weight_filter)
+            try:
+                solution = solve_sgc(measured.loop_shifted(), self.backoff, self.notes, self.variable_bound,
+                                     judge=judge)
+            except (SolverError, InfeasibleDesignError) as exc:
+                self.failures.append(exc)
+                self.notes.append(f"the LMI at frequency scale {w_lmi:.4g} rad/s ({formulation.label}) failed: {exc}")
+                best_at[w_lmi] = np.inf
+                continue
+            for name, shifted in solution.candidates.items():
+                judge(shifted, name)
+            self.solutions[origin] = (plant, solution)
+            best_at[w_lmi] = min((self.certified[k][0] for k in set(self.certified) - before), default=np.inf)
+            if self.best() <= target or self.gamma_min() * (1 - _GAP_FLOOR) <= self.best() <= \
+                    self.gamma_min() * (1 + _GAP_STOP):
+                break
+            if extend and not queue and extensions < _SCALE_EXTENSIONS:
+                queue = _extended_scale(best_at)
+                extensions += len(queue)
+
+
+class _Judge:
+    """Certifies controllers of one generalized plant on the exact problem, keeping every verdict in the run."""
+
+    def __init__(self, run: _Run, origin: tuple, plant, d22, weight_filter):
+        self.run, self.origin, self.plant, self.d22, self.weight_filter = run, origin, plant, d22, weight_filter
+        self.where = f"omega {origin[0]:.4g}, {origin[1]}"
         self.seen = {}
 
     def __call__(self, shifted, name: str) -> float:
-        if id(shifted) in self.seen:
-            return self.seen[id(shifted)]
-        gamma = self.seen[id(shifted)] = self._certify(shifted, name)
-        return gamma
+        if id(shifted) not in self.seen:  # the controller is kept with its verdict, so its id stays its own
+            self.seen[id(shifted)] = (shifted, self._certify(shifted, name))
+        return self.seen[id(shifted)][1]
 
     def _certify(self, shifted, name: str) -> float:
+        notes = self.run.notes
         try:
-            k = undo_loop_shift(shifted, self.plant.d22)
+            k = undo_loop_shift(shifted, self.d22)
         except SolverError as exc:
-            self.notes.append(f"candidate {name!r} ({self.where}) dropped: {exc}")
+            notes.append(f"candidate {name!r} ({self.where}) dropped: {exc}")
             return np.inf
+        if self.weight_filter is not None:
+            k = self.weight_filter.close(k)
         ak, bk, ck, dk = residualize_fast_modes(k.a, k.b, k.c, k.d, cutoff=PARASITIC_CUTOFF)
         if ak.shape[0] < k.a.shape[0]:
-            self.notes.append(f"candidate {name!r} ({self.where}): {k.a.shape[0] - ak.shape[0]} mode(s) beyond "
-                              f"{PARASITIC_CUTOFF:g} omega0 residualised")
+            notes.append(f"candidate {name!r} ({self.where}): {k.a.shape[0] - ak.shape[0]} mode(s) beyond "
+                         f"{PARASITIC_CUTOFF:g} omega0 residualised")
         w0, g0 = self.plant.omega0, self.plant.gain0
         controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            gamma = certify(self.problem, controller).gamma
-        self.certified[f"{name}, {self.where}"] = (gamma, controller)
+            gamma = certify(self.run.problem, controller).gamma
+        self.run.certified[f"{name}, {self.where}"] = (gamma, controller, self.origin)
         return gamma
 
 
@@ -314,3 +349,9 @@ def lmi_epsilon_sweep(problem: MixedSensitivityProblem, epsilons=(1e-1, 1e-2, 1e
         except SolverError as exc:
             warnings.warn(f"LMI at epsilon={eps:g} failed: {exc}", RuntimeWarning, stacklevel=2)
     return tuple(out)
+
+
+# Tried in turn (module docstring): the measured W1 states in the weights' canonical realisations, then every
+# weight balanced and nothing measured.
+_FORMULATIONS = (_Formulation("measured W1 states", balanced_weights=False, measured=("w1_s",)),
+                 _Formulation("balanced weights", balanced_weights=True, measured=()))

@@ -166,8 +166,9 @@ class _SgcProgram:
         n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
         self.x = x = cp.Variable((n, n), symmetric=True)
         self.y = y = cp.Variable((n, n), symmetric=True)
-        self.ah, self.bh = ah, bh = cp.Variable((n, n)), cp.Variable((n, b2.shape[1]))
-        self.ch, self.dh = ch, dh = cp.Variable((c2.shape[0], n)), cp.Variable((b2.shape[1], c2.shape[0]))
+        nu, ny = b2.shape[1], c2.shape[0]
+        self.ah, self.bh = ah, bh = cp.Variable((n, n)), cp.Variable((n, ny))
+        self.ch, self.dh = ch, dh = cp.Variable((nu, n)), cp.Variable((nu, ny))
         self.gamma = gamma = cp.Variable()
         m11 = a @ x + x @ a.T + b2 @ ch + (b2 @ ch).T
         m21 = ah + (a + b2 @ dh @ c2).T
@@ -369,16 +370,17 @@ def _fixed_lyapunov_controller(plant: GeneralizedPlant, xv, yv) -> StateSpaceMat
     import cvxpy as cp
     a, b1, b2, c1, c2, d11, d12, d21 = _matrices(plant)
     n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
+    nu, ny = b2.shape[1], c2.shape[0]
     x_inv = np.linalg.inv(xv)
     e = yv - x_inv
     e = 0.5 * (e + e.T)
     p = np.block([[yv, e], [e, e]])
-    theta = cp.Variable((n + 1, n + 1))
+    theta = cp.Variable((n + nu, n + ny))
     gamma = cp.Variable()
     zero = np.zeros((n, n))
     a0 = np.block([[a, zero], [zero, zero]])
-    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, 1))]])
-    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((1, n))]])
+    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, nu))]])
+    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((ny, n))]])
     b0 = np.vstack([b1, np.zeros((n, nw))])
     d21t = np.vstack([np.zeros((n, nw)), d21])
     c0 = np.hstack([c1, np.zeros((nz, n))])

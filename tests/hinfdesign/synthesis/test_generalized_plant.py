@@ -11,8 +11,8 @@ from hinfdesign.synthesis.problem import mixed_sensitivity_problem, stacked_resp
 ROUND_OFF_RTOL = 1e-9
 
 
-def _lft_response(plant, k: StateSpaceMatrices, omega):
-    """T_zw(j w) of the generalized plant closed by u = K y, evaluated pointwise (no state space)."""
+def lft_response(plant, k: StateSpaceMatrices, omega):
+    """T_zw(j w) of the generalized plant closed by u = K y, evaluated pointwise (no state space), shape (w, z, w)."""
     out = []
     for w in omega:
         s = 1j * w
@@ -24,8 +24,8 @@ def _lft_response(plant, k: StateSpaceMatrices, omega):
         p21 = tf(plant.a, plant.b1, plant.c2, plant.d21)
         p22 = tf(plant.a, plant.b2, plant.c2, plant.d22)
         kk = tf(k.a, k.b, k.c, k.d)
-        out.append(p11 + p12 @ kk @ np.linalg.solve(np.eye(1) - p22 @ kk, p21))
-    return np.array(out)[:, :, 0]
+        out.append(p11 + p12 @ kk @ np.linalg.solve(np.eye(p22.shape[0]) - p22 @ kk, p21))
+    return np.array(out)
 
 
 def test_biproper_plant_gives_d22_and_the_loop_shift_preserves_the_closed_loop():
@@ -36,8 +36,8 @@ def test_biproper_plant_gives_d22_and_the_loop_shift_preserves_the_closed_loop()
     assert plant.biproper and plant.d22[0, 0] * plant.gain0 == pytest.approx(-1.0)
     k0 = StateSpaceMatrices(a=np.array([[-4.0]]), b=np.array([[2.0]]), c=np.array([[1.5]]), d=np.array([[0.3]]))
     omega = np.geomspace(1e-2, 1e2, 7)
-    shifted = _lft_response(plant.loop_shifted(), k0, omega)
-    recovered = _lft_response(plant, undo_loop_shift(k0, plant.d22), omega)
+    shifted = lft_response(plant.loop_shifted(), k0, omega)
+    recovered = lft_response(plant, undo_loop_shift(k0, plant.d22), omega)
     np.testing.assert_allclose(recovered, shifted, rtol=ROUND_OFF_RTOL)
 
 
@@ -53,4 +53,4 @@ def test_generalized_plant_closed_by_c_is_the_weighted_stack_of_the_problem():
     omega = np.geomspace(1e-2, 1e2, 7)
     # z3 = W3 G u with u = -C (d + G u) is -W3 T d: the same magnitude, the opposite sign of the stack's W3 T
     expected = stacked_response(problem, controller, omega)[:, [0, 2]] * np.array([1.0, -1.0])
-    np.testing.assert_allclose(_lft_response(plant, k, omega), expected, rtol=ROUND_OFF_RTOL)
+    np.testing.assert_allclose(lft_response(plant, k, omega)[:, :, 0], expected, rtol=ROUND_OFF_RTOL)

@@ -11,6 +11,7 @@ the optimum by more than the reference's own accuracy.
 
 from hinfdesign.synthesis.lmi.design import lmi_synthesis
 from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+from studies.bench.synthesis_suite import REFERENCE_PROBLEMS, suite_problem
 
 # Issue 11's acceptance for the LMI: certified gamma within 1e-3 of the reference.
 ACCEPTANCE = 1e-3
@@ -36,14 +37,16 @@ def test_skogestad_postlethwaite_example_2_11():
 
 def test_python_control_robust_siso_design_2_with_a_1e8_weight():
     # python-control examples/robust_siso.py, design 2: W1 = (s/sqrt(1.5)+10)^2/(s+1e-3)^2, so |W1(0)| = 1e8.
-    # Reference 2.2082770846, trusted to 1e-4 (the bracket moves by 3e-5 with coefficient rounding). Clarabel
-    # stops "optimal_inaccurate" or fails at every scale and the result depends on the coefficients' rounding:
-    # measured 2.7 above the reference from this factored expression, 2.8 from the suite's expanded coefficients
-    # (296 before the LMI's own scales and level bisection; 0.3 with canonical-form weights, which lose elsewhere:
-    # hinfdesign.synthesis.lmi.design). The issue's 1e-3 is NOT met here; this guards the level reached (a
-    # stabilising controller within 5 times the optimum).
-    problem = mixed_sensitivity_problem(SP_PLANT, w1=f"(s/{1.5 ** 0.5!r}+10)^2/(s+1e-3)^2", w2="1")
-    _check(problem, 2.2082770846, below=1e-4, above=4.0)
+    # Reference 2.2082770846 (studies.bench.synthesis_suite, 2-Riccati bisection), trusted to 1e-4: the bracket
+    # moves by 3e-5 with the coefficients' rounding, so the suite's expanded coefficients and the factored
+    # expression are both checked. Without W1's states measured (hinfdesign.synthesis.lmi.weight_states)
+    # Clarabel's minimum stopped at 4.8 times the reference and the certified gamma at 3.8 times; measured
+    # 1.9e-5 (expanded) and 2.1e-5 (factored) above.
+    reference = next(p for p in REFERENCE_PROBLEMS if p.name == "pc_robust_siso_design2_s_ks")
+    factored = mixed_sensitivity_problem(SP_PLANT, w1=f"(s/{1.5 ** 0.5!r}+10)^2/(s+1e-3)^2", w2="1")
+    for problem in (suite_problem(reference), factored):
+        result = _check(problem, reference.reference_gamma, below=1e-4)
+        assert result.options["formulation"] == "measured W1 states"
 
 
 def test_rhp_zero_and_pole_biproper_plant_reaches_the_interpolation_optimum():
@@ -70,3 +73,14 @@ def test_unstable_strictly_proper_plant_s_ks():
     # [1.8251998533, 1.8251998542]). Measured 1.5e-4 above.
     problem = mixed_sensitivity_problem("1/((s-1)*(0.1*s+1))", w1=SP_W1, w2="0.1")
     _check(problem, 1.8251998542)
+
+
+def test_unstable_plant_s_ks_t_falls_back_to_balanced_weights():
+    # G = 1/((s-1)(0.1s+1)), W1 = (s/1.5+10)/(s+1e-3), W2 = 0.1, W3 = (s+5)/(0.01s+50) (pole at 5000 rad/s):
+    # reference 1.8314630572 (studies.bench.synthesis_suite, bracket [1.8314630563, 1.8314630572]). With W1's
+    # states measured the reconstructions certify 5.4e-3 above the LMI's minimum, so the balanced formulation is
+    # tried (hinfdesign.synthesis.lmi.design); measured 1.5e-4 above.
+    reference = next(p for p in REFERENCE_PROBLEMS if p.name == "plant_unstable_s_ks_t")
+    result = _check(suite_problem(reference), reference.reference_gamma, below=1e-5)
+    assert result.options["formulations"] == ("measured W1 states", "balanced weights")
+    assert result.options["formulation"] == "balanced weights"
