@@ -112,15 +112,19 @@ _SCALE_STEP = 3.0
 _SCALE_EXTENSIONS = 2
 # No further scale once the certified gamma is this close above an exact lower bound, or within
 # [1 - _GAP_FLOOR, 1 + _GAP_STOP] times the smallest LMI minimum (module docstring). Measured on the reference
-# suite (studies.bench.synthesis_suite): the gap stop halves the median time (1.6 s to 0.9 s CPU) and keeps every
-# problem within 1e-3 of its reference; without the floor, an LMI minimum 1e-2 too high stopped one problem at
-# 8.5e-3 above its reference.
+# suite (studies.bench.synthesis_suite), back to back: median LMI time 1.6 s CPU for the balanced formulation
+# alone without this stop, 1.0 s for both formulations with it, every problem within 1e-3 of its reference but
+# the infimum of the paper's b = 2.5 omega_a (2.7e-3, unchanged); without the floor, an LMI minimum 1e-2 too
+# high stopped one problem at 8.5e-3 above its reference.
 _STOP_RTOL = 1e-4
 _GAP_STOP = 1e-4
 _GAP_FLOOR = 1e-5
 # The next formulation is tried only while the certified gamma is further than this from the smallest LMI
-# minimum, above (a reconstruction lost accuracy) or below (the LMI's minimum is inaccurate).
-_FALLBACK_GAP = 1e-3
+# minimum, above (a reconstruction lost accuracy) or below (the LMI's minimum is inaccurate). Measured on the
+# suite: RobustAndOptimalControl.jl's DC servo ends 6.9e-5 above that minimum (9.9e-5 above its reference) in
+# the first formulation and 5.2e-5 above the reference after the fallback; no other result changes between
+# 1e-3 and this value.
+_FALLBACK_GAP = 5e-5
 
 
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
@@ -172,7 +176,7 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     solve_seconds = time.perf_counter() - t0
     if not run.solutions:
         raise run.failures[-1]
-    stable = {k: v for k, v in run.certified.items() if np.isfinite(v[0])}
+    stable = {k: v for k, v in run.certified.items() if np.isfinite(v[0]) and v[2] in run.solutions}
     if not stable:
         plant, solution = next(iter(run.solutions.values()))
         raise SolverError(f"the LMI was solved (gamma {solution.solver_gamma:.6g} on the epsilon-shifted plant) but "
@@ -341,7 +345,7 @@ def _certification_problem(problem: MixedSensitivityProblem, omega0: float, note
 
 def lmi_epsilon_sweep(problem: MixedSensitivityProblem, epsilons=(1e-1, 1e-2, 1e-3, 1e-4), *,
                       backoff: float = DEFAULT_BACKOFF) -> tuple[SynthesisResult, ...]:
-    """One LMI design per epsilon, for the epsilon -> 0 convergence table; a failed solve is skipped with a warning."""
+    """One LMI design per epsilon (epsilon -> 0 convergence); a failed solve is skipped with a warning."""
     out = []
     for eps in epsilons:
         try:

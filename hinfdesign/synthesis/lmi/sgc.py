@@ -8,7 +8,9 @@ Laub et al. (1987) for the balancing of two Gramian-like matrices; Parlett
 and Reinsch (1969) for diagonal balancing (LAPACK gebal).
 
 The LMI itself is written out in :mod:`hinfdesign.synthesis.lmi.design`. This
-module solves it for a generalized plant with D22 = 0 in three steps:
+module solves it for a generalized plant with D22 = 0 and one control input
+but any number of measurements (measured weight states are extra rows of C2,
+:mod:`hinfdesign.synthesis.lmi.weight_states`), in these steps:
 
 1. *Diagonal balancing of the system matrix* [[A, B], [C, 0]] (not A alone)
    and normalisation of z by its largest C1/D11 entry.
@@ -35,7 +37,7 @@ Every candidate controller (explicit SGC formulas and fixed-Lyapunov LMI, for
 each coordinate system, and the bisection's) is returned; the caller certifies each on the exact
 problem and keeps the best.
 
-Why (measured on the mixed-sensitivity case of issue 4, W1 = Eq. 20, W2 effort
+Why (measured on the paper's problem with W2 and W3, W1 = Eq. 20, W2 effort
 and W3 roll-off weights, omega0 = 202 rad/s, generalized plant of order 8):
 with A alone balanced, the companion realisations of W2 and W3 left C1
 entries from 2e-5 to 4e3 and Clarabel stopped with NumericalError at every

@@ -66,11 +66,12 @@ SOLVER_RTOL = 1e-6
 
 
 def test_mixed_sensitivity_lmi_and_youla_bracket_the_optimum():
-    # Measured (hinfdesign.synthesis.lmi.design docstring): Youla N=16 pole 15 certifies 0.21353, the LMI at
-    # epsilon = 1e-3 certifies 0.21251 and its shifted-problem minimum is 0.20953; T(0) = 1 gives 0.2.
+    # Measured: Youla N=16 pole 15 certifies 0.21264; the LMI at epsilon = 1e-3 certifies 0.21247 and its
+    # shifted-problem minimum is 0.20842 (the measured-W1 formulation's minimum, 0.271, is above its own
+    # certified 0.253, so the balanced formulation is tried: hinfdesign.synthesis.lmi.design); T(0) = 1 gives 0.2.
     # The shifted W1 is pointwise below W1 (|jw + e|^2 >= w^2) and a full-order LMI attains the shifted
     # optimum, so its minimum is a lower bound on the exact optimum (to solver accuracy), and every certified
-    # gamma an upper bound: the exact optimum lies in [0.2095, 0.2125].
+    # gamma an upper bound: the exact optimum lies in [0.2084, 0.2125].
     from hinfdesign.synthesis.youla.design import youla_synthesis
     problem = paper_problem(w2=MIXED_W2, w3=MIXED_W3)
     lmi = lmi_synthesis(problem, epsilon=1e-3)
@@ -82,7 +83,7 @@ def test_mixed_sensitivity_lmi_and_youla_bracket_the_optimum():
     assert bound * (1 - SOLVER_RTOL) <= shifted_min
     assert shifted_min <= youla.gamma * (1 + SOLVER_RTOL)
     assert shifted_min <= lmi.gamma * (1 + SOLVER_RTOL)
-    # agreement of the two certified designs: measured 0.5 %; 3 % is the bracket width measured above
+    # agreement of the two certified designs: measured 0.08 %; 3 % covers the bracket width measured above (2 %)
     assert lmi.gamma == pytest.approx(youla.gamma, rel=3e-2)
     assert min(lmi.gamma, youla.gamma) <= shifted_min * 1.03
 
