@@ -8,6 +8,9 @@ relative unless stated. A certified gamma is the norm of a stabilising controlle
 the optimum by more than the reference's own accuracy.
 """
 
+import warnings
+
+import pytest
 
 from hinfdesign.synthesis.lmi.design import lmi_synthesis
 from hinfdesign.synthesis.problem import mixed_sensitivity_problem
@@ -84,3 +87,20 @@ def test_unstable_plant_s_ks_t_falls_back_to_balanced_weights():
     result = _check(suite_problem(reference), reference.reference_gamma, below=1e-5)
     assert result.options["formulations"] == ("measured W1 states", "balanced weights")
     assert result.options["formulation"] == "balanced weights"
+
+
+# The whole suite (-m reference_suite): 1e-3 above the reference; above an infimum, approached only as a controller
+# pole escapes to infinity, the issue's 1e-2 for infima (the paper's b = 2.5 omega_a: measured 2.7e-3). Below: a
+# peer's Riccati bracket is trusted to 1e-5, an interpolation optimum to the certificate's accuracy (1e-8 kept).
+SUITE_ABOVE = {"attained": ACCEPTANCE, "peer": ACCEPTANCE, "infimum": 1e-2}
+SUITE_BELOW = {"attained": 1e-8, "infimum": 1e-8, "peer": 1e-5}
+
+
+@pytest.mark.reference_suite
+@pytest.mark.parametrize("name", [p.name for p in REFERENCE_PROBLEMS])
+def test_default_lmi_on_the_whole_reference_suite(name):
+    reference = next(p for p in REFERENCE_PROBLEMS if p.name == name)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        _check(suite_problem(reference), reference.reference_gamma, below=SUITE_BELOW[reference.reference_kind],
+               above=SUITE_ABOVE[reference.reference_kind])
