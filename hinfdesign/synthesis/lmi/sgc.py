@@ -8,7 +8,9 @@ Laub et al. (1987) for the balancing of two Gramian-like matrices; Parlett
 and Reinsch (1969) for diagonal balancing (LAPACK gebal).
 
 The LMI itself is written out in :mod:`hinfdesign.synthesis.lmi.design`. This
-module solves it for a generalized plant with D22 = 0 in three steps:
+module solves it for a generalized plant with D22 = 0 and one control input
+but any number of measurements (measured weight states are extra rows of C2,
+:mod:`hinfdesign.synthesis.lmi.weight_states`), in these steps:
 
 1. *Diagonal balancing of the system matrix* [[A, B], [C, 0]] (not A alone)
    and normalisation of z by its largest C1/D11 entry.
@@ -35,7 +37,7 @@ Every candidate controller (explicit SGC formulas and fixed-Lyapunov LMI, for
 each coordinate system, and the bisection's) is returned; the caller certifies each on the exact
 problem and keeps the best.
 
-Why (measured on the mixed-sensitivity case of issue 4, W1 = Eq. 20, W2 effort
+Why (measured on the paper's problem with W2 and W3, W1 = Eq. 20, W2 effort
 and W3 roll-off weights, omega0 = 202 rad/s, generalized plant of order 8):
 with A alone balanced, the companion realisations of W2 and W3 left C1
 entries from 2e-5 to 4e3 and Clarabel stopped with NumericalError at every
@@ -166,8 +168,9 @@ class _SgcProgram:
         n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
         self.x = x = cp.Variable((n, n), symmetric=True)
         self.y = y = cp.Variable((n, n), symmetric=True)
-        self.ah, self.bh = ah, bh = cp.Variable((n, n)), cp.Variable((n, b2.shape[1]))
-        self.ch, self.dh = ch, dh = cp.Variable((c2.shape[0], n)), cp.Variable((b2.shape[1], c2.shape[0]))
+        nu, ny = b2.shape[1], c2.shape[0]
+        self.ah, self.bh = ah, bh = cp.Variable((n, n)), cp.Variable((n, ny))
+        self.ch, self.dh = ch, dh = cp.Variable((nu, n)), cp.Variable((nu, ny))
         self.gamma = gamma = cp.Variable()
         m11 = a @ x + x @ a.T + b2 @ ch + (b2 @ ch).T
         m21 = ah + (a + b2 @ dh @ c2).T
@@ -369,16 +372,17 @@ def _fixed_lyapunov_controller(plant: GeneralizedPlant, xv, yv) -> StateSpaceMat
     import cvxpy as cp
     a, b1, b2, c1, c2, d11, d12, d21 = _matrices(plant)
     n, nz, nw = a.shape[0], c1.shape[0], b1.shape[1]
+    nu, ny = b2.shape[1], c2.shape[0]
     x_inv = np.linalg.inv(xv)
     e = yv - x_inv
     e = 0.5 * (e + e.T)
     p = np.block([[yv, e], [e, e]])
-    theta = cp.Variable((n + 1, n + 1))
+    theta = cp.Variable((n + nu, n + ny))
     gamma = cp.Variable()
     zero = np.zeros((n, n))
     a0 = np.block([[a, zero], [zero, zero]])
-    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, 1))]])
-    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((1, n))]])
+    bt = np.block([[zero, b2], [np.eye(n), np.zeros((n, nu))]])
+    ct = np.block([[zero, np.eye(n)], [c2, np.zeros((ny, n))]])
     b0 = np.vstack([b1, np.zeros((n, nw))])
     d21t = np.vstack([np.zeros((n, nw)), d21])
     c0 = np.hstack([c1, np.zeros((nz, n))])
