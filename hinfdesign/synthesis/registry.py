@@ -12,10 +12,10 @@ on the exact problem, independently of the solver.
 - ``"lmi"``: full-order LMI synthesis (Gahinet and Apkarian 1994);
 - ``"riccati"``: python-control's ``hinfsyn`` on the regularised problem;
 - ``"auto"``: the closed form where it applies (the paper's problem with
-  b = 3 omega_a); else Youla with its default warm start (the problem basis,
-  restarted centred at the LMI design when the basis has not converged) and
-  Riccati beside it, and the certified best; ``methods_tried`` lists each
-  with its certified gamma or why it failed.
+  b = 3 omega_a); else Youla with its default warm start, which runs Riccati
+  (and the problem's own basis and LMI while the basis has not converged)
+  and keeps each design as a candidate (:mod:`hinfdesign.synthesis.youla.starts`);
+  ``methods_tried`` lists each start with its certified gamma or why it failed.
 """
 
 from __future__ import annotations
@@ -74,33 +74,13 @@ def _youla(problem, **options):
 def _auto(problem, **options):
     import dataclasses
 
-    from hinfdesign.errors import JointDesignError
-
     if problem.paper is not None and not options and abs(problem.paper.b / problem.paper.omega_a - 3.0) <= 1e-12:
         return dataclasses.replace(_analytic(problem), methods_tried=("analytic",))
-    results, tried, failure = [], [], None
-    try:
-        youla = _youla(problem, **options)  # first: the user's Youla options are refused before anything runs
-    except InvalidArgumentError:
-        raise
-    except (JointDesignError, ArithmeticError, ValueError) as exc:
-        tried.append(f"youla: failed ({type(exc).__name__})")
-        failure = exc
-    else:
-        results.append(youla)
-        centre = youla.options.get("centred_at")
-        tried.append(f"{youla.method}: {youla.gamma:.10g}" + (f" (centred at the {centre} design)" if centre else ""))
-    try:
-        riccati = synthesize(problem, method="riccati")
-    except (JointDesignError, ArithmeticError, RuntimeError, ValueError) as exc:
-        tried.append(f"riccati: failed ({type(exc).__name__})")  # an SB10AD arithmetic error included
-    else:
-        results.append(riccati)
-        tried.append(f"riccati: {riccati.gamma:.10g}")
-    if not results:
-        raise failure
-    best = min(results, key=lambda r: r.gamma)
-    return dataclasses.replace(best, methods_tried=tuple(tried))
+    # Youla's default warm start runs Riccati (and LMI when its basis does not converge) itself and
+    # keeps their designs as Q = 0, so its result is the certified best; its record lists every start
+    result = _youla(problem, **options)
+    return dataclasses.replace(result, methods_tried=tuple(result.options.get("starts") or ())
+                               + (f"{result.method}: {result.gamma:.10g}",))
 
 
 _COMPOSED = {"auto": _auto, "analytic": _analytic}

@@ -7,7 +7,9 @@ rank and no imaginary-axis zeros of [A - jwI, B1; C2, D21]).
 The paper's problem violates all of these (D12 = 0, the plant's double
 integrator is not driven by w, the weight's integrators are not stabilisable),
 so it is regularised: the imaginary-axis poles of the plant *and* the weights
-move to -epsilon omega0, and z = rho u is appended. The controller is
+move to -epsilon omega0, and z = rho u is appended where D12 would otherwise
+be rank deficient (by default only there, and as a retry when the problem
+without it fails an assumption or the loop shift). The controller is
 certified on the exact problem. hinfsyn starts its gamma iteration at 1e100
 and can hang or abort the interpreter, so it runs in a child process under a
 time limit; a timeout, crash or exception becomes a :class:`SolverError`.
@@ -43,6 +45,8 @@ __all__ = ["riccati_synthesis", "DEFAULT_EPSILON", "DEFAULT_RHO"]
 
 DEFAULT_EPSILON = 1e-3
 DEFAULT_RHO = 1e-3
+# D12 (scaled) counts as full rank above this; then no rho u is appended by default.
+_D12_RANK_TOL = 1e-12
 
 
 def _child(matrices, queue) -> None:  # runs in the subprocess
@@ -78,7 +82,7 @@ def _hinfsyn_with_time_limit(system: control.StateSpace, timeout: float):
     return payload, gamma
 
 
-def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON, rho: float = DEFAULT_RHO,
+def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON, rho: float | None = None,
                       timeout: float = 30.0, reduction_rtol: float = 1e-4) -> SynthesisResult:
     """control.hinfsyn on the regularised problem (module docstring), certified on the exact one.
 
@@ -86,8 +90,11 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
     ----------
     epsilon : float
         Shift of every imaginary-axis pole (plant and weights), relative to omega0.
-    rho : float
-        Control penalty z = rho u on the scaled control (D12 full rank).
+    rho : float, optional
+        Control penalty z = rho u on the scaled control (D12 full rank). By default none when
+        D12 already has full rank (a biproper W2, or W3 on a biproper plant), else 1e-3: a
+        penalty the problem does not ask for moves the optimum (three times the optimum on a
+        lightly damped S/KS problem whose scaled D12 is small).
     timeout : float
         Seconds allowed for hinfsyn in its subprocess.
 
@@ -100,13 +107,34 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
         On timeout, crash or an exception of hinfsyn, or when its controller does not
         stabilise the exact (unregularised) loop.
     """
-    rho = require_positive("rho", rho)
     timeout = require_positive("timeout", timeout)
     if not np.isfinite(timeout):
         raise InvalidArgumentError("timeout", timeout, "a finite number of seconds")
+    if rho is None:
+        plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True)
+        penalties = [0.0, DEFAULT_RHO] if np.max(np.abs(plant.d12), initial=0.0) > _D12_RANK_TOL else [DEFAULT_RHO]
+    else:
+        penalties = [require_positive("rho", rho)]
+    for penalty in penalties:
+        try:
+            # without the penalty, hinfsyn (SB10AD) judges the assumptions itself: the grid check of
+            # hinfdesign.synthesis.assumptions flags near-axis zeros of weights with poles at 1e-3 rad/s
+            # (S&P Example 2.11) that SB10AD solves; its controller is certified either way
+            return _solve(problem, epsilon=epsilon, rho=penalty, timeout=timeout, reduction_rtol=reduction_rtol,
+                          check=penalty > 0.0)
+        except (InvalidArgumentError, SolverError):
+            # without the penalty, SB10AD or the loop shift's well-posedness can fail where z = rho u
+            # restores it
+            if penalty == penalties[-1]:
+                raise
+
+
+def _solve(problem, *, epsilon: float, rho: float, timeout: float, reduction_rtol: float,
+           check: bool = True) -> SynthesisResult:
     plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True, rho=rho)
     shifted = plant.loop_shifted()
-    require_hinf_assumptions(shifted.state_space())
+    if check:
+        require_hinf_assumptions(shifted.state_space())
     t0 = time.perf_counter()
     (ak, bk, ck, dk), gamma = _hinfsyn_with_time_limit(shifted.state_space(), timeout)
     solve_seconds = time.perf_counter() - t0

@@ -17,14 +17,14 @@ Q = c_0 + sum_k c_{k+1} phi_k(s) in an orthonormal basis: by default the
 problem basis of :mod:`hinfdesign.synthesis.youla.basis` (the factors' and
 weights' poles, mirrored plant zeros, a warm-start controller's closed-loop
 poles and log-spaced scales), grown one level at a time until the certified
-gamma improves by less than ``_LEVEL_RTOL``; each level contains the previous
+gamma improves by less than 1e-5; each level contains the previous
 one, and the best certified design over the levels is returned. Warm start:
 the factors can instead be centred at a stabilising controller C0
 (:mod:`hinfdesign.numerics.central_factorization`), so that Q = 0 is C0 and the
-result is never worse than it; by default, when the last level still improved
-the certified gamma by more than ``_RESTART_RTOL`` (the basis has not
-converged), the levels are run again centred at the LMI design and the better
-design is kept. With
+result is never worse than it; by default the levels run centred at the
+Riccati design, then over the problem's own factors and centred at the LMI
+design while the basis has not converged
+(:mod:`hinfdesign.synthesis.youla.starts`). With
 ``basis_size`` or ``basis_pole`` given, one Laguerre basis
 (:mod:`hinfdesign.numerics.laguerre`). Two convex programs give c (Clarabel):
 
@@ -90,13 +90,7 @@ MAX_BASIS_SIZE = 64
 BASIS_POLE_RANGE = (1e-4, 1e4)
 # Highest level of the automatic problem basis (hinfdesign.synthesis.youla.basis).
 DEFAULT_MAX_LEVEL = 2
-# The automatic basis stops growing when a level improves the certified gamma by less than this (relative).
-_LEVEL_RTOL = 1e-5
-# A last level that still improved by more than this (relative) leaves the basis unconverged: warm_start="auto"
-# then restarts centred at the LMI design (a truncation error shrinking ten-fold per level, or a problem whose
-# constant part must cancel |W1(0)| = 1e8 to eight digits, is not worth more levels).
-_RESTART_RTOL = 1e-3
-WARM_STARTS = ("auto", "lmi", "none")
+WARM_STARTS = ("auto", "riccati", "lmi", "none")
 _MAX_CUTS = 12
 # Decades beyond the corner frequencies of the dense grid that locates the design's local maxima.
 _DENSE_EXTRA_DECADES = 4.0
@@ -367,84 +361,6 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
                          solve_seconds=seconds, lmi_states=found.lmi_states)
 
 
-def _warm_start_certificate(problem, controller):
-    """The certificate of ``controller`` on the problem if it stabilises the plant, else None."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        cert = certify(problem, controller)
-    return cert if cert.closed_loop_stable and math.isfinite(cert.gamma) else None
-
-
-@dataclass(frozen=True)
-class _Growth:
-    """The best design over the levels of the automatic basis, the levels' record and whether it converged."""
-
-    best: BasisSolution
-    levels: tuple
-    converged: bool
-    factorization: CoprimeFactorization
-
-
-def _grow_basis(problem, base, *, warm_start, max_level: int, solve: dict) -> _Growth:
-    """Solve over the problem basis level by level (module docstring), centred at ``warm_start`` if given.
-
-    With a stabilising ``warm_start`` the factors are centred at it
-    (:func:`~hinfdesign.numerics.central_factorization.factorization_about`), so Q = 0 is that
-    controller, the design to beat; a level whose program fails then keeps the best so far.
-    """
-    from hinfdesign.synthesis.problem import problem_frequencies
-    from hinfdesign.synthesis.youla.basis import problem_basis
-
-    notes = solve["notes"]
-    fact, warm, warm_certificate = base, (), None
-    if warm_start is not None:
-        warm_certificate = _warm_start_certificate(problem, warm_start)
-        if warm_certificate is None:
-            raise InvalidArgumentError("warm_start", "a controller that does not stabilise the plant",
-                                       "a stabilising controller (e.g. a Riccati or LMI design)")
-        from hinfdesign.numerics.central_factorization import factorization_about
-        warm = tuple(warm_certificate.closed_loop_poles)
-        fact = factorization_about(base, warm_start)
-    frequencies_x = np.asarray(problem_frequencies(problem.plant, list(problem.weights().values()))) / problem.omega0
-    best, previous, levels, converged = None, math.inf, [], False
-    for level in range(max_level + 1):
-        basis = problem_basis(problem, base, level, warm_start_poles=warm, frequencies_x=frequencies_x)
-        if best is None and warm_certificate is not None:
-            best = BasisSolution(basis=basis, coefficients=np.zeros(basis.dimension),
-                                 certified_gamma=warm_certificate.gamma, solver_gamma=math.nan,
-                                 status="warm start", history=(), solve_seconds=0.0)
-        try:
-            found = _solve_on_basis(problem, fact, basis, cuts=None if best is None else best.grid_x, **solve)
-        except SolverError as exc:
-            if best is None:
-                raise
-            notes.append(f"level {level} of the problem basis was not solved ({exc.status}): the best design "
-                         "of the smaller basis (or the warm start) is kept")
-            break
-        levels.append({"level": level, "basis_size": basis.size, "certified_gamma": found.certified_gamma,
-                       "solver_gamma": found.solver_gamma})
-        if best is None or found.certified_gamma < best.certified_gamma:
-            best = found
-        if math.isfinite(previous) and found.certified_gamma > previous * (1.0 - _LEVEL_RTOL):
-            converged = True
-            break
-        converged = max_level == 0 or (math.isfinite(previous)
-                                       and found.certified_gamma > previous * (1.0 - _RESTART_RTOL))
-        previous = min(previous, found.certified_gamma)
-    return _Growth(best=best, levels=tuple(levels), converged=converged, factorization=fact)
-
-
-def _lmi_warm_start(problem, notes: list):
-    """The LMI design's controller for a centred restart, or None (with a note) if LMI fails."""
-    from hinfdesign.errors import JointDesignError
-    from hinfdesign.synthesis.lmi.design import lmi_synthesis
-    try:
-        return lmi_synthesis(problem).controller
-    except (JointDesignError, ArithmeticError, ValueError) as exc:
-        notes.append(f"the LMI warm start failed ({type(exc).__name__}); the problem basis alone is used")
-        return None
-
-
 def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "socp",
                     basis_size: int | None = None, basis_pole: float | None = None,
                     coprime_pole: float | None = None, grid_points: int = 200, max_cuts: int = _MAX_CUTS,
@@ -473,14 +389,14 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         Relative gamma back-off of the KYP formulation before minimising trace(P).
     reduction_rtol : float
         Balanced-truncation tolerance of the reduced controller.
-    warm_start : {"auto", "lmi", "none"} or control.StateSpace or control.TransferFunction
-        A stabilising controller (e.g. Riccati's or LMI's) at which the parameterisation is
-        centred (Q = 0 is that controller, so the result is never worse than it); ``"lmi"``
-        centres it at :func:`~hinfdesign.synthesis.lmi.design.lmi_synthesis`'s design;
-        ``"auto"`` (automatic basis only): the problem's own factors first and, when the
-        basis levels have not converged (the last level still improved by more than 1e-3),
-        again centred at the LMI design, keeping the better; ``"none"``: the problem's own
-        factors only.
+    warm_start : {"auto", "riccati", "lmi", "none"} or control.StateSpace or control.TransferFunction
+        A stabilising controller at which the parameterisation is centred (Q = 0 is that
+        controller, so the result is never worse than it); ``"riccati"`` and ``"lmi"`` centre
+        it at that method's design; ``"auto"``: the sequence of
+        :mod:`hinfdesign.synthesis.youla.starts` (Riccati-centred, then the problem's own
+        factors and LMI-centred while the basis has not converged), the best kept;
+        ``"none"``: the problem's own factors only. Automatic basis only; with
+        ``basis_size`` or ``basis_pole``, "auto" means "none".
     max_level : int
         Highest level of the automatic basis (0 to 6).
 
@@ -514,7 +430,7 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
     notes: list[str] = []
     solve = dict(formulation=formulation, grid_points=grid_points, max_cuts=max_cuts, backoff=backoff,
                  coprime_pole=coprime_pole, notes=notes)
-    levels, centred_at = [], None
+    levels, centred_at, tried = [], None, ()
     fact = base
     if basis_size is not None or basis_pole is not None:
         if not isinstance(warm_start, str):
@@ -523,31 +439,11 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         basis = _scaled_basis(problem, DEFAULT_BASIS_SIZE if basis_size is None else basis_size, basis_pole)
         best = _solve_on_basis(problem, fact, basis, **solve)
     else:
-        first = None if warm_start in ("auto", "none", "lmi") else warm_start
-        if warm_start == "lmi":
-            first = _lmi_warm_start(problem, notes)
-            centred_at = None if first is None else "LMI"
-        elif first is not None:
-            centred_at = "warm-start"
-        try:
-            growth = _grow_basis(problem, base, warm_start=first, max_level=max_level, solve=solve)
-        except SolverError as exc:
-            if warm_start != "auto":
-                raise
-            growth, failure = None, exc
-        if warm_start == "auto" and (growth is None or not growth.converged):
-            centre = _lmi_warm_start(problem, notes)
-            if centre is not None:
-                try:
-                    again = _grow_basis(problem, base, warm_start=centre, max_level=max_level, solve=solve)
-                except (SolverError, InvalidArgumentError) as exc:
-                    notes.append(f"the restart centred at the LMI design failed ({exc})")
-                else:
-                    if growth is None or again.best.certified_gamma < growth.best.certified_gamma:
-                        growth, centred_at = again, "LMI"
-        if growth is None:
-            raise failure
-        best, levels, fact = growth.best, list(growth.levels), growth.factorization
+        from hinfdesign.synthesis.youla.starts import automatic_design
+        design = automatic_design(problem, base, warm_start=warm_start, max_level=max_level, solve=solve,
+                                  solve_on_basis=_solve_on_basis)
+        best, levels, fact, centred_at, tried = (design.growth.best, list(design.growth.levels),
+                                                 design.growth.factorization, design.centred_at, design.tried)
     basis = best.basis
     solver_gamma = best.solver_gamma
     controller = youla_controller(fact, basis, best.coefficients)
@@ -559,7 +455,7 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
                                "omega0": omega0, "grid_points": grid_points,
                                "backoff": backoff if formulation == "kyp" else None, "lmi_states": best.lmi_states,
                                "coefficients": best.coefficients, "levels": levels,
-                               "centred_at": centred_at},
+                               "centred_at": centred_at, "starts": list(tried)},
                            history=best.history, notes=notes, reduction_rtol=reduction_rtol)
     if notes and solver_gamma > 0 and abs(result.gamma / solver_gamma - 1) > _INACCURATE_GAP:
         warnings.warn(notes[0] + f" (solver gamma {solver_gamma:.8g}, certified {result.gamma:.8g})",

@@ -28,8 +28,8 @@ PAPER_RTOL = 1e-6
 # RHP zero, RHP zero and pole, T only, an unstable plant's S/KS problem against a peer value, the paper's family.
 SUBSET = ("interp_rhp_zero_biproper_s", "interp_rhp_zero_pole_biproper_s", "interp_rhp_pole_t_only",
           "plant_unstable_s_ks", "paper_b_5omega_a_at_omega_a_15")
-# auto's warm-started basis contains the default one, so it is no worse up to the cutting planes' stopping
-# tolerance (grid optimum and certificate agree to ~1e-8; 1e-6 kept).
+# auto is Youla with its default warm start (plus the closed form on the paper problem), so no worse up to the
+# cutting planes' stopping tolerance (grid optimum and certificate agree to ~1e-8; 1e-6 kept).
 AUTO_RTOL = 1e-6
 BY_NAME = {p.name: p for p in REFERENCE_PROBLEMS}
 

@@ -40,3 +40,20 @@ def test_parasitic_mode_no_longer_makes_a_stable_loop_certify_as_unstable():
     # controller); residualising a mode at 1e6 omega0 changes the level by O(omega_peak/(1e6 omega0)) times the
     # controller's high-frequency gain: measured 1.7e-5 relative, bounded here by 1e-4
     assert result.gamma <= result.solver_gamma * (1 + 1e-4)
+
+
+def test_no_control_penalty_where_d12_has_full_rank():
+    # Lightly damped S/KS problem of the reference suite (W2 = 0.1, so D12 has full rank): without a penalty
+    # hinfsyn's design certifies at the suite's peer value (2-Riccati bisection); z = 1e-3 u on the scaled
+    # control moves the optimum to more than three times it.
+    import warnings
+    from studies.bench.synthesis_suite import REFERENCE_PROBLEMS, suite_problem
+    reference = next(p for p in REFERENCE_PROBLEMS if p.name == "plant_lightly_damped_s_ks")
+    problem = suite_problem(reference)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        default = riccati_synthesis(problem)
+        penalised = riccati_synthesis(problem, rho=1e-3)
+    assert default.options["rho"] == 0.0
+    assert abs(default.gamma / reference.reference_gamma - 1) <= 1e-4
+    assert penalised.gamma > 3 * reference.reference_gamma

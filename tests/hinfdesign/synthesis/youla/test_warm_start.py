@@ -25,24 +25,29 @@ def _quiet(function, *args, **kwargs):
 
 
 def test_centred_design_is_never_worse_than_its_centre():
-    # The Riccati design of the unstable-plant S/KS problem is 1.4 times the optimum (suite reference).
+    # A Riccati design with a control penalty the problem does not ask for (rho = 1e-3) is 2.4 times the
+    # optimum of the unstable-plant S/KS problem (suite reference): a poor but stabilising centre.
     reference = BY_NAME["plant_unstable_s_ks"]
     problem = suite_problem(reference)
-    centre = _quiet(synthesize, problem, method="riccati")
+    centre = _quiet(synthesize, problem, method="riccati", rho=1e-3)
+    assert centre.gamma > 2 * reference.reference_gamma
     result = _quiet(youla_synthesis, problem, warm_start=centre.controller, max_level=1)
     assert result.closed_loop_stable
     assert result.gamma <= centre.gamma * (1 + 1e-9)
-    assert result.options["centred_at"] == "warm-start"
+    assert result.gamma / reference.reference_gamma - 1 <= 1e-4
+    assert result.options["centred_at"] == "warm start"
 
 
-def test_auto_restarts_centred_at_lmi_when_the_basis_does_not_converge():
+def test_auto_keeps_a_centred_design_when_the_problem_basis_fails():
     # DC servo of RobustAndOptimalControl.jl, |W1(0)| = 1e8: the problem basis alone stays ~16 times above
-    # the peer's value; centred at the LMI design the default meets the suite's 1e-4.
+    # the peer's value; centred at the Riccati or LMI design the default meets the suite's 1e-4.
     reference = BY_NAME["rac_hinf_example_dc_servo_shifted_s_ks"]
     result = _quiet(youla_synthesis, suite_problem(reference))
     assert result.closed_loop_stable
-    assert result.options["centred_at"] == "LMI"
+    assert result.options["centred_at"] in ("riccati", "lmi")
     assert abs(result.gamma / reference.reference_gamma - 1) <= 1e-4
+    basis_alone = [s for s in result.options["starts"] if s.startswith("youla (problem basis)")]
+    assert basis_alone and float(basis_alone[0].split(": ")[1]) > 10 * reference.reference_gamma
 
 
 @pytest.mark.parametrize("warm_start, match", [
