@@ -31,13 +31,12 @@ which satisfies it exactly (at the price of n states that cancel in C0).
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.coprime import CoprimeFactorization
-from hinfdesign.numerics.polynomials import scale_polynomial, tf_coefficients, trim
+from hinfdesign.numerics.polynomials import geometric_mean_magnitude, scale_polynomial, tf_coefficients, trim
 
 __all__ = ["factorization_about"]
 
@@ -46,18 +45,9 @@ _BEZOUT_RTOL = 1e-8
 
 
 def _root_groups(roots: np.ndarray) -> list[tuple[complex, ...]]:
-    """Real roots alone and complex roots as conjugate pairs (the member with Im > 0 first)."""
-    groups, pending = [], sorted((complex(r) for r in roots if r.imag < 0), key=abs)
-    for r in roots:
-        r = complex(r)
-        if r.imag > 0:
-            mate = min(pending, key=lambda q: abs(q - r.conjugate()), default=None)
-            if mate is not None:
-                pending.remove(mate)
-            groups.append((r, r.conjugate()))
-        elif r.imag == 0:
-            groups.append((complex(r.real),))
-    return groups
+    """Real roots alone and complex roots as conjugate pairs (one group per pair, from its Im > 0 member)."""
+    return [(complex(r), complex(r).conjugate()) if r.imag > 0 else (complex(r.real),)
+            for r in roots if r.imag >= 0]
 
 
 def _split(chi_roots: np.ndarray, targets: np.ndarray, degree: int):
@@ -133,5 +123,5 @@ def factorization_about(factorization: CoprimeFactorization, controller) -> Copr
     else:
         raise InvalidArgumentError("warm_start", "its closed-loop polynomial",
                                    "a controller for which x d + y n = f h holds to 1e-8 (relative)")
-    pole = math.exp(float(np.mean(np.log(np.abs(poles))))) if poles.size else fact.coprime_pole
-    return dataclasses.replace(fact, f=trim(f), h=trim(h), x=trim(x), y=trim(y), coprime_pole=pole)
+    return dataclasses.replace(fact, f=trim(f), h=trim(h), x=trim(x), y=trim(y),
+                               coprime_pole=geometric_mean_magnitude(poles))

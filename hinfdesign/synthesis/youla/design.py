@@ -76,6 +76,7 @@ from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_choice
 from hinfdesign.synthesis.youla.kyp import solve_kyp
 from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
+from hinfdesign.synthesis.youla.starts import WARM_STARTS, automatic_design
 
 __all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_synthesis", "default_basis_pole",
            "FORMULATIONS", "MAX_BASIS_SIZE", "BASIS_POLE_RANGE"]
@@ -90,7 +91,6 @@ MAX_BASIS_SIZE = 64
 BASIS_POLE_RANGE = (1e-4, 1e4)
 # Highest level of the automatic problem basis (hinfdesign.synthesis.youla.basis).
 DEFAULT_MAX_LEVEL = 2
-WARM_STARTS = ("auto", "riccati", "lmi", "none")
 _MAX_CUTS = 12
 # Decades beyond the corner frequencies of the dense grid that locates the design's local maxima.
 _DENSE_EXTRA_DECADES = 4.0
@@ -253,8 +253,8 @@ def youla_controller(factorization: CoprimeFactorization, basis: LaguerreBasis, 
     ah, bh, ch, dh = realize_common_denominator([fact.y, fact.x], fact.h)
     if ah.size:
         # diagonal balancing of the companion form: a central factorisation's h has roots spanning decades
-        _, (scaling, _) = scipy.linalg.matrix_balance(ah, permute=False, separate=True)
-        ah, bh, ch = ah * (1.0 / scaling)[:, None] * scaling[None, :], bh / scaling[:, None], ch * scaling[None, :]
+        ah, (scaling, _) = scipy.linalg.matrix_balance(ah, permute=False, separate=True)
+        bh, ch = bh / scaling[:, None], ch * scaling[None, :]
     af, bf, cf, df = realize_common_denominator([fact.d, -fact.n], fact.f)
     nh, nq = ah.shape[0], aq.shape[0]
     a = scipy.linalg.block_diag(ah, aq, af)
@@ -439,11 +439,10 @@ def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "soc
         basis = _scaled_basis(problem, DEFAULT_BASIS_SIZE if basis_size is None else basis_size, basis_pole)
         best = _solve_on_basis(problem, fact, basis, **solve)
     else:
-        from hinfdesign.synthesis.youla.starts import automatic_design
         design = automatic_design(problem, base, warm_start=warm_start, max_level=max_level, solve=solve,
                                   solve_on_basis=_solve_on_basis)
-        best, levels, fact, centred_at, tried = (design.growth.best, list(design.growth.levels),
-                                                 design.growth.factorization, design.centred_at, design.tried)
+        best, levels, fact, centred_at, tried = (design.run.best, list(design.run.levels),
+                                                 design.run.factorization, design.centred_at, design.tried)
     basis = best.basis
     solver_gamma = best.solver_gamma
     controller = youla_controller(fact, basis, best.coefficients)

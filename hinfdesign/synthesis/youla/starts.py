@@ -33,7 +33,10 @@ import numpy as np
 from hinfdesign.errors import InvalidArgumentError, JointDesignError, SolverError
 from hinfdesign.synthesis.result import certify
 
-__all__ = ["automatic_design", "AutomaticDesign", "LEVEL_RTOL", "RESTART_RTOL"]
+__all__ = ["automatic_design", "AutomaticDesign", "WARM_STARTS", "LEVEL_RTOL", "RESTART_RTOL"]
+
+#: The named warm starts of :func:`~hinfdesign.synthesis.youla.design.youla_synthesis` (module docstring).
+WARM_STARTS = ("auto", "riccati", "lmi", "none")
 
 #: A level that improves the certified gamma by less than this (relative) ends a run.
 LEVEL_RTOL = 1e-5
@@ -55,7 +58,7 @@ class Run:
 class AutomaticDesign:
     """The best run of :func:`automatic_design`, what it was centred at, and every start tried."""
 
-    growth: Run
+    run: Run
     centred_at: str | None
     tried: tuple
 
@@ -173,4 +176,4 @@ def automatic_design(problem, base, *, warm_start, max_level: int, solve: dict, 
     if not runs:
         raise failure
     label, run = best_run()
-    return AutomaticDesign(growth=run, centred_at=label, tried=tuple(tried))
+    return AutomaticDesign(run=run, centred_at=label, tried=tuple(tried))
