@@ -35,5 +35,6 @@ CASES = {
     "compare": "compare --controllers hinf,pid",
 }
 
-#: Keys whose values depend on the machine's speed, or are prose; not compared.
-IGNORED_KEYS = frozenset({"seconds", "solve_seconds", "total_seconds", "summary"})
+#: Keys whose values depend on the machine's speed, or are prose, or (certified_by_reconstruction) are keyed by
+#: numbers a solver produced; not compared.
+IGNORED_KEYS = frozenset({"seconds", "solve_seconds", "total_seconds", "summary", "certified_by_reconstruction"})

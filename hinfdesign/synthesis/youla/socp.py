@@ -39,7 +39,7 @@ the optimum; in z the same program is solved to its tolerances
 previous round's optimum (the first round's by a loose solve on a quarter of
 the grid), so the solver's tolerances are relative to it, and they are
 tighter than Clarabel's usual ones (``_SOCP_TOLERANCE``; the usual ones
-when it does not reach them): the stop test compares t with the peak to 1e-9.
+when it does not reach them): the stop test compares t with the peak to 1e-8 (``_STOP_RTOL``).
 """
 
 from __future__ import annotations

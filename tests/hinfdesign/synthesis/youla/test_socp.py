@@ -8,7 +8,7 @@ import pytest
 from hinfdesign._convex import minimize_max_norm
 from hinfdesign.synthesis.problem import paper_problem
 from hinfdesign.synthesis.youla.design import youla_synthesis
-from hinfdesign.synthesis.youla.socp import _with_neighbours
+from hinfdesign.synthesis.youla.socp import _STOP_RTOL, _with_neighbours
 
 
 @pytest.mark.parametrize("tolerance", [1e-9, 1e-11])
@@ -33,10 +33,10 @@ def test_neighbour_cuts_are_log_midpoints_to_the_nearest_grid_points():
 
 
 def test_cutting_planes_stop_with_the_peak_on_the_grid_optimum():
-    # The stop test of the module docstring: the last round's dense-grid peak meets its t to 1e-9 (the grid
+    # The stop test of the module docstring: the last round's dense-grid peak meets its t to _STOP_RTOL (the grid
     # optimum is a lower bound on the basis optimum, the peak an upper bound), within the round limit.
     result = youla_synthesis(paper_problem(omega_a=15.0, b=2.5 * 15.0), basis_size=8)
     last = result.history[-1]
-    assert last["dense_peak"] <= last["solver_t"] * (1 + 1e-9)
+    assert last["dense_peak"] <= last["solver_t"] * (1 + _STOP_RTOL)
     assert len(result.history) <= 12
     assert result.gamma == pytest.approx(min(h["dense_peak"] for h in result.history), rel=1e-8)
