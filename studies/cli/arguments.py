@@ -6,7 +6,9 @@ zero is allowed): no physical quantity of this toolkit needs them, and the
 arithmetic on them is what turns into NaN, inf or a hung solver.
 :func:`flags` renames a library error after the command-line flag it came
 from; :func:`output_directory` and :func:`output_file` check an ``--out``
-path before any computing starts.
+path before any computing starts, refusing through :func:`refuse_overwriting_inputs`
+an output that is one of the command's input files (compared after resolving
+symbolic links, and by device and inode, so a hard link counts too).
 """
 
 from __future__ import annotations
@@ -14,13 +16,15 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
+import os
 import tempfile
 from pathlib import Path
 
 from hinfdesign.errors import InvalidArgumentError
 
 __all__ = ["finite_float", "positive_float", "positive_int", "count", "seed", "add_json_flag", "inertia_range", "flags",
-           "output_directory", "output_file", "MIN_MAGNITUDE", "MAX_MAGNITUDE"]
+           "output_directory", "output_file", "same_file", "refuse_overwriting_inputs", "MIN_MAGNITUDE",
+           "MAX_MAGNITUDE"]
 
 MIN_MAGNITUDE = 1e-150
 MAX_MAGNITUDE = 1e150
@@ -137,11 +141,53 @@ def _require_representable(flag: str, path) -> None:
         raise InvalidArgumentError(flag, str(path), "a path without NUL bytes")
 
 
-def output_directory(flag: str, path) -> Path:
-    """Create the output directory ``path`` (and its parents) now and check that files can be written in it."""
+def same_file(first, second) -> bool:
+    """Whether two paths name one file: equal once symbolic links are resolved, or the same device and inode."""
+    try:
+        if Path(first).resolve() == Path(second).resolve():
+            return True
+        return os.path.exists(first) and os.path.exists(second) and os.path.samefile(first, second)
+    except (OSError, ValueError, RuntimeError):  # ValueError: a NUL byte; RuntimeError: a symlink loop
+        return False
+
+
+def _within(path, folder) -> bool:
+    try:
+        inner, outer = Path(path).resolve(), Path(folder).resolve()
+    except (OSError, ValueError, RuntimeError):
+        return False
+    return inner == outer or outer in inner.parents or same_file(path, folder)
+
+
+def refuse_overwriting_inputs(flag: str, path, inputs: dict | None, *, writes=None) -> None:
+    """Raise when the output ``path`` would overwrite one of ``inputs`` (input flag -> path or None).
+
+    ``path`` is a file, or with ``writes`` (the names the command writes in it) a
+    folder: then an input refused is the folder itself or anything at or under
+    one of those names.
+    """
+    for input_flag, input_path in (inputs or {}).items():
+        if input_path is None:
+            continue
+        if writes is None:
+            clash = same_file(path, input_path)
+        else:
+            clash = _within(path, input_path) or any(_within(input_path, Path(path) / name) for name in writes)
+        if clash:
+            raise InvalidArgumentError(flag, str(path), f"an output that does not overwrite the input {input_flag} "
+                                                        f"{str(input_path)!r}")
+
+
+def output_directory(flag: str, path, *, inputs: dict | None = None, writes=()) -> Path:
+    """Create the output directory ``path`` (and its parents) now and check that files can be written in it.
+
+    ``inputs`` (flag -> path) are refused when they are the folder or one of the
+    ``writes`` (names of the files and subfolders the command writes there).
+    """
     out = Path(path)
     try:
         _require_representable(flag, path)
+        refuse_overwriting_inputs(flag, path, inputs, writes=tuple(writes))
         if out.exists() and not out.is_dir():
             raise InvalidArgumentError(flag, str(path), "a directory (a file of that name exists)")
         out.mkdir(parents=True, exist_ok=True)
@@ -162,9 +208,7 @@ def output_file(flag: str, path, *, inputs: dict | None = None) -> Path:
         _require_representable(flag, path)
         if out.is_dir():
             raise InvalidArgumentError(flag, str(path), "a file name (a directory of that name exists)")
-        for input_flag, input_path in (inputs or {}).items():
-            if input_path is not None and out.exists() and out.resolve() == Path(input_path).resolve():
-                raise InvalidArgumentError(flag, str(path), f"a file other than the input {input_flag}")
+        refuse_overwriting_inputs(flag, path, inputs)
         if not out.parent.is_dir():
             raise InvalidArgumentError(flag, str(path), "a file in an existing directory")
         with tempfile.TemporaryFile(dir=out.parent):
