@@ -138,7 +138,7 @@ def _rad_s(s: complex) -> str:
 
 
 def _state_space(controller):
-    """(A, B, C, D) of a proper SISO controller, diagonally balanced (scipy's ``matrix_balance``)."""
+    """(A, B, C, D) of a proper SISO controller, diagonally scaled (scipy's ``matrix_balance``)."""
     import control
     from scipy.linalg import matrix_balance
 
@@ -158,7 +158,10 @@ def _state_space(controller):
     if not all(np.all(np.isfinite(m)) for m in (a, b, c, d)):
         raise InvalidArgumentError("controller", "non-finite matrices", "a controller with finite A, B, C, D")
     if n:
-        _, (scale, _) = matrix_balance(a, permute=False, separate=True)
+        # Balance the system matrix [[A, B], [C, 0]] (as MATLAB's ssbal), the input and output left unscaled:
+        # balancing A alone lets a state that B and C barely reach take an arbitrary scale.
+        _, (scale, _) = matrix_balance(np.block([[a, b], [c, np.zeros((1, 1))]]), permute=False, separate=True)
+        scale = scale[:n] / scale[n]
         a, b, c = a * scale[None, :] / scale[:, None], b / scale[:, None], c * scale[None, :]
     return a, b, c, d.reshape(1, 1)
 
@@ -193,7 +196,7 @@ def _check_poles(poles: np.ndarray, rate_hz: float, c: float) -> None:
 
 
 def _transmission_zeros(a, b, c, d) -> np.ndarray:
-    """Finite zeros of a SISO (A, B, C, D): eigenvalues of the Rosenbrock pencil [[A, B], [C, D]] - z [[I, 0], [0, 0]]."""
+    """Finite zeros of a SISO (A, B, C, D): eigenvalues of the pencil [[A, B], [C, D]] - z [[I, 0], [0, 0]]."""
     from scipy.linalg import eigvals
 
     n = a.shape[0]

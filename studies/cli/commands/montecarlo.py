@@ -62,7 +62,7 @@ def register(subparsers) -> None:
 
 def run(args) -> dict:
     if args.out is not None:
-        output_directory("--out", args.out)
+        output_directory("--out", args.out, inputs={"--csv": args.csv}, writes=("samples.csv", "montecarlo.png"))
     with flags(**SIMULATION_FLAGS, samples="--samples", inertia_est="--inertia-est", ratio_min="--ratio-min",
                ratio_max="--ratio-max", bandwidth_spread="--bandwidth-spread", coulomb_max="--coulomb-max",
                viscous_max="--viscous-max", noise_max="--noise-max", workers="--workers", scheduler="--scheduler",

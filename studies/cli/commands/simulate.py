@@ -43,7 +43,8 @@ def register(subparsers) -> None:
 
 def run(args) -> dict:
     if args.out is not None:
-        output_directory("--out", args.out)
+        output_directory("--out", args.out, inputs={"--controller-file": args.controller_file, "--csv": args.csv},
+                         writes=("timeseries.csv", "timeseries.png"))
     with flags(**SIMULATION_FLAGS, inertia="--inertia", inertia_est="--inertia-est", scenario="--scenario"):
         return _run(args)
 

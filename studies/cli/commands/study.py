@@ -49,7 +49,8 @@ def _execute(path, args, source: str | None = None) -> dict:
     from studies.study.config import load_study
     from studies.study.runner import run_study
     config = load_study(path, quick=args.quick, source=source)
-    output_directory("--out", args.out)
+    output_directory("--out", args.out, inputs={"STUDY.toml": path},
+                     writes=("report.md", "report.html", "results.json", "timings.json", "figures", "data"))
     study = run_study(config, args.out, quick=args.quick, progress=False if args.no_progress else None)
     return {"out": str(study.out_dir), "report_html": str(study.out_dir / "report.html"),
             "report_md": str(study.out_dir / "report.md"), "results_json": str(study.out_dir / "results.json"),

@@ -52,7 +52,8 @@ def run(args) -> dict:
     from studies.sweeps.nonlinear import require_simulated_sweep_fits
 
     if args.out is not None:
-        output_directory("--out", args.out)
+        output_directory("--out", args.out, inputs={"--controller-file": args.controller_file, "--csv": args.csv},
+                         writes=("sweep.csv", "sweep.png", "simulated.csv"))
     with flags(**SIMULATION_FLAGS, points="--points", frequencies="--frequencies", sim_points="--sim-points"):
         require_sweep_fits(args.points, args.frequencies, names=("points", "frequencies"))
         if args.simulate:
