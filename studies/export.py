@@ -190,9 +190,10 @@ def _check_poles(poles: np.ndarray, rate_hz: float, c: float) -> None:
                                                         f"rate > {abs(fastest) / math.pi:.4g} Hz)")
         nearest = poles[np.argmin(np.abs(poles - c))]
         if abs(nearest - c) <= 1e-6 * c:
-            raise InvalidArgumentError("rate", rate_hz, f"a rate whose Tustin map has no singular pole: the "
-                                                        f"controller pole {_rad_s(nearest)} rad/s is at s = "
-                                                        f"{c:.6g} rad/s, which maps to z = infinity")
+            raise InvalidArgumentError("rate", rate_hz, f"a rate whose Tustin map s = {c:.6g} (z - 1)/(z + 1) has "
+                                                        f"no controller pole at its singular point s = {c:.6g} "
+                                                        f"rad/s (the pole {_rad_s(nearest)} rad/s maps to "
+                                                        f"z = infinity)")
 
 
 def _transmission_zeros(a, b, c, d) -> np.ndarray:

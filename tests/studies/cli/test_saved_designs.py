@@ -54,6 +54,22 @@ def test_export_json_matches_c2d(capsys, saved, tmp_path):
     den = np.squeeze(reference.den[0][0])
     assert np.allclose(record["b"], np.squeeze(reference.num[0][0]) / den[0], rtol=1e-9, atol=0)
     assert np.allclose(record["a"], den / den[0], rtol=1e-9, atol=1e-15)
+    # the first-order lead is one section, [b0 b1 0 1 a1 0] (scipy.signal's sos convention)
+    assert np.allclose(record["sos"], [[*record["b"], 0.0, *record["a"], 0.0]], rtol=0, atol=0)
+
+
+def test_export_prewarped_json_matches_c2d(capsys, saved, tmp_path):
+    """--prewarp HZ is Tustin with the frequency 2 pi HZ pinned: control.c2d(..., prewarp_frequency=2 pi HZ)."""
+    out = tmp_path / "lead_prewarped.json"
+    _json(capsys, "export", str(saved), "--rate", "200", "--prewarp", "10", "--format", "json", "--out", str(out))
+    record = json.loads(out.read_text())
+    stored = json.loads(saved.read_text())["controller"]
+    continuous = control.ss(*(stored[k] for k in ("A", "B", "C", "D")))
+    reference = control.tf(control.c2d(continuous, 1 / 200, "tustin", prewarp_frequency=2 * np.pi * 10))
+    den = np.squeeze(reference.den[0][0])
+    assert record["prewarp_hz"] == 10.0
+    assert np.allclose(record["b"], np.squeeze(reference.num[0][0]) / den[0], rtol=1e-9, atol=0)
+    assert np.allclose(record["a"], den / den[0], rtol=1e-9, atol=1e-15)
 
 
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
@@ -61,7 +77,7 @@ def test_exported_header_compiles(capsys, saved, tmp_path):
     header = tmp_path / "lead.h"
     assert main(["export", str(saved), "--rate", "1000", "--format", "c", "--out", str(header)]) == 0
     (tmp_path / "main.c").write_text('#include "lead.h"\nint main(void)\n{\n    lead_state s;\n    lead_reset(&s);\n'
-                                     "    return lead_step(&s, 0.0) == 0.0 ? 0 : 1;\n}\n")
+                                     "    return lead_step(&s, 0.0) == 0.0 && lead_step_sos(&s, 0.0) == 0.0 ? 0 : 1;\n}\n")
     subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", "-o", str(tmp_path / "drv"), str(tmp_path / "main.c")],
                    check=True, capture_output=True)
     assert subprocess.run([str(tmp_path / "drv")]).returncode == 0
@@ -73,3 +89,17 @@ def test_own_plant_comes_near_its_optimum(capsys):
     out = _json(capsys, "synth", "--plant", "1/(s*(s+2))", "--w1", "(s/2+5)/(s+0.05)")
     assert out["gamma_lower"] == pytest.approx(0.5, rel=1e-12)
     assert 0.5 <= out["gamma"] <= 0.5 * (1 + 1e-2)
+
+
+def test_export_checks_the_sampled_loop_on_the_joint_plant(capsys, saved):
+    """The analytic design's plant is the joint 1/(I s^2), I = 0.71: held by a ZOH it is T^2 (z + 1) / (2 I (z - 1)^2)
+    (Franklin, Powell and Workman, Table 6.1); with the Tustin lead b(z)/a(z) the loop's poles are the roots of
+    2 I (z - 1)^2 a(z) + T^2 (z + 1) b(z), whose largest modulus the export reports."""
+    rate, inertia = 1000.0, 0.71
+    out = _json(capsys, "export", str(saved), "--rate", str(rate), "--format", "json")
+    b, a = np.asarray(out["discrete"]["b"]), np.asarray(out["discrete"]["a"])
+    t = 1.0 / rate
+    roots = np.roots(np.polyadd(np.polymul(2 * inertia * np.array([1.0, -2.0, 1.0]), a),
+                                np.polymul(t**2 * np.array([1.0, 1.0]), b)))
+    assert out["sampled_loop"]["stable"]
+    assert out["sampled_loop"]["spectral_radius"] == pytest.approx(np.max(np.abs(roots)), rel=1e-9)
