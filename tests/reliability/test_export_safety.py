@@ -191,3 +191,28 @@ def test_export_notes_a_pole_moved_by_more_than_one_percent(lead, capsys):
     assert f"{expected:.4g}" in answer.err and "1 %" in answer.err
     quiet = run(["export", str(lead), "--rate", "1000", "--json"], capsys)
     assert quiet.status == 0 and quiet.err == ""
+
+
+@pytest.mark.parametrize("relative, refused", [("out/data/angles.csv", True), ("out/figures", True),
+                                               ("out/results.json", True), ("out", True),
+                                               ("out/my_study.toml", False), ("elsewhere.json", False)])
+def test_folder_output_refuses_inputs_at_or_under_what_it_writes(relative, refused, tmp_path):
+    """A folder output clashes with an input that is the folder, or is or lies under one of the names it writes."""
+    from hinfdesign.errors import InvalidArgumentError
+    from studies.cli.arguments import refuse_overwriting_inputs
+
+    (tmp_path / "out" / "data").mkdir(parents=True)
+    (tmp_path / "out" / "figures").mkdir()
+    target = tmp_path / relative
+    if not target.exists():
+        target.write_text("x")
+    link = tmp_path / "link"
+    link.symlink_to(target)  # the input named through a symbolic link: the same verdict
+    for given in (target, link):
+        try:
+            refuse_overwriting_inputs("--out", tmp_path / "out", {"INPUT": given},
+                                      writes=("results.json", "figures", "data"))
+        except InvalidArgumentError as exc:
+            assert refused and "--out" in str(exc), exc
+        else:
+            assert not refused, given
