@@ -95,6 +95,22 @@ def test_sections_follow_the_scipy_convention():
     assert np.max(np.abs(sosfilt(discrete.sos, e) - expected)) <= RTOL * np.max(np.abs(expected))
 
 
+@pytest.mark.parametrize("controller", [control.tf([1.0, -2 * RATE], [1.0, 10.0]),
+                                        control.tf(np.polymul([1.0, -2 * RATE], [1.0, -2 * RATE]),
+                                                   np.polymul([1.0, 10.0, 50.0], [1.0, 3.0, 1.0]))],
+                         ids=["one zero at s = 2 rate", "two zeros at s = 2 rate"])
+def test_zeros_at_the_singular_point_become_delays(controller):
+    """A zero at s = c maps to z = infinity: the discrete controller is strictly proper (D = 0), and its sections
+    must delay by one sample per such zero, not advance (scipy's zpk2sos completes zeros at z = 0)."""
+    from scipy.signal import sosfilt
+
+    discrete = tustin(controller, RATE)
+    assert abs(discrete.D[0, 0]) <= 1e-12 * np.max(np.abs(discrete.sos[:, :3]))
+    e = np.random.default_rng(2).standard_normal(300)
+    expected = _reference_response(controller, e, RATE)
+    assert np.max(np.abs(sosfilt(discrete.sos, e) - expected)) <= RTOL * np.max(np.abs(expected))
+
+
 def test_prewarping_matches_c2d_and_pins_its_frequency():
     """With w0 pinned, s = j w0 maps onto z = exp(j w0 T) exactly (Franklin et al. Sec. 6.3.2): zero shift."""
     from scipy.signal import sosfilt
