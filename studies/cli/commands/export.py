@@ -45,13 +45,13 @@ def register(subparsers) -> None:
 
 def _shift_note(shifts, rate_hz: float) -> str | None:
     """One line naming the poles and zeros Tustin's rule moves by more than SHIFT_NOTE, worst first."""
-    moved = sorted((s for s in shifts if s.relative > SHIFT_NOTE), key=lambda s: -s.relative)
+    moved = sorted((s for s in shifts if s.relative > SHIFT_NOTE and s.s.imag >= 0.0), key=lambda s: -s.relative)
     if not moved:
         return None
     listed = "; ".join(str(s) for s in moved[:3])
     more = f" and {len(moved) - 3} more" if len(moved) > 3 else ""
-    return (f"Tustin at {rate_hz:g} Hz moves {len(moved)} pole(s)/zero(s) by more than {100 * SHIFT_NOTE:g} %: "
-            f"{listed}{more} (a higher --rate, or --prewarp HZ to pin one frequency)")
+    return (f"Tustin at {rate_hz:g} Hz moves {len(moved)} pole(s)/zero(s) (a complex pair counted once) by more "
+            f"than {100 * SHIFT_NOTE:g} %: {listed}{more} (a higher --rate, or --prewarp HZ to pin one frequency)")
 
 
 def run(args) -> dict:
@@ -83,7 +83,7 @@ def run(args) -> dict:
         else None
     notes = [f"plant: {plant_text}" if plant_text else "plant: as stored in the design file",
              f"certified gamma {design.gamma:.7g}; sampled loop at {args.rate:g} Hz stable "
-             f"(spectral radius {loop.spectral_radius:.6g})"]
+             f"(spectral radius {loop.spectral_radius:.10g})"]
     content = (c_header(discrete, source=str(args.design), notes=notes) if args.format == "c"
                else dumps(discrete) + "\n")
     payload = {"design": str(args.design), "name": discrete.name, "format": args.format,
@@ -117,4 +117,4 @@ def text(payload: dict, args) -> str:
         ("discretised", f"Tustin at {fmt.number(payload['rate_hz'])} Hz"
                         + (f", prewarped at {fmt.number(payload['prewarp_hz'])} Hz" if payload["prewarp_hz"] else "")),
         ("sampled loop", f"stable with the design's plant (spectral radius "
-                         f"{fmt.number(payload['sampled_loop']['spectral_radius'])})")]))
+                         f"{payload['sampled_loop']['spectral_radius']:.10g})")]))
