@@ -149,6 +149,8 @@ def _state_space(controller):
         if num.size > den.size:
             raise InvalidArgumentError("controller", f"degree {num.size - 1}/{den.size - 1}",
                                        "a proper controller (an ideal PID has no discrete state space)")
+    if not isinstance(controller, (control.StateSpace, control.TransferFunction)):
+        raise InvalidArgumentError("controller", controller, "a control.StateSpace or control.TransferFunction")
     system = controller if isinstance(controller, control.StateSpace) else control.ss(controller)
     if system.ninputs != 1 or system.noutputs != 1:
         raise InvalidArgumentError("controller", f"{system.noutputs}x{system.ninputs}", "a SISO controller")
@@ -349,6 +351,10 @@ def sampled_loop(plant, discrete: DiscreteController) -> SampledLoop:
     """
     import control
 
+    if not isinstance(plant, (control.StateSpace, control.TransferFunction)):
+        raise InvalidArgumentError("plant", plant, "a control.StateSpace or control.TransferFunction")
+    if not isinstance(discrete, DiscreteController):
+        raise InvalidArgumentError("discrete", discrete, "a DiscreteController (from tustin)")
     try:
         plant_ss = control.ss(plant)
     except ValueError as exc:

@@ -164,6 +164,17 @@ def test_improper_controller_is_refused():
         tustin(paper_controller("pid").feedback, 1000.0)
 
 
+@pytest.mark.parametrize("call", [lambda: tustin("x", RATE), lambda: tustin(None, RATE),
+                                  lambda: tustin(control.tf([1.0], [1.0, 1.0]), float("nan")),
+                                  lambda: tustin(control.tf([1.0], [1.0, 1.0]), RATE, prewarp_hz=RATE / 2),
+                                  lambda: sampled_loop(None, tustin(control.tf([1.0], [1.0, 1.0]), RATE)),
+                                  lambda: sampled_loop(control.tf([1.0], [1.0, 1.0]), "k")],
+                         ids=["text", "None", "NaN rate", "prewarp at Nyquist", "no plant", "no controller"])
+def test_bad_arguments_raise_the_toolkit_error(call):
+    with pytest.raises(InvalidArgumentError):
+        call()
+
+
 @pytest.mark.parametrize("rate", [20.0, 100.0, 1000.0])
 def test_sampled_loop_poles_are_the_closed_form_characteristic_roots(rate):
     """The joint 1/(I s^2) held by a ZOH is T^2 (z + 1) / (2 I (z - 1)^2) (Franklin et al. Table 6.1); with the

@@ -67,11 +67,11 @@ def run(args) -> dict:
     if args.out is not None:
         output_file("--out", args.out, inputs={"DESIGN.json": args.design})
     design = load_design(args.design)
-    with flags(rate="--rate", prewarp="--prewarp"):
+    with flags(rate="--rate", prewarp="--prewarp", controller="DESIGN.json", plant="DESIGN.json"):
         discrete = tustin(design.controller, args.rate, prewarp_hz=args.prewarp,
                           name=c_identifier(args.name or design.name))
         shifts = tustin_shifts(design.controller, args.rate, prewarp_hz=args.prewarp)
-    loop = sampled_loop(design.plant, discrete)
+        loop = sampled_loop(design.plant, discrete)
     if not loop.stable:
         raise InvalidArgumentError("--rate", args.rate, f"a rate at which the controller stabilises the design's "
                                                         f"plant in the sampled loop (ZOH plant, Tustin controller): "
