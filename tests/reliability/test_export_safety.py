@@ -216,3 +216,20 @@ def test_folder_output_refuses_inputs_at_or_under_what_it_writes(relative, refus
             assert refused and "--out" in str(exc), exc
         else:
             assert not refused, given
+
+
+@pytest.mark.skipif(CC is None, reason="no C compiler")
+def test_name_injection_becomes_an_identifier(lead, tmp_path, capsys):
+    """--name goes through c_identifier: '*/ int injected(void){return 42;} /*' is the prefix
+    '___int_injected_void__return_42_____' (every character outside [A-Za-z0-9_] an underscore)."""
+    header = tmp_path / "named.h"
+    answer = run(["export", str(lead), "--rate", "1000", "--name", "*/ int injected(void){return 42;} /*",
+                  "--out", str(header)], capsys)
+    assert answer.status == 0, answer.err
+    prefix = "___int_injected_void__return_42_____"
+    (tmp_path / "main.c").write_text(f'#include "named.h"\nint injected(void) {{ return 0; }}\n'
+                                     f"int main(void)\n{{\n    {prefix}_state s;\n    {prefix}_reset(&s);\n"
+                                     f"    return injected() + ({prefix}_step(&s, 0.0) == 0.0 ? 0 : 1);\n}}\n")
+    subprocess.run([CC, "-std=c99", "-Wall", "-Werror", "-o", str(tmp_path / "drv"), str(tmp_path / "main.c")],
+                   check=True, capture_output=True)
+    assert subprocess.run([str(tmp_path / "drv")]).returncode == 0
