@@ -21,7 +21,20 @@ __all__ = [
     "require_finite_array",
     "require_choice",
     "require_continuous_time",
+    "require_order",
+    "MAX_SYSTEM_ORDER",
+    "MAX_CONTROLLER_ORDER",
 ]
+
+#: Highest order of a plant or weight given as a transfer function. Synthesis and analysis work on polynomial
+#: coefficients, and a root of multiplicity m of a polynomial with double-precision coefficients is determined only
+#: to about eps^(1/m) (Wilkinson 1963, Ch. 2): at order 20, 16 % for a 20-fold root such as 1/(s + 1)^20, which no
+#: certificate can rest on.
+MAX_SYSTEM_ORDER = 20
+#: Highest order of a controller given as a state space (a design file's A, B, C, D): a full-order Youla design on
+#: a problem of plant and weights at MAX_SYSTEM_ORDER with the largest basis stays below it, and the certificate's
+#: Hamiltonian (twice the closed loop's order) is still a dense eigenvalue problem of a few hundred.
+MAX_CONTROLLER_ORDER = 200
 
 
 def require_finite(name: str, value: object) -> float:
@@ -199,3 +212,30 @@ def require_continuous_time(name: str, system: object) -> object:
     if dt not in (0, None) and dt is not False:
         raise InvalidArgumentError(name, f"a discrete-time system (dt={dt})", "a continuous-time system (dt = 0)")
     return system
+
+
+def require_order(name: str, order: object, maximum: int, *, what: str = "system") -> int:
+    """``order`` as an int, if it is an integer in [0, ``maximum``].
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    order : int
+        The order of the system the argument gives (its denominator degree or state count).
+    maximum : int
+        :data:`MAX_SYSTEM_ORDER` or :data:`MAX_CONTROLLER_ORDER`, stated in the message.
+    what : str, optional
+        What has the order ("plant", "controller"), for the message.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the order is above ``maximum``; the value shown is the order.
+    """
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 0:
+        raise InvalidArgumentError(name, order, f"a {what} order (an integer >= 0)")
+    if order > maximum:
+        raise InvalidArgumentError(name, f"order {int(order)}", f"a {what} of order at most {maximum} "
+                                                                f"(the highest the numerics resolve)")
+    return int(order)

@@ -5,27 +5,33 @@ the plant and weights (coefficients, and the expressions they came from), the
 deployed controller (the performance-preserving reduction of the synthesised
 one) as A, B, C, D and num/den, its certified gamma with the certificate, the
 lower bound on the optimum, the method and solver, and the versions of the
-packages that produced it. ``load_design`` rebuilds the controller from A, B,
-C, D (num/den can lose accuracy at high order) and checks the file's shape,
-naming the first missing or malformed key.
+packages that produced it. ``load_design`` reads the file as untrusted input:
+a regular file of bounded size (:mod:`studies.files`), strict JSON, every key
+checked (:mod:`studies.design_record`), the controller rebuilt from A, B, C, D
+(num/den can lose accuracy at high order) and certified again on the file's
+own plant and weights; a stored gamma that is not the certified one is refused.
 """
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 
 from studies.versions import package_versions
 
-__all__ = ["FORMAT", "SavedDesign", "design_record", "save_design", "load_design"]
+__all__ = ["FORMAT", "DESIGN_FILE_MAX_BYTES", "GAMMA_RTOL", "SavedDesign", "certified_gamma", "design_record",
+           "save_design", "load_design"]
 
 #: The ``format`` key of every design file.
 FORMAT = "jointdesign-design/1"
+#: Largest design file read (an order-100 controller's file is about 0.3 MB).
+DESIGN_FILE_MAX_BYTES = 4 * 1024**2
+#: Largest relative difference between a file's stored gamma and the gamma its controller certifies on load: the
+#: certifier's own consistency tolerance (Hamiltonian against grid, :mod:`hinfdesign.numerics.norms`).
+GAMMA_RTOL = 1e-6
 
 def _tf_record(system, expression: str | None) -> dict:
     from hinfdesign.numerics.polynomials import tf_coefficients
@@ -37,11 +43,9 @@ def _tf_record(system, expression: str | None) -> dict:
 def _joint_inertia(plant) -> float | None:
     """I when the plant is 1/(I s^2) (Eq. 11), else None."""
     from hinfdesign.numerics.polynomials import tf_coefficients
+    from studies.design_record import joint_inertia
 
-    num, den = tf_coefficients(plant)
-    if num.size == 1 and den.size == 3 and den[1] == 0.0 and den[2] == 0.0 and num[0] != 0.0:
-        return float(den[0] / num[0])
-    return None
+    return joint_inertia(*tf_coefficients(plant))
 
 
 def design_record(result, *, name: str = "design", expressions: dict | None = None) -> dict:
@@ -139,55 +143,75 @@ class SavedDesign:
         return f"design {self.name}: order {order}, certified gamma {self.gamma:.6g} ({self.record['method']})"
 
 
-def _number(x) -> float:
-    if isinstance(x, str) and x in ("inf", "-inf"):
-        return float(x)
-    return float(x)
+def certified_gamma(problem, controller) -> float:
+    """The certified gamma of ``controller`` on ``problem``: the one call into the certifier a load makes."""
+    from hinfdesign.synthesis.result import certify
+
+    return float(certify(problem, controller).gamma)
 
 
-def _require(record: dict, key: str, path) -> object:
-    if key not in record:
-        raise InvalidArgumentError("--controller-file", str(path), f"a design file with the key {key!r} "
-                                   f"(written by 'jointdesign synth --save')")
-    return record[key]
+def _require_certified(design: "SavedDesign", *, name: str, path: str) -> None:
+    """Refuse a file whose stored gamma is not what its controller certifies on its plant and weights."""
+    import math
+
+    recomputed = certified_gamma(design.problem(), design.controller)
+    stored = design.gamma
+    if not math.isfinite(recomputed):
+        raise InvalidArgumentError(name, path, f"a design file whose controller stabilises its plant (it stores "
+                                               f"gamma {stored:.10g}; certified: the loop is unstable)")
+    if abs(stored - recomputed) > GAMMA_RTOL * recomputed:
+        raise InvalidArgumentError(name, path, f"a design file whose stored gamma is certified: it stores "
+                                               f"{stored:.10g}, its controller certifies {recomputed:.10g} on its "
+                                               f"plant and weights (relative tolerance {GAMMA_RTOL:g})")
+    lower = design.record.get("gamma_lower")
+    if lower is not None and lower > recomputed * (1.0 + GAMMA_RTOL):
+        raise InvalidArgumentError(name, path, f"a design file whose lower bound gamma_lower {lower:.10g} is not "
+                                               f"above its certified gamma {recomputed:.10g}")
 
 
-def load_design(path) -> SavedDesign:
-    """Read a design file written by :func:`save_design`.
+def load_design(path, *, argument: str = "--controller-file") -> SavedDesign:
+    """Read a design file written by :func:`save_design`, checked and re-certified.
+
+    The file must be a regular file of at most :data:`DESIGN_FILE_MAX_BYTES`, strict
+    JSON, with every key it uses well formed (:mod:`studies.design_record`); its
+    controller is then certified again on its own plant and weights
+    (:func:`certified_gamma`), and the file is refused when that gamma and the stored
+    one differ by more than :data:`GAMMA_RTOL`, relative.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    argument : str, optional
+        The argument or flag that gave the path, named in every refusal.
 
     Raises
     ------
     InvalidArgumentError
-        When the file is missing, not JSON, not a design file, or malformed (naming the key).
+        When the path is malformed, the file is missing, not a regular file, too large, not strict JSON, not a
+        design file, malformed (naming the key) or its gamma is not the certified one (stating both).
     """
     import control
 
-    path = Path(path)
+    from studies.design_record import check_inertia, check_record
+    from studies.files import checked_path, read_bounded_text
+    from studies.jsonio import loads_strict
+
+    path = checked_path(path, name=argument)
+    text = read_bounded_text(path, cap_bytes=DESIGN_FILE_MAX_BYTES, what="a design file", name=argument)
+    record = loads_strict(text, name=argument, value=str(path))
+    checked = check_record(record, name=argument, path=str(path), format_=FORMAT)
+    a, b, c, d = checked.controller
+    controller = control.ss(a, b, c, d) if a.size else control.ss([], [], [], d)
+    plant = control.tf(*checked.plant)
+    weights = {k: control.tf(num, den) for k, (num, den) in checked.weights.items()}
+    design = SavedDesign(name=str(record.get("name") or path.stem), plant=plant, weights=weights,
+                         controller=controller, gamma=checked.gamma, inertia_est=checked.inertia_est, record=record)
     try:
-        record = json.loads(path.read_text())
-    except OSError as exc:
-        raise InvalidArgumentError("--controller-file", str(path), f"a readable design file ({exc.strerror})") \
-            from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise InvalidArgumentError("--controller-file", str(path), f"a JSON design file ({exc})") from None
-    if not isinstance(record, dict) or record.get("format") != FORMAT:
-        raise InvalidArgumentError("--controller-file", str(path), f"a design file with format {FORMAT!r}")
-    try:
-        ctrl = _require(record, "controller", path)
-        if int(ctrl["order"]) > 0:
-            a, b, c, d = (np.atleast_2d(np.asarray(ctrl[k], dtype=float)) for k in ("A", "B", "C", "D"))
-            controller = control.ss(a, b, c, d)
-        else:
-            controller = control.ss([], [], [], np.atleast_2d(np.asarray(ctrl["D"], dtype=float)))
-        plant_rec = _require(record, "plant", path)
-        plant = control.tf(np.asarray(plant_rec["num"], dtype=float), np.asarray(plant_rec["den"], dtype=float))
-        weights = {k: control.tf(np.asarray(v["num"], dtype=float), np.asarray(v["den"], dtype=float))
-                   for k, v in _require(record, "weights", path).items()}
-        gamma = _number(_require(record, "gamma", path))
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InvalidArgumentError("--controller-file", str(path), f"a well-formed design file (bad entry {exc})") \
-            from None
-    inertia = record.get("inertia_est")
-    return SavedDesign(name=str(record.get("name") or path.stem), plant=plant, weights=weights,
-                       controller=controller, gamma=gamma, inertia_est=None if inertia is None else float(inertia),
-                       record=record)
+        design.problem()
+    except InvalidArgumentError as exc:
+        key = "plant" if exc.name == "plant" else f"weights.{exc.name}"
+        raise InvalidArgumentError(argument, str(path), f"a design file whose key {key!r} is {exc.allowed} "
+                                                        f"(it is {exc.value})") from None
+    check_inertia(checked, name=argument, path=str(path))
+    _require_certified(design, name=argument, path=str(path))
+    return design

@@ -31,7 +31,7 @@ from hinfdesign.numerics.coprime import CoprimeFactorization, coprime_factorizat
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.plant import PAPER_INERTIA_ESTIMATE, joint_plant
 from hinfdesign.numerics.polynomials import frequency_scale, scale_polynomial, tf_coefficients, trim
-from hinfdesign.validation import require_positive, require_continuous_time
+from hinfdesign.validation import MAX_SYSTEM_ORDER, require_continuous_time, require_order, require_positive
 from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
 
 __all__ = ["MixedSensitivityProblem", "PaperParameters", "mixed_sensitivity_problem", "paper_problem", "OBJECTIVES",
@@ -137,6 +137,7 @@ def _as_siso_tf(name: str, system) -> control.TransferFunction:
         raise InvalidArgumentError(name, f"degree {num.size - 1}/{den.size - 1}",
                                    "a proper transfer function (numerator degree <= denominator degree); "
                                    "add high-frequency poles")
+    require_order(name, den.size - 1, MAX_SYSTEM_ORDER, what=name)
     return control.tf(num, den)
 
 

@@ -56,3 +56,31 @@ def test_results_pickle_and_serialise(lead_result):
     assert again.gamma == lead_result.gamma
     assert np.allclose(again.controller.A, lead_result.controller.A)
     assert json.loads(dumps(lead_result.to_dict()))["gamma"] == pytest.approx(lead_result.gamma)
+
+
+def test_a_stored_gamma_that_is_not_certified_is_refused_with_both_numbers(tmp_path, lead_result):
+    """The paper's design (gamma* = 3/omega_a^2 = 0.0133333, Eq. 21) with its gamma edited to 1e-9 is refused."""
+    path = save_design(lead_result, tmp_path / "lie.json")
+    record = json.loads(path.read_text())
+    record["gamma"] = 1e-9
+    path.write_text(json.dumps(record))
+    with pytest.raises(InvalidArgumentError) as info:
+        load_design(path)
+    message = str(info.value)
+    assert "1e-09" in message and f"{3 / 15**2:.10g}" in message and info.value.value == str(path)
+
+
+def test_load_certifies_within_the_stated_tolerance(tmp_path, lead_result):
+    """A gamma stored a little off (half the tolerance) still loads; twice the tolerance does not."""
+    from studies.design_file import GAMMA_RTOL
+
+    path = save_design(lead_result, tmp_path / "near.json")
+    record = json.loads(path.read_text())
+    for factor, loads in ((1 + GAMMA_RTOL / 2, True), (1 + 2 * GAMMA_RTOL, False)):
+        record["gamma"] = 3 / 15**2 * factor
+        path.write_text(json.dumps(record))
+        if loads:
+            assert load_design(path).gamma == record["gamma"]
+        else:
+            with pytest.raises(InvalidArgumentError, match="relative tolerance"):
+                load_design(path)
