@@ -67,7 +67,7 @@ def checked_path(path: object, *, name: str) -> Path:
     return Path(text)
 
 
-def _refuse_kind(mode: int, size: int, *, name: str, path: Path, cap_bytes: int, what: str) -> None:
+def _refuse_kind(mode: int, size: int, *, name: str, path: Path, cap_bytes: int, what: str, cap_note: str) -> None:
     for test, kind in _KINDS:
         if test(mode):
             raise InvalidArgumentError(name, str(path), f"a regular file ({what}), not {kind}")
@@ -75,10 +75,10 @@ def _refuse_kind(mode: int, size: int, *, name: str, path: Path, cap_bytes: int,
         raise InvalidArgumentError(name, str(path), f"a regular file ({what})")
     if size > cap_bytes:
         raise InvalidArgumentError(name, str(path), f"{what} of at most {format_bytes(cap_bytes)} "
-                                                    f"({cap_bytes} bytes; the file has {size})")
+                                                    f"({cap_bytes} bytes{cap_note}; the file has {size})")
 
 
-def read_bounded_bytes(path: object, *, cap_bytes: int, what: str, name: str = "path") -> bytes:
+def read_bounded_bytes(path: object, *, cap_bytes: int, what: str, name: str = "path", cap_note: str = "") -> bytes:
     """The bytes of the regular file ``path``, refused beyond ``cap_bytes`` (module docstring).
 
     Parameters
@@ -90,6 +90,8 @@ def read_bounded_bytes(path: object, *, cap_bytes: int, what: str, name: str = "
         What the file holds ("a design file"), for the message.
     name : str, optional
         The argument or flag that gave the path, for the message.
+    cap_note : str, optional
+        Why the cap is what it is (", half the available memory"), after the cap in the message.
 
     Raises
     ------
@@ -102,14 +104,16 @@ def read_bounded_bytes(path: object, *, cap_bytes: int, what: str, name: str = "
         info = os.stat(path)
     except OSError as exc:
         raise InvalidArgumentError(name, str(path), f"a readable file ({what}: {exc.strerror})") from None
-    _refuse_kind(info.st_mode, info.st_size, name=name, path=path, cap_bytes=cap_bytes, what=what)
+    _refuse_kind(info.st_mode, info.st_size, name=name, path=path, cap_bytes=cap_bytes, what=what,
+                     cap_note=cap_note)
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
     except OSError as exc:
         raise InvalidArgumentError(name, str(path), f"a readable file ({what}: {exc.strerror})") from None
     try:
         info = os.fstat(fd)
-        _refuse_kind(info.st_mode, info.st_size, name=name, path=path, cap_bytes=cap_bytes, what=what)
+        _refuse_kind(info.st_mode, info.st_size, name=name, path=path, cap_bytes=cap_bytes, what=what,
+                     cap_note=cap_note)
         chunks, total = [], 0
         while total <= cap_bytes:
             chunk = os.read(fd, min(_CHUNK_BYTES, cap_bytes + 1 - total))
@@ -127,7 +131,7 @@ def read_bounded_bytes(path: object, *, cap_bytes: int, what: str, name: str = "
     return b"".join(chunks)
 
 
-def read_bounded_text(path: object, *, cap_bytes: int, what: str, name: str = "path") -> str:
+def read_bounded_text(path: object, *, cap_bytes: int, what: str, name: str = "path", cap_note: str = "") -> str:
     """The UTF-8 text of the regular file ``path``, refused beyond ``cap_bytes`` (module docstring).
 
     A leading UTF-8 byte-order mark is dropped; a NUL byte or bytes that are not
@@ -136,7 +140,7 @@ def read_bounded_text(path: object, *, cap_bytes: int, what: str, name: str = "p
 
     Parameters
     ----------
-    path, cap_bytes, what, name
+    path, cap_bytes, what, name, cap_note
         As :func:`read_bounded_bytes`.
 
     Returns
@@ -148,7 +152,7 @@ def read_bounded_text(path: object, *, cap_bytes: int, what: str, name: str = "p
     InvalidArgumentError
         As :func:`read_bounded_bytes`, and for a NUL byte or invalid UTF-8.
     """
-    data = read_bounded_bytes(path, cap_bytes=cap_bytes, what=what, name=name)
+    data = read_bounded_bytes(path, cap_bytes=cap_bytes, what=what, name=name, cap_note=cap_note)
     nul = data.find(b"\x00")
     if nul >= 0:
         raise InvalidArgumentError(name, str(path), f"a text file ({what}), without NUL bytes "

@@ -25,10 +25,8 @@ where the actuators' moment arms are balanced.
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -255,7 +253,7 @@ class TabulatedTrajectory(_Trajectory):
 
 
 def load_csv_trajectory(path) -> TabulatedTrajectory:
-    """Read a CSV file with header columns ``time`` (s) and ``angle`` (rad).
+    """Read a CSV file with header columns ``time`` (s) and ``angle`` (rad) (:mod:`studies.csv_columns`).
 
     Parameters
     ----------
@@ -269,38 +267,13 @@ def load_csv_trajectory(path) -> TabulatedTrajectory:
     Raises
     ------
     InvalidArgumentError
-        If the file is missing or its header or values are not as above.
+        If the file is missing, not a regular UTF-8 text file, larger than its parse may hold in memory, or its
+        header or values are not as above.
     """
-    path = Path(path)
-    try:
-        if not path.is_file():
-            raise InvalidArgumentError("csv", str(path), "an existing CSV file")
-        return _read_csv_trajectory(path)
-    except UnicodeDecodeError as exc:
-        raise InvalidArgumentError("csv", str(path), f"a UTF-8 text CSV file (byte {exc.start}: {exc.reason})") \
-            from None
-    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
-        if isinstance(exc, InvalidArgumentError):
-            raise
-        raise InvalidArgumentError("csv", str(path), f"a readable CSV file ({getattr(exc, 'strerror', None) or exc})") \
-            from None
+    from studies.csv_columns import read_numeric_columns
 
-
-def _read_csv_trajectory(path: Path) -> TabulatedTrajectory:
-    with path.open(newline="", encoding="utf-8") as handle:
-        reader = csv.DictReader(handle)
-        columns = [c.strip() for c in (reader.fieldnames or [])]
-        missing = [c for c in ("time", "angle") if c not in columns]
-        if missing:
-            raise InvalidArgumentError("csv", str(path), f"a header with columns 'time' and 'angle' "
-                                                         f"(missing: {', '.join(missing)})")
-        try:
-            rows = [(float(r["time"]), float(r["angle"])) for r in
-                    ({k.strip(): v for k, v in row.items()} for row in reader)]
-        except (TypeError, ValueError):
-            raise InvalidArgumentError("csv", str(path), "numeric 'time' and 'angle' in every row") from None
-    data = np.array(rows, dtype=float).reshape(-1, 2)
-    return TabulatedTrajectory(time=data[:, 0], angle=data[:, 1], source=str(path))
+    table = read_numeric_columns(path, ("time", "angle"), name="csv")
+    return TabulatedTrajectory(time=table["time"], angle=table["angle"], source=str(path))
 
 
 def make_trajectory(name: str, *, amplitude: float | None = None, frequency: float = 0.5,

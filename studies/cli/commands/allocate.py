@@ -103,20 +103,10 @@ def _run(args) -> dict:
 
 
 def _read_csv(path):
-    import numpy as np
+    from studies.csv_columns import read_numeric_columns
 
-    from hinfdesign.errors import InvalidArgumentError
-
-    try:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-        gamma = np.array([float(r["angle"]) for r in rows])
-        tau = np.array([float(r["torque"]) for r in rows])
-    except (OSError, KeyError, ValueError, TypeError) as exc:
-        raise InvalidArgumentError("--angles", path, f"a readable CSV with numeric columns angle, torque ({exc})") from None
-    if gamma.size == 0 or not np.all(np.isfinite(gamma)) or not np.all(np.isfinite(tau)):
-        raise InvalidArgumentError("--angles", path, "at least one row of finite angle, torque")
-    return gamma, tau
+    table = read_numeric_columns(path, ("angle", "torque"), name="--angles")
+    return table["angle"], table["torque"]
 
 
 def _write_csv(path, gamma, tau, payload):
