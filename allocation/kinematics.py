@@ -200,6 +200,9 @@ class JointGeometry:
 
 
 def _is_number(value) -> bool:
+    """A real number (not a bool), also as a 0-d numpy array such as ``np.array(1.0)``."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value.item()
     return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
 
 

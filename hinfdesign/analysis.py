@@ -30,7 +30,7 @@ from hinfdesign.paper.controllers import JointController
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.numerics.polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts,
                                              scale_polynomial, scaled, tf_coefficients, trim)
-from hinfdesign.validation import require_finite_array, require_positive
+from hinfdesign.validation import require_finite_array, require_instance, require_positive
 
 __all__ = [
     "LoopAnalysis",
@@ -372,6 +372,7 @@ def analyze_loop(controller: JointController, *, inertia: float | None = None) -
         the peaks of |S| and |T| certified by :func:`hinfdesign.numerics.norms.hinf_norm`,
         the closed-loop poles and the exact stable set of inertia ratios.
     """
+    require_instance("controller", controller, JointController, "a JointController (paper_controller(...))")
     inertia = controller.inertia_est if inertia is None else require_positive("inertia", inertia)
     _, p, q = closed_loop_polynomial(controller, inertia)
     return LoopAnalysis(controller=controller.name, inertia=inertia, inertia_est=controller.inertia_est,

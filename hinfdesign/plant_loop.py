@@ -13,13 +13,14 @@ References: Skogestad and Postlethwaite, *Multivariable Feedback Control*
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from hinfdesign.analysis import LoopMargins, loop_margins, stable_gain_intervals
 from hinfdesign.errors import InvalidArgumentError
-from hinfdesign.numerics.polynomials import tf_coefficients, trim
+from hinfdesign.numerics.polynomials import is_hurwitz, tf_coefficients, trim
 
 __all__ = ["PlantLoopAnalysis", "analyze_plant_loop"]
 
@@ -64,4 +65,24 @@ def analyze_plant_loop(plant, controller) -> PlantLoopAnalysis:
     chi = trim(np.polyadd(p, q))
     if chi.size < max(p.size, q.size) or not np.any(chi):
         raise InvalidArgumentError("controller", "1 + G C = 0 at infinite frequency", "a well-posed loop")
+    if not np.any(q):
+        return _open_loop_analysis(p)
     return PlantLoopAnalysis(**loop_margins(p, q), stable_gain_intervals=stable_gain_intervals(p, q))
+
+
+def _open_loop_analysis(p: np.ndarray) -> PlantLoopAnalysis:
+    """The loop of a zero controller (or plant): L = 0, so chi = p, S = 1 and T = 0 at every frequency.
+
+    No loop gain factor g changes p + g 0 = p: every g > 0 is stabilising when p is Hurwitz
+    (gain margins 0 and inf) and none is otherwise; |L| never crosses 1 (phase margin inf);
+    the peak of |S| = 1 is its value at infinity, as :func:`hinfdesign.numerics.norms.hinf_norm`
+    reports a constant gain.
+    """
+    stable = is_hurwitz(p)
+    return PlantLoopAnalysis(stable=stable, gain_margin=math.inf if stable else math.nan,
+                             gain_margin_lower=0.0 if stable else math.nan, phase_margin_deg=math.inf,
+                             crossover_rad_s=math.nan, peak_sensitivity=1.0 if stable else math.inf,
+                             peak_sensitivity_rad_s=math.inf if stable else math.nan,
+                             peak_complementary=0.0 if stable else math.inf,
+                             closed_loop_poles=tuple(complex(z) for z in np.roots(p)),
+                             stable_gain_intervals=((0.0, math.inf),) if stable else ())

@@ -22,6 +22,8 @@ __all__ = [
     "require_choice",
     "require_continuous_time",
     "require_order",
+    "require_count",
+    "require_instance",
     "MAX_SYSTEM_ORDER",
     "MAX_CONTROLLER_ORDER",
 ]
@@ -45,7 +47,7 @@ def require_finite(name: str, value: object) -> float:
     name : str
         The argument's name, for the error message.
     value : object
-        The argument (bools are refused).
+        The argument (bools are refused; a 0-d numpy array is its number).
 
     Returns
     -------
@@ -56,7 +58,7 @@ def require_finite(name: str, value: object) -> float:
     InvalidArgumentError
         If ``value`` is not a finite real number.
     """
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+    if not _is_real(value):
         raise InvalidArgumentError(name, value, "a finite real number")
     out = float(value)
     if not math.isfinite(out):
@@ -186,6 +188,9 @@ def require_choice(name: str, value: object, choices: tuple[str, ...] | list[str
 
 
 def _is_real(value: object) -> bool:
+    """A real number (not a bool), also as a 0-d numpy array of integer or float dtype."""
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
     return not isinstance(value, bool) and isinstance(value, (Real, np.floating, np.integer))
 
 
@@ -239,3 +244,27 @@ def require_order(name: str, order: object, maximum: int, *, what: str = "system
         raise InvalidArgumentError(name, f"order {int(order)}", f"a {what} of order at most {maximum} "
                                                                 f"(the highest the numerics resolve)")
     return int(order)
+
+
+def require_count(name: str, value: object, *, minimum: int = 1) -> int:
+    """``value`` as an int, if it is an integer (not a bool) >= ``minimum``.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For a bool, a float, any other type, or an integer below ``minimum``.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise InvalidArgumentError(name, value, f"an integer >= {minimum}")
+    return int(value)
+
+
+def require_instance(name: str, value: object, kind: type | tuple[type, ...], allowed: str) -> object:
+    """``value``, if it is an instance of ``kind``; else an error naming ``name`` with ``allowed``.
+
+    For the objects a public function takes (a problem, a controller), so that a wrong type is
+    refused by the argument's name instead of failing on a missing attribute later.
+    """
+    if not isinstance(value, kind):
+        raise InvalidArgumentError(name, value, f"{allowed} (got {type(value).__name__})")
+    return value

@@ -138,6 +138,8 @@ def _as_siso_tf(name: str, system) -> control.TransferFunction:
                                    "a proper transfer function (numerator degree <= denominator degree); "
                                    "add high-frequency poles")
     require_order(name, den.size - 1, MAX_SYSTEM_ORDER, what=name)
+    if name == "plant" and not np.any(num):
+        raise InvalidArgumentError(name, "0", "a nonzero plant (a zero plant has no loop to design)")
     return control.tf(num, den)
 
 

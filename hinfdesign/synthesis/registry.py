@@ -23,7 +23,7 @@ from __future__ import annotations
 import time
 
 from hinfdesign.errors import InvalidArgumentError
-from hinfdesign.validation import require_choice
+from hinfdesign.validation import require_choice, require_instance
 
 __all__ = ["synthesize", "METHODS"]
 
@@ -106,6 +106,8 @@ def synthesize(problem, *, method: str = "auto", **options):
         The controller, its certified gamma on the exact problem, its reduction
         and the solver's report.
     """
+    from hinfdesign.synthesis.problem import MixedSensitivityProblem
+    require_instance("problem", problem, MixedSensitivityProblem, "a MixedSensitivityProblem (mixed_sensitivity_problem)")
     method = require_choice("method", method, METHODS)
     options = {key: value for key, value in options.items() if value is not None}
     allowed = _allowed_options(method)

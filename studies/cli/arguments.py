@@ -5,8 +5,10 @@ double (outside [``MIN_MAGNITUDE``, ``MAX_MAGNITUDE``], zero excepted where
 zero is allowed): no physical quantity of this toolkit needs them, and the
 arithmetic on them is what turns into NaN, inf or a hung solver.
 :func:`flags` renames a library error after the command-line flag it came
-from; :func:`output_directory` and :func:`output_file` check an ``--out``
-path before any computing starts.
+from; :func:`output_directory` and :func:`output_file` check an ``--out`` or
+``--save`` path before any computing starts. :data:`NEGATIVE_NUMBER` lets an
+option take a negative number in e-notation (``--fmin -5e2``), which argparse's
+own pattern reads as an unknown option.
 """
 
 from __future__ import annotations
@@ -14,17 +16,35 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
+import os
+import re
 import tempfile
 from pathlib import Path
 
 from hinfdesign.errors import InvalidArgumentError
 
+from studies.files import checked_path
+
 __all__ = ["finite_float", "positive_float", "positive_int", "count", "seed", "add_json_flag", "inertia_range", "flags",
-           "output_directory", "output_file", "MIN_MAGNITUDE", "MAX_MAGNITUDE"]
+           "output_directory", "output_file", "allow_negative_numbers", "MIN_MAGNITUDE", "MAX_MAGNITUDE",
+           "NEGATIVE_NUMBER"]
 
 MIN_MAGNITUDE = 1e-150
 MAX_MAGNITUDE = 1e150
 _SEED_LIMIT = 2**63
+#: A negative decimal number, with or without a fraction and an exponent ("-5", "-0.5", "-.5", "-5e2", "-5.E-3"):
+#: an argument argparse must read as a value, never as an option.
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def allow_negative_numbers(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Make ``parser`` read every :data:`NEGATIVE_NUMBER` as a value (argparse's own pattern has no exponent).
+
+    argparse treats an argument that starts with "-" as an option unless it matches the parser's
+    ``_negative_number_matcher`` (and no option looks like a negative number); none of this toolkit's does.
+    """
+    parser._negative_number_matcher = NEGATIVE_NUMBER
+    return parser
 
 
 def finite_float(text: str) -> float:
@@ -131,47 +151,60 @@ def _plain(value):
     return value
 
 
-def _require_representable(flag: str, path) -> None:
-    # pathlib's is_dir() and exists() answer False for a NUL byte; only open() would refuse it, after the work.
-    if "\x00" in str(path):
-        raise InvalidArgumentError(flag, str(path), "a path without NUL bytes")
-
-
 def output_directory(flag: str, path) -> Path:
     """Create the output directory ``path`` (and its parents) now and check that files can be written in it."""
-    out = Path(path)
+    out = checked_path(path, name=flag)
     try:
-        _require_representable(flag, path)
         if out.exists() and not out.is_dir():
             raise InvalidArgumentError(flag, str(path), "a directory (a file of that name exists)")
         out.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=out):
             pass
-    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
-        if isinstance(exc, InvalidArgumentError):
-            raise
+    except OSError as exc:
         raise InvalidArgumentError(flag, str(path), f"a directory that can be created and written "
                                                     f"({getattr(exc, 'strerror', None) or exc})") from None
     return out
 
 
-def output_file(flag: str, path, *, inputs: dict | None = None) -> Path:
-    """Check that the file ``path`` can be written (its folder exists and is writable, it is not an input)."""
-    out = Path(path)
+def output_file(flag: str, path, *, inputs: dict | None = None, create_parents: bool = False) -> Path | None:
+    """Check that the file ``path`` can be written (its folder exists and is writable, it is not an input).
+
+    Parameters
+    ----------
+    flag : str
+        The flag that gave the path, for the message.
+    path : str, os.PathLike or None
+        The file; None (the flag not given) is nothing to check.
+    inputs : dict of str to path, optional
+        The command's input files by flag: the output must be none of them.
+    create_parents : bool, optional
+        The writer creates missing folders (``synth --save``): then the nearest existing folder above the file
+        must be writable instead of its own.
+    """
+    if path is None:
+        return None
+    out = checked_path(path, name=flag)
     try:
-        _require_representable(flag, path)
         if out.is_dir():
             raise InvalidArgumentError(flag, str(path), "a file name (a directory of that name exists)")
         for input_flag, input_path in (inputs or {}).items():
             if input_path is not None and out.exists() and out.resolve() == Path(input_path).resolve():
                 raise InvalidArgumentError(flag, str(path), f"a file other than the input {input_flag}")
-        if not out.parent.is_dir():
-            raise InvalidArgumentError(flag, str(path), "a file in an existing directory")
-        with tempfile.TemporaryFile(dir=out.parent):
+        folder = _nearest_existing(out.parent) if create_parents else out.parent
+        if not folder.is_dir():
+            raise InvalidArgumentError(flag, str(path), f"a file in a directory ({folder} is not one)" if
+                                       create_parents else "a file in an existing directory")
+        with tempfile.TemporaryFile(dir=folder):
             pass
-    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
-        if isinstance(exc, InvalidArgumentError):
-            raise
+    except OSError as exc:
         raise InvalidArgumentError(flag, str(path), f"a file in a writable directory "
                                                     f"({getattr(exc, 'strerror', None) or exc})") from None
     return out
+
+
+def _nearest_existing(folder: Path) -> Path:
+    """``folder`` or its nearest ancestor that exists (as a file or a directory)."""
+    folder = Path(os.path.abspath(folder))
+    while not folder.exists() and folder.parent != folder:
+        folder = folder.parent
+    return folder

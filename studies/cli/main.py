@@ -22,6 +22,7 @@ import warnings
 
 from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError, JointDesignError, SolverError
 
+from studies.cli.arguments import allow_negative_numbers
 from studies.cli.help import HelpFormatter, examples
 from studies.cli.commands import (allocate, analyze, bench, compare, design, export, montecarlo, robust, simulate,
                                   study, sweep, synth)
@@ -46,6 +47,7 @@ class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("formatter_class", HelpFormatter)
         super().__init__(*args, **kwargs)
+        allow_negative_numbers(self)
 
     def error(self, message: str):  # noqa: D401 - argparse API
         raise CommandLineError(f"{self.prog}: {message}")

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hinfdesign.validation import require_in_range, require_positive
+from hinfdesign.validation import require_count, require_in_range, require_positive
 
 from studies.resources import require_resources, simulation_seconds
 
@@ -198,14 +198,9 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     InvalidArgumentError
         For a bad count or option.
     """
-    from hinfdesign.errors import InvalidArgumentError
-
     from studies.montecarlo.executors import SerialExecutor, max_workers, progress_bar
 
-    if not isinstance(samples, int) or samples < 1:
-        raise InvalidArgumentError("samples", samples, "an integer >= 1")
-    if not isinstance(chunk_size, int) or chunk_size < 1:
-        raise InvalidArgumentError("chunk_size", chunk_size, "an integer >= 1")
+    samples, chunk_size = require_count("samples", samples), require_count("chunk_size", chunk_size)
     executor = SerialExecutor() if executor is None else executor
     rate_hz = require_positive("rate_hz", options.get("rate_hz", 1000.0))
     steps = require_positive("duration", duration) * rate_hz

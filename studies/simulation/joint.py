@@ -53,7 +53,7 @@ import numpy as np
 from allocation.kinematics import DEFAULT_GEOMETRY, JointGeometry
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.errors import InvalidArgumentError
-from hinfdesign.validation import require_positive
+from hinfdesign.validation import require_instance, require_positive
 
 from studies.simulation.actuators import HydraulicActuator
 from studies.simulation.allocators import Allocator
@@ -258,6 +258,7 @@ def simulate(controller: JointController, parameters: JointParameters, trajector
     InvalidArgumentError
         For invalid options or a trajectory outside the valid angle range.
     """
+    require_instance("controller", controller, JointController, "a JointController (paper_controller('pid'))")
     duration = require_positive("duration", duration)
     substeps = int(require_positive("substeps", substeps))
     actuator = HydraulicActuator() if actuator is None else actuator

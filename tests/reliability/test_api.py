@@ -64,6 +64,32 @@ def _plant(inertia):
     return joint_plant(inertia)
 
 
+def _problem(plant, **weights):
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    return mixed_sensitivity_problem(plant, **(weights or {"w1": "1/(s+1)"}))
+
+
+def _synthesize(problem):
+    from hinfdesign.synthesis.registry import synthesize
+    return synthesize(problem)
+
+
+def _analyze_loop(controller):
+    from hinfdesign.analysis import analyze_loop
+    return analyze_loop(controller)
+
+
+def _simulate_controller(controller):
+    from studies.simulation.joint import JointParameters, simulate
+    from studies.simulation.trajectories import experiment_trajectory
+    return simulate(controller, JointParameters.batch(inertia=0.71), experiment_trajectory(), duration=0.01)
+
+
+def _load_design(path):
+    from studies.design_file import load_design
+    return load_design(path)
+
+
 def _parse(text):
     from hinfdesign.synthesis.tf_expression import parse_rational
     return parse_rational(text)
@@ -97,6 +123,30 @@ CASES = [
     (lambda: _parse(12), "expression"),
     (lambda: _plant(1e-320), "inertia"),                      # denormal: the design's arithmetic underflows
     (lambda: _plant(1e300), "inertia"),
+    # wrong types: refused by the argument's name, not by an AttributeError or TypeError deep inside
+    (lambda: _synthesize("x"), "problem"),
+    (lambda: _synthesize(None), "problem"),
+    (lambda: _analyze_loop(None), "controller"),
+    (lambda: _analyze_loop("hinf"), "controller"),
+    (lambda: _simulate_controller("pid"), "controller"),
+    (lambda: _simulate_controller(None), "controller"),
+    (lambda: _montecarlo(samples=True), "samples"),
+    (lambda: _montecarlo(samples=2.0), "samples"),
+    (lambda: _montecarlo(samples="2"), "samples"),
+    (lambda: _montecarlo(chunk_size=True), "chunk_size"),
+    (lambda: _load_design(None), "--controller-file"),
+    (lambda: _load_design(3), "--controller-file"),
+    (lambda: _load_design(b"design.json"), "--controller-file"),
+    (lambda: _load_design("a\x00b.json"), "--controller-file"),
+    (lambda: _geometry(psi=np.array(True)), "psi"),
+    (lambda: _geometry(psi=np.array([1.0])), "psi"),
+    (lambda: _geometry(crank=np.array(-1.0)), "crank"),
+    # sizes: plants and weights above hinfdesign.validation.MAX_SYSTEM_ORDER
+    (lambda: _problem("1/s^64"), "plant"),
+    (lambda: _problem("1/s^21"), "plant"),
+    (lambda: _problem("1/s^2", w1="1/(s+1)^21"), "w1"),
+    (lambda: _problem("1/s^2", w3="(s+1)^21/(s+2)^21"), "w3"),
+    (lambda: _problem("0"), "plant"),
 ]
 
 
@@ -115,3 +165,23 @@ def test_require_resources_names_both_numbers():
     with pytest.raises(InvalidArgumentError, match=r"needs about 1e\+06 GB"):
         require_resources("points", 7, memory_bytes=1e15)
     require_resources("points", 7, memory_bytes=1e3, seconds=1.0)  # small: no error
+
+
+def test_zero_dimensional_arrays_are_their_numbers():
+    """np.array(1.0) is the number 1.0 wherever a number is asked for (the psi case of issue's low list)."""
+    from hinfdesign.validation import require_finite, require_positive
+
+    assert _geometry(psi=np.array(1.0), crank=np.array(0.05)) == _geometry(psi=1.0, crank=0.05)
+    assert require_positive("x", np.array(2)) == 2.0 and require_finite("x", np.array(-3.5)) == -3.5
+    with pytest.raises(InvalidArgumentError, match="x="):
+        require_finite("x", np.array(np.nan))
+
+
+def test_the_highest_order_accepted_is_max_system_order():
+    """An order-20 plant builds (the limit is inclusive); 21 is refused with the number."""
+    from hinfdesign.validation import MAX_SYSTEM_ORDER
+
+    assert MAX_SYSTEM_ORDER == 20
+    assert _problem("1/(s+1)^20").plant.den[0][0].size == 21
+    with pytest.raises(InvalidArgumentError, match="order 21.*at most 20"):
+        _problem("1/(s+1)^21")

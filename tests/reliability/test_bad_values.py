@@ -81,6 +81,18 @@ CASES = [
     (["compare", "--controllers", "hinf"], "--controllers"),
     (["frobnicate"], "frobnicate"),
     (["design", "--controller", "lqr"], "--controller"),
+    # plants and weights above the order the numerics resolve (hinfdesign.validation.MAX_SYSTEM_ORDER = 20),
+    # refused when the problem is built, before any synthesis
+    (["synth", "--plant", "1/((s+1)^64*(s+1)^64*(s+1)^64*(s+1)^8)"], "--plant"),
+    (["synth", "--plant", "1/s^64"], "--plant"),
+    (["synth", "--plant", "1/(s+1)^21", "--w1", "1/(s+1)"], "--plant"),
+    (["synth", "--plant", "1/s^2", "--w1", "1/(s+1)^21"], "--w1"),
+    (["synth", "--w2", "1/(s+2)^30"], "--w2"),
+    (["synth", "--plant", "0"], "--plant"),
+    # expressions named by their flag, not by the parser's argument
+    (["analyze", "--plant", "1/s", "--controller", "1.2.3"], "--controller"),
+    (["analyze", "--plant", "1/s(", "--controller", "1"], "--plant"),
+    (["analyze", "--plant", "__import__('os')", "--controller", "1"], "--plant"),
 ]
 
 

@@ -41,9 +41,9 @@ def run(args) -> dict:
         controller, plant = design.controller, design.plant
         source = f"{args.controller_file} ({design.name}, certified gamma {design.gamma:.6g})"
     else:
-        controller, plant, source = parse_tf(args.controller), None, args.controller
+        controller, plant, source = parse_tf(args.controller, name="--controller"), None, args.controller
     if args.plant is not None:
-        plant = parse_tf(args.plant)
+        plant = parse_tf(args.plant, name="--plant")
     if plant is None:
         raise InvalidArgumentError("--plant", None, "an expression in s (needed with --controller)")
     from hinfdesign.numerics.polynomials import tf_coefficients

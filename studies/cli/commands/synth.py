@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, count, flags, positive_float
+from studies.cli.arguments import add_json_flag, count, flags, output_file, positive_float
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text", "METHODS"]
@@ -125,6 +125,7 @@ def _synthesize(args):
 
 
 def run(args) -> dict:
+    output_file("--save", args.save, create_parents=True)
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
     payload = {"method": result.method, "methods_tried": list(result.methods_tried),
