@@ -22,7 +22,7 @@ from hinfdesign.errors import InvalidArgumentError
 
 from studies.versions import package_versions
 
-__all__ = ["FORMAT", "SavedDesign", "design_record", "save_design", "load_design"]
+__all__ = ["FORMAT", "SavedDesign", "design_record", "save_design", "save_controller", "load_design"]
 
 #: The ``format`` key of every design file.
 FORMAT = "jointdesign-design/1"
@@ -78,6 +78,37 @@ def save_design(result, path, *, name: str | None = None, expressions: dict | No
 
     path = Path(path)
     record = design_record(result, name=name or path.stem, expressions=expressions)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(dumps(record) + "\n")
+    except OSError as exc:
+        raise InvalidArgumentError("--save", str(path), f"a writable file path ({exc.strerror})") from None
+    return path
+
+
+def save_controller(path, problem, controller, *, method: str, name: str | None = None,
+                    options: dict | None = None) -> Path:
+    """Write a design file for a controller designed without synthesis (a closed form, robust, structured).
+
+    Same keys as :func:`design_record`: the controller is certified on ``problem`` here
+    (:func:`hinfdesign.synthesis.result.certify`), and it is its own full-order design.
+    """
+    import control
+
+    from hinfdesign.synthesis.result import certify, controller_to_dict
+    from studies.jsonio import dumps, to_jsonable
+
+    path = Path(path)
+    system = controller if isinstance(controller, control.StateSpace) else control.ss(controller)
+    cert = certify(problem, system)
+    record = to_jsonable({
+        "format": FORMAT, "name": name or path.stem, "label": problem.label,
+        "plant": _tf_record(problem.plant, None), "inertia_est": _joint_inertia(problem.plant),
+        "weights": {k[:2]: _tf_record(w, None) for k, w in problem.weights().items()}, "omega0": problem.omega0,
+        "method": method, "solver": "none", "solver_status": "none", "gamma": cert.gamma, "gamma_lower": 0.0,
+        "gamma_lower_source": "none", "gamma_full_order": cert.gamma, "order_full": int(system.nstates),
+        "certificate": cert.to_dict(), "controller": controller_to_dict(system), "options": options or {},
+        "notes": [], "versions": package_versions()})
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(dumps(record) + "\n")

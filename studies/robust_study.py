@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-__all__ = ["RobustStudy", "robust_study", "controller_record", "METHODS", "MAX_SIMULATE_POINTS"]
+__all__ = ["RobustStudy", "robust_study", "save_robust_design", "controller_record", "METHODS",
+           "MAX_SIMULATE_POINTS"]
 
 METHODS = ("youla", "structured")
 #: Most inertias simulated across the range: the worst RMS error over a 1-D range is found with far fewer,
@@ -40,6 +41,8 @@ class RobustStudy:
     details: dict = field(default_factory=dict)
     #: The controller objects by label ("design", "lead", "pid"), for plots; not part of the JSON.
     controllers: dict = field(default_factory=dict, compare=False, repr=False)
+    #: The design file the design was saved to (:func:`save_robust_design`), if any.
+    saved: str | None = None
 
     def to_dict(self) -> dict:
         """The study as a JSON-ready dict.
@@ -52,6 +55,8 @@ class RobustStudy:
         out.update(self.design)
         out["baselines"] = self.baselines
         out["design_details"] = self.details
+        if self.saved is not None:
+            out["saved"] = self.saved
         return out
 
     def __str__(self) -> str:
@@ -72,6 +77,8 @@ class RobustStudy:
         widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
         lines += ["  " + "  ".join(c.ljust(w) if i in (0, 6) else c.rjust(w) for i, (c, w) in
                                    enumerate(zip(row, widths))) for row in rows]
+        if self.saved is not None:
+            lines.append(f"saved to {self.saved}")
         return "\n".join(lines)
 
 
@@ -227,3 +234,24 @@ def robust_study(inertia_range, *, method: str = "youla", structure: str = "lead
     bar.close()
     return RobustStudy(method=method, structure=structure, inertia_range=(rng.minimum, rng.maximum),
                        design=design, baselines=baselines, details=details, controllers=controllers)
+
+
+def save_robust_design(study: RobustStudy, path, *, omega_a: float = 15.0) -> RobustStudy:
+    """Write the study's design as a design file; return the study with ``saved`` set.
+
+    The file's problem is the paper's (Eq. 19-20 with W of Eq. 20 at ``omega_a``) at the
+    design's own I_hat, the nominal problem whose gamma the study reports; the range and the
+    worst case over it are kept in its ``options``.
+    """
+    import dataclasses
+
+    from hinfdesign.synthesis.problem import paper_problem
+    from studies.design_file import save_controller
+
+    controller = study.controllers["design"]
+    problem = paper_problem(omega_a=omega_a, inertia_est=controller.inertia_est)
+    options = {"inertia_range": list(study.inertia_range), "structure": study.structure,
+               "worst_case_gamma": study.design["worst_case_gamma"],
+               "worst_case_inertia": study.design["worst_case_inertia"]}
+    written = save_controller(path, problem, controller.feedback, method=f"robust-{study.method}", options=options)
+    return dataclasses.replace(study, saved=str(written))

@@ -16,12 +16,15 @@ SIMULATION_FLAGS = {
 }
 
 
-def add_simulation_arguments(parser, *, single: bool = True) -> None:
-    """Options shared by simulate, sweep --simulate and montecarlo."""
-    parser.add_argument("--trajectory", choices=("step", "quintic", "sine", "experiment", "csv"),
-                        default="experiment", help="reference motion (default: the experiment-like motion)")
+def add_simulation_arguments(parser, *, single: bool = True,
+                             trajectories: tuple[str, ...] = ("step", "quintic", "sine", "experiment", "csv"),
+                             default_trajectory: str | None = "experiment") -> None:
+    """Options shared by simulate, sweep --simulate and montecarlo (``simulate`` adds the ramp of a plant loop)."""
+    parser.add_argument("--trajectory", choices=trajectories, default=default_trajectory,
+                        help="reference motion (default: the experiment-like motion on the joint, "
+                             "a unit step on a plant)")
     parser.add_argument("--amplitude", type=finite_float, default=None, metavar="RAD",
-                        help="step size, sine amplitude or move size in rad")
+                        help="step size, sine amplitude, ramp slope (per s) or move size (rad on the joint)")
     parser.add_argument("--frequency", type=positive_float, default=0.5, metavar="HZ", help="sine frequency")
     parser.add_argument("--move-time", type=positive_float, default=1.0, metavar="S",
                         help="duration of each quintic move (quintic, experiment)")
@@ -40,11 +43,12 @@ def add_simulation_arguments(parser, *, single: bool = True) -> None:
                         help="bandwidth of the filtered differentiator (default min(100, rate/10))")
     if single:
         parser.add_argument("--noise", type=finite_float, default=0.0, metavar="M",
-                            help="standard deviation of each length sensor's noise")
+                            help="standard deviation of each length sensor's noise (m; on a plant: of the "
+                                 "measured output)")
         parser.add_argument("--coulomb", type=finite_float, default=0.0, metavar="NM", help="Coulomb friction")
         parser.add_argument("--viscous", type=finite_float, default=0.0, metavar="NMS", help="viscous friction")
         parser.add_argument("--disturbance", type=finite_float, default=0.0, metavar="NM",
-                            help="constant disturbance torque")
+                            help="constant disturbance torque (on a plant: added to the plant's input)")
     parser.add_argument("--seed", type=seed, default=0, help="seed of the sensor noise (and samples)")
 
 

@@ -12,7 +12,8 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "analyze", help="margins, peaks and closed-loop poles of any plant with any controller",
         description="Analyse the unity-feedback loop of a plant and a controller: exact gain and phase margins, "
-                    "certified peaks of |S| and |T|, closed-loop poles. The controller comes from a design file "
+                    "certified peaks of |S| and |T|, closed-loop poles, and the exact step response's rise time "
+                    "(10-90 %%), settling time (2 %%), overshoot and peak control. The controller comes from a design file "
                     "or an expression in s; the plant from an expression, else from the design file.",
         epilog=examples("jointdesign analyze --controller-file design.json",
                         'jointdesign analyze --plant "1/(s*(s+2))" --controller "10*(s+1)/(s/20+1)"',
@@ -30,6 +31,8 @@ def run(args) -> dict:
     from hinfdesign.errors import InvalidArgumentError
     from hinfdesign.plant_loop import analyze_plant_loop
     from hinfdesign.synthesis.tf_expression import parse_tf
+
+    from studies.simulation.step_metrics import loop_step_metrics
 
     if (args.controller is None) == (args.controller_file is None):
         raise InvalidArgumentError("--controller", args.controller, "exactly one of --controller EXPR and "
@@ -50,7 +53,10 @@ def run(args) -> dict:
 
     num, den = tf_coefficients(plant)
     payload = {"plant": {"num": num, "den": den}, "controller": source}
-    payload.update(analyze_plant_loop(plant, controller).to_dict())
+    analysis = analyze_plant_loop(plant, controller)
+    payload.update(analysis.to_dict())
+    step = loop_step_metrics(plant, controller) if analysis.stable else None
+    payload["step"] = None if step is None else step.to_dict()
     return payload
 
 
@@ -61,5 +67,12 @@ def text(payload: dict, args) -> str:
     return "\n".join(fmt.fields([
         ("plant", fmt.transfer_function(plant["num"], plant["den"])), ("controller", payload["controller"]),
         *fmt.loop_rows(payload),
+        ("step response", _step_text(payload["step"])),
         ("stable gain factors", fmt.intervals(payload["stable_gain_intervals"]))]))
+
+
+def _step_text(step):
+    from studies.simulation.step_metrics import StepMetrics
+
+    return None if step is None else str(StepMetrics(**step))
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, flags, positive_float
+from studies.cli.arguments import add_json_flag, flags, output_file, positive_float
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text"]
@@ -15,7 +15,8 @@ def register(subparsers) -> None:
                     "design) and analyse its loop on the joint G = 1/(I s^2): exact margins, certified peaks of "
                     "|S| and |T|, closed-loop poles and the exact set of stable inertia ratios I/I_hat.",
         epilog=examples("jointdesign design", "jointdesign design --controller pid --inertia 0.36",
-                        "jointdesign design --controller-file design.json --inertia 1.2 --json"))
+                        "jointdesign design --controller-file design.json --inertia 1.2 --json",
+                        "jointdesign design --controller hinf --inertia-est 0.5 --save lead.json"))
     parser.add_argument("--controller", choices=("hinf", "pid", "pd"), default="hinf",
                         help="hinf: lead controller of Eq. 22; pid: Eqs. 12-17; pd: baseline of Figure 4")
     parser.add_argument("--controller-file", default=None, metavar="DESIGN.json",
@@ -26,11 +27,25 @@ def register(subparsers) -> None:
                         help="true inertia the loop is analysed on (default: the estimate)")
     parser.add_argument("--omega-a", type=positive_float, default=15.0, metavar="RAD_S",
                         help="weight corner omega_a of Eq. 20 for --controller hinf")
+    parser.add_argument("--save", default=None, metavar="DESIGN.json",
+                        help="write the designed controller (--controller hinf: the ideal PID and PD are improper) "
+                             "to a design file, certified on the paper's problem at I_hat")
     add_json_flag(parser)
     parser.set_defaults(handler=run, text=text)
 
 
 def run(args) -> dict:
+    from hinfdesign.errors import InvalidArgumentError
+
+    if args.save is not None:
+        output_file("--save", args.save, inputs={"--controller-file": args.controller_file})
+        if args.controller_file is not None:
+            raise InvalidArgumentError("--save", args.save, "used with --controller (a --controller-file design "
+                                       "is saved already)")
+        if args.controller != "hinf":
+            raise InvalidArgumentError("--save", args.save, f"used with --controller hinf (the {args.controller} of "
+                                       "Eqs. 12-17 is improper, with no state space to save; 'robust --method "
+                                       "structured --structure pid --save' designs a proper PID)")
     with flags(inertia_est="--inertia-est", inertia="--inertia", omega_a="--omega-a"):
         return _run(args)
 
@@ -46,6 +61,15 @@ def _run(args) -> dict:
         design = load_design(args.controller_file)
         controller = design.joint_controller()
         description = str(design)
+        if design.inertia_est is None:
+            import warnings
+
+            from hinfdesign.numerics.polynomials import tf_coefficients as coefficients
+            from studies.cli.text import transfer_function
+
+            warnings.warn(f"design {design.name} was designed for G = "
+                          f"{transfer_function(*coefficients(design.plant))}, analysed here on the joint "
+                          f"1/(I s^2) with I = {args.inertia or controller.inertia_est:g}", UserWarning, stacklevel=2)
     else:
         controller = paper_controller(args.controller, inertia_est=args.inertia_est, omega_a=args.omega_a)
         description = str(controller.design)
@@ -55,6 +79,12 @@ def _run(args) -> dict:
                "num": num, "den": den}
     payload.update(analysis.to_dict())
     payload["controller"] = controller.name
+    if args.save is not None:
+        from hinfdesign.synthesis.problem import paper_problem
+        from studies.design_file import save_controller
+
+        problem = paper_problem(omega_a=args.omega_a, inertia_est=args.inertia_est)
+        payload["saved"] = str(save_controller(args.save, problem, controller.feedback, method="analytic"))
     return payload
 
 
@@ -66,5 +96,6 @@ def text(payload: dict, args) -> str:
             ("loop", f"G = 1/(I s^2) with I = {fmt.number(payload['inertia'])}, "
                      f"I_hat = {fmt.number(payload['inertia_est'])}"),
             *fmt.loop_rows(payload),
-            ("stable I/I_hat", fmt.intervals(payload["stable_inertia_ratios"]))]
+            ("stable I/I_hat", fmt.intervals(payload["stable_inertia_ratios"])),
+            ("saved", payload.get("saved"))]
     return "\n".join(fmt.fields(rows))

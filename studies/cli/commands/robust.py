@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, flags, inertia_range, positive_float, positive_int
+from studies.cli.arguments import add_json_flag, flags, inertia_range, output_file, positive_float, positive_int
 from studies.cli.help import examples
 
 __all__ = ["register", "run"]
@@ -19,7 +19,8 @@ def register(subparsers) -> None:
                     "for the geometric mean of the range are the baselines.",
         epilog=examples("jointdesign robust --inertia-range 0.2:1.5",
                         "jointdesign robust --inertia-range 0.2:1.5 --method structured --structure pid",
-                        "jointdesign robust --inertia-range 0.3:3 --simulate-points 0 --json"))
+                        "jointdesign robust --inertia-range 0.3:3 --simulate-points 0 --json",
+                        "jointdesign robust --inertia-range 0.2:1.5 --save robust.json"))
     parser.add_argument("--inertia-range", type=inertia_range, required=True, metavar="A:B",
                         help="true inertias I in [A, B] (kg m^2), e.g. 0.2:1.5")
     parser.add_argument("--method", choices=METHODS, default="youla",
@@ -34,6 +35,8 @@ def register(subparsers) -> None:
     parser.add_argument("--basis-size", type=positive_int, default=16, help="Laguerre functions of the Youla Q")
     parser.add_argument("--simulate-points", type=int, default=5, metavar="N",
                         help="inertias simulated across the range for RMS tracking (0 to skip)")
+    parser.add_argument("--save", default=None, metavar="DESIGN.json",
+                        help="write the design to a design file (for --controller-file, export)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_json_flag(parser)
     parser.set_defaults(handler=run)
@@ -42,10 +45,12 @@ def register(subparsers) -> None:
 def run(args):
     from hinfdesign.errors import InvalidArgumentError
 
-    from studies.robust_study import robust_study
+    from studies.robust_study import robust_study, save_robust_design
 
     if args.simulate_points < 0:
         raise InvalidArgumentError("--simulate-points", args.simulate_points, "an integer >= 0")
+    if args.save is not None:
+        output_file("--save", args.save)
     with flags(inertia_range="--inertia-range", method="--method", structure="--structure", omega_a="--omega-a",
                max_control_sensitivity="--max-control-sensitivity", starts="--starts", basis_size="--basis-size",
                simulate_points="--simulate-points"):
@@ -53,4 +58,4 @@ def run(args):
                              max_control_sensitivity=args.max_control_sensitivity, starts=args.starts,
                              basis_size=args.basis_size, simulate_points=args.simulate_points,
                              progress=False if args.no_progress else None)
-    return study
+    return study if args.save is None else save_robust_design(study, args.save, omega_a=args.omega_a)

@@ -32,7 +32,9 @@ def test_diverging_run_is_reported_not_nan(capsys):
     status, out, _ = _run(["simulate", "--controller", "pid", "--inertia", "8", "--inertia-est", "0.71",
                            "--actuator", "ideal", "--json"], capsys)
     payload = json.loads(out)  # strict JSON: inf is written as "inf", never NaN
-    assert status == 0 and payload["stable"] is False and payload["verdict"] == "diverged"
+    # I/I_hat = 11.3 is outside the PID's stable ratios (0, 7.84): the loop's poles say unstable, the run diverges
+    assert status == 0 and payload["stable"] is False and payload["verdict"] == "unstable"
+    assert payload["error_verdict"] == "diverged" and payload["sampled_loop_spectral_radius"] > 1
     assert payload["rms_error_rad"] == "inf" and payload["divergence_time_s"] > 0
 
 
