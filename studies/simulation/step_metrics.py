@@ -211,7 +211,7 @@ def loop_step_metrics(plant, controller) -> StepMetrics | None:
     to_u = control.feedback(control.ss(controller), control.ss(plant))
     system = control.append(loop, to_u)
     a, b, c, d = (np.asarray(m, dtype=float) for m in (system.A, system.B, system.C, system.D))
-    b = b @ np.ones((2, 1))  # both channels see the same step
+    b, d = b @ np.ones((2, 1)), d @ np.ones((2, 1))  # both channels see the same step
     poles = np.linalg.eigvals(a) if a.size else np.zeros(0)
     if poles.size and np.max(poles.real) >= 0.0:
         return None

@@ -219,7 +219,7 @@ def _run_plant(args, design) -> dict:
     from hinfdesign.plant_loop import analyze_plant_loop
     from hinfdesign.synthesis.tf_expression import parse_tf
 
-    from studies.simulation.plant_loop import simulate_plant
+    from studies.simulation.plant_loop import sampled_loop, simulate_plant
     from studies.simulation.step_metrics import loop_step_metrics, sampled_step_metrics
 
     _refuse(args, _JOINT_ONLY + ("coulomb", "viscous"), "with the joint (--joint)")
@@ -241,6 +241,7 @@ def _run_plant(args, design) -> dict:
         warnings.warn(f"{'design ' if design is not None else 'the '}{name}{'' if design else ' controller'} "
                       f"was designed for {origin}, run here on G = {_plant_text(plant)} (--plant)", UserWarning,
                       stacklevel=2)
+    sampled_loop(plant, controller, rate_hz=args.rate)  # refuses an improper plant or controller first
     trajectory = _plant_trajectory(args)
     analysis = analyze_plant_loop(plant, controller)
     continuous = loop_step_metrics(plant, controller) if analysis.stable else None

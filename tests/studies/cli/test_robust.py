@@ -22,11 +22,14 @@ def _strict(out):
     return json.loads(out, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
 
 
-def test_structured_lead_json(capsys):
+def test_structured_lead_json(capsys, tmp_path):
+    saved = tmp_path / "robust.json"
     status, out, err = _run(capsys, "robust", "--inertia-range", "0.2:1.5", "--method", "structured",
-                            "--structure", "lead", "--starts", "1", "--simulate-points", "0", "--json")
+                            "--structure", "lead", "--starts", "1", "--simulate-points", "0", "--save", str(saved),
+                            "--json")
     assert status == 0, err
     payload = _strict(out)
+    _check_saved(capsys, saved, payload)
     controller = payload["controller"]
     for key in ("num", "den", "A", "B", "C", "D"):
         assert controller[key] is not None
@@ -42,6 +45,25 @@ def test_structured_lead_json(capsys):
     pid = payload["baselines"]["pid"]
     assert pid["A"] is None and "improper" in pid["note"]  # the ideal PID of Eqs. 16-17
     assert pid["stable_inertia_ratios"][0][1] == pytest.approx(7.84)  # Routh bound (servo.py)
+
+
+def _check_saved(capsys, saved, payload):
+    """The saved design loads wherever --controller-file is taken; its gamma, certified on the paper's problem
+    at the design's I_hat, is the study's nominal gamma (computed by robustness_analysis, another method)."""
+    assert payload["saved"] == str(saved)
+    record = json.loads(saved.read_text())
+    assert record["gamma"] == pytest.approx(payload["gamma_nominal"], rel=1e-8)
+    assert record["inertia_est"] == pytest.approx(payload["controller"]["inertia_est"], rel=1e-12)
+    status, out, err = _run(capsys, "analyze", "--controller-file", str(saved), "--json")
+    assert status == 0, err
+    analysis = _strict(out)
+    assert analysis["stable"] is True and analysis["step"] is not None
+    for argv in (["design", "--controller-file", str(saved)],
+                 ["simulate", "--controller-file", str(saved), "--duration", "0.5", "--actuator", "ideal"],
+                 ["sweep", "--controllers", "hinf", "--controller-file", str(saved), "--points", "10"],
+                 ["export", str(saved), "--rate", "1000", "--format", "json"]):
+        status, _, err = _run(capsys, *argv)
+        assert status == 0, (argv, err)
 
 
 def test_youla_json(capsys):

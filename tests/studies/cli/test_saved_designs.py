@@ -67,9 +67,49 @@ def test_exported_header_compiles(capsys, saved, tmp_path):
     assert subprocess.run([str(tmp_path / "drv")]).returncode == 0
 
 
-def test_own_plant_comes_near_its_optimum(capsys):
+README_PLANT, README_W1 = "1/(s*(s+2))", "(s/2+5)/(s+0.05)"
+
+
+@pytest.fixture(scope="module")
+def own_plant(tmp_path_factory):
+    """The README's own-plant design, saved: (synth's JSON payload, the design file)."""
+    path = tmp_path_factory.mktemp("own") / "d.json"
+    import io
+    from contextlib import redirect_stdout
+
+    buffer = io.StringIO()
+    with redirect_stdout(buffer):
+        status = main(["synth", "--plant", README_PLANT, "--w1", README_W1, "--save", str(path), "--json"])
+    assert status == 0
+    return json.loads(buffer.getvalue()), path
+
+
+def test_own_plant_comes_near_its_optimum(own_plant):
     """W1(inf) = 1/2 bounds the optimum from below (S(inf) = 1, strictly proper plant) and is its infimum;
     with the default options the design comes within 1e-2 of it (issue 11's tolerance for an infimum)."""
-    out = _json(capsys, "synth", "--plant", "1/(s*(s+2))", "--w1", "(s/2+5)/(s+0.05)")
+    out, _ = own_plant
     assert out["gamma_lower"] == pytest.approx(0.5, rel=1e-12)
     assert 0.5 <= out["gamma"] <= 0.5 * (1 + 1e-2)
+
+
+def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, own_plant, tmp_path):
+    """README: synth --save, analyze, design, simulate, export at their defaults, each exit 0; simulate runs
+    G = 1/(s^2 + 2 s) (not the joint) and, if its sampled loop is not stable at 1 kHz, says so with |z|."""
+    _, path = own_plant
+    analysis = _json(capsys, "analyze", "--controller-file", str(path))
+    assert analysis["plant"]["den"] == [1.0, 2.0, 0.0] and analysis["stable"] is True
+    # A type-1 loop (the plant's integrator) follows a step with no error: its step settles at 1.
+    assert analysis["step"]["final_value"] == pytest.approx(1.0, rel=1e-9)
+    assert main(["design", "--controller-file", str(path)]) == 0
+    assert "designed for G = 1 / (s^2 + 2 s)" in capsys.readouterr().err  # analysed on the joint: said so
+    status = main(["simulate", "--controller-file", str(path)])
+    captured = capsys.readouterr()
+    assert status == 0 and "designed for" not in captured.err  # its own plant: nothing to say
+    assert "1 / (s^2 + 2 s)" in captured.out and "verdict" in captured.out
+    out = _json(capsys, "simulate", "--controller-file", str(path))
+    assert out["plant"]["den"] == [1.0, 2.0, 0.0] and out["plant"]["num"] == [1.0]
+    if not out["sampled_loop"]["stable"]:
+        assert out["verdict"] == "unstable" and out["sampled_loop"]["spectral_radius"] >= 1.0
+    else:
+        assert out["step"]["final_value"] == pytest.approx(1.0, rel=1e-6)
+    assert main(["export", str(path), "--rate", "1000", "--format", "c", "--out", str(tmp_path / "c.h")]) == 0
