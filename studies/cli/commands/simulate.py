@@ -230,16 +230,15 @@ def _run_plant(args, design) -> dict:
                                    "saturate with --u-max)")
     plant = parse_tf(args.plant, name="--plant") if args.plant is not None else design.plant
     if design is not None:
-        controller, name = design.controller, design.name
-        designed_for = design.plant
+        controller, name, designed_for = design.controller, f"design {design.name}", design.plant
     else:
+        from hinfdesign.paper.plant import joint_plant
+
         joint = paper_controller(args.controller)
-        controller, name, designed_for = joint.feedback, joint.name, None
-    if designed_for is None or not _same_plant(designed_for, plant):
-        origin = f"G = {_plant_text(designed_for)}" if designed_for is not None else \
-            f"the joint 1/({joint.inertia_est:g} s^2)"
-        warnings.warn(f"{'design ' if design is not None else 'the '}{name}{'' if design else ' controller'} "
-                      f"was designed for {origin}, run here on G = {_plant_text(plant)} (--plant)", UserWarning,
+        controller, name, designed_for = joint.feedback, joint.name, joint_plant(joint.inertia_est)
+    if not _same_plant(designed_for, plant):
+        warnings.warn(f"{name if design is not None else 'the ' + name + ' controller'} was designed for G = "
+                      f"{_plant_text(designed_for)}, run here on G = {args.plant} (--plant)", UserWarning,
                       stacklevel=2)
     sampled_loop(plant, controller, rate_hz=args.rate)  # refuses an improper plant or controller first
     trajectory = _plant_trajectory(args)
@@ -252,7 +251,7 @@ def _run_plant(args, design) -> dict:
                             noise=args.noise, disturbance=args.disturbance, seed=args.seed)
     loop = result.loop
     num, den = tf_coefficients(plant)
-    payload = {"controller": name, "plant": {"num": num, "den": den}, "trajectory": _reference_text(trajectory),
+    payload = {"controller": design.name if design is not None else name, "plant": {"num": num, "den": den}, "trajectory": _reference_text(trajectory),
                "verdict": str(result.verdict[0]), "stable": bool(result.verdict[0] == "stable"),
                "continuous_loop_stable": analysis.stable,
                "sampled_loop": {"rate_hz": loop.rate_hz, "stable": loop.stable,
@@ -317,9 +316,8 @@ def text(payload: dict, args) -> str:
     loop = payload["sampled_loop"]
     verdict = payload["verdict"]
     if not loop["stable"]:
-        verdict = (f"UNSTABLE: the sampled loop at {fmt.number(loop['rate_hz'])} Hz has a closed-loop pole at "
-                   f"|z| = {loop['spectral_radius']:.6g} (controller's fastest pole "
-                   f"{fmt.number(loop['controller_fastest_pole_rad_s'])} rad/s, Nyquist "
+        verdict = (f"UNSTABLE at {fmt.number(loop['rate_hz'])} Hz: closed-loop |z| = {loop['spectral_radius']:.6g} "
+                   f"(controller pole {fmt.number(loop['controller_fastest_pole_rad_s'])} rad/s, Nyquist "
                    f"{fmt.number(loop['nyquist_rad_s'])} rad/s; continuous loop "
                    f"{'stable' if payload['continuous_loop_stable'] else 'unstable'})")
     else:

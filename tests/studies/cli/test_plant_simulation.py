@@ -65,7 +65,7 @@ def test_another_plant_is_said_in_one_note(capsys, lead_design):
                           "--duration", "1")
     assert status == 0
     notes = [line for line in err.splitlines() if "designed for" in line]
-    assert len(notes) == 1 and "1 / (s^2 + 2 s)" in notes[0] and "1 / (s^2 + 3 s)" in notes[0]
+    assert len(notes) == 1 and "1 / (s^2 + 2 s)" in notes[0] and "1/(s*(s+3))" in notes[0]
 
 
 def test_unstable_plant_loop_at_rest_is_called_unstable(capsys):
