@@ -66,7 +66,8 @@ class StepMetrics:
             return "not reached" if x is None else f"{x:.4g} s"
         text = (f"rise {seconds(self.rise_time_s)}, settling (2 %) {seconds(self.settling_time_s)}, "
                 f"overshoot {self.overshoot_percent:.3g} %")
-        text += "" if self.peak_control is None else f", peak control {self.peak_control:.4g}"
+        # float(): a record read back from JSON spells an impulse's infinite peak "inf"
+        text += "" if self.peak_control is None else f", peak control {float(self.peak_control):.4g}"
         return text + f", final value {self.final_value:.6g}"
 
 
@@ -194,6 +195,32 @@ def _refine_extremum(step, times, states, index, sign, row):
     return (float(res.x), value) if sign * value >= sign * grid_value else (float(times[index]), grid_value)
 
 
+def _channels(plant, controller):
+    """The closed loop from r (on both inputs) to y and u as one state space, and whether u holds an impulse.
+
+    Proper G and C are connected as state spaces (no polynomials); otherwise T = q/chi and
+    C S = n_C d_G/chi come from the loop's polynomials (module :mod:`hinfdesign.plant_loop`), and a
+    C S of relative degree < 0 (an improper controller's impulse at the step) is left out.
+    """
+    import control
+
+    from hinfdesign.numerics.polynomials import tf_coefficients, trim
+
+    (n_g, d_g), (n_c, d_c) = tf_coefficients(plant), tf_coefficients(controller)
+    if n_g.size <= d_g.size and n_c.size <= d_c.size:
+        to_y = control.feedback(control.ss(plant) * control.ss(controller), 1)
+        to_u = control.feedback(control.ss(controller), control.ss(plant))  # u = C (r - y)
+        return control.append(to_y, to_u), False
+    q = trim(np.polymul(n_g, n_c))
+    chi = trim(np.polyadd(np.polymul(d_g, d_c), q))
+    n_u = trim(np.polymul(n_c, d_g))
+    if q.size > chi.size:
+        return None, False
+    impulsive = n_u.size > chi.size
+    to_u = control.ss([], [], [], [[0.0]]) if impulsive else control.ss(control.tf(n_u, chi))
+    return control.append(control.ss(control.tf(q, chi)), to_u), impulsive
+
+
 def loop_step_metrics(plant, controller) -> StepMetrics | None:
     """Exact step metrics of the continuous unity-feedback loop of ``plant`` and ``controller``.
 
@@ -204,12 +231,9 @@ def loop_step_metrics(plant, controller) -> StepMetrics | None:
     StepMetrics or None
         None when the closed loop is not stable or its DC gain is 0.
     """
-    import control
-
-    loop = control.feedback(control.ss(plant) * control.ss(controller), 1)
-    # Outputs y and u from the reference r: u = C (r - y), the controller's output.
-    to_u = control.feedback(control.ss(controller), control.ss(plant))
-    system = control.append(loop, to_u)
+    system, impulsive = _channels(plant, controller)
+    if system is None:
+        return None
     a, b, c, d = (np.asarray(m, dtype=float) for m in (system.A, system.B, system.C, system.D))
     b, d = b @ np.ones((2, 1)), d @ np.ones((2, 1))  # both channels see the same step
     poles = np.linalg.eigvals(a) if a.size else np.zeros(0)
@@ -217,7 +241,8 @@ def loop_step_metrics(plant, controller) -> StepMetrics | None:
         return None
     if poles.size == 0:
         final = float(d[0, 0])
-        return None if final == 0.0 else StepMetrics(0.0, 0.0, 0.0, 0.0, final, float(abs(d[1, 0])))
+        return None if final == 0.0 else StepMetrics(0.0, 0.0, 0.0, 0.0, final,
+                                                     math.inf if impulsive else float(abs(d[1, 0])))
     final = float(d[0, 0] - c[0] @ np.linalg.solve(a, b[:, 0]))
     if final == 0.0 or not math.isfinite(final):
         return None
@@ -246,4 +271,4 @@ def loop_step_metrics(plant, controller) -> StepMetrics | None:
     _, u_peak = _refine_extremum(step, times, states, u_index, math.copysign(1.0, u[u_index]), 1)
     return StepMetrics(rise_time_s=rise, settling_time_s=settling,
                        overshoot_percent=100.0 * max(0.0, z_of(peak_value) - 1.0), peak_time_s=peak_time,
-                       final_value=final, peak_control=abs(u_peak))
+                       final_value=final, peak_control=math.inf if impulsive else abs(u_peak))

@@ -124,3 +124,15 @@ def test_design_save_then_analyze(capsys, tmp_path):
 def test_bad_input_exits_2_before_computing(capsys, tmp_path, argv, flag):
     status, _, err = _run(capsys, *(a.replace("{tmp}", str(tmp_path)) for a in argv))
     assert status == 2 and flag in err and len(err.strip().splitlines()) == 1
+
+
+def test_csv_reference_is_the_tabulated_signal(capsys, lead_design, tmp_path):
+    """A CSV of a constant 0.5 from t = 0: the type-1 loop settles at 0.5 (its DC gain is 1; its slowest
+    closed-loop pole -0.905 leaves e^(-0.905 * 30) ~ 1e-12 of the step after 30 s)."""
+    path = tmp_path / "ref.csv"
+    path.write_text("time,angle\n" + "".join(f"{t},0.5\n" for t in (0.0, 5.0, 10.0, 20.0, 30.0)))
+    out = _json(capsys, "simulate", "--controller-file", str(lead_design), "--trajectory", "csv", "--csv", str(path),
+                "--out", str(tmp_path / "run"))
+    rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
+    last = [float(v) for v in rows[-1].split(",")]
+    assert out["duration_s"] == 30.0 and last[1] == 0.5 and last[2] == pytest.approx(0.5, rel=1e-6)

@@ -88,3 +88,19 @@ def test_not_settled_in_the_window():
     t = np.linspace(0.0, 1.0, 1001)
     m = sampled_step_metrics(t, 1 - np.exp(-t), final_value=1.0)
     assert m.settling_time_s is None and m.rise_time_s is None
+
+
+def test_improper_controller_from_the_loop_polynomials():
+    """C = 2 s + 1 on G = 1/(s (s + 1)): T = (2 s + 1)/(s^2 + 3 s + 1), poles p = (-3 +- sqrt 5)/2, and
+    y(t) = 1 + sum_p (2 p + 1)/(p (p - p')) e^{p t} (partial fractions); u holds an impulse: peak control inf."""
+    p1, p2 = (-3 + math.sqrt(5)) / 2, (-3 - math.sqrt(5)) / 2
+
+    def y(t):
+        return 1 + (2 * p1 + 1) / (p1 * (p1 - p2)) * math.exp(p1 * t) + (2 * p2 + 1) / (p2 * (p2 - p1)) * math.exp(p2 * t)
+
+    rise = brentq(lambda t: y(t) - 0.9, 0, 50) - brentq(lambda t: y(t) - 0.1, 0, 50)
+    settling = brentq(lambda t: y(t) - 0.98, 0, 50)   # y rises monotonically (both residues' terms decay)
+    metrics = loop_step_metrics(control.tf([1.0], [1.0, 1.0, 0.0]), control.tf([2.0, 1.0], [1.0]))
+    assert metrics.rise_time_s == pytest.approx(rise, rel=1e-8)
+    assert metrics.settling_time_s == pytest.approx(settling, rel=1e-8)
+    assert metrics.peak_control == math.inf
