@@ -13,11 +13,23 @@ before any approximation. An unstable part (poles with Re >= -margin) is split
 off by an ordered Schur decomposition and a Sylvester equation and kept whole.
 
 The square-root method is used (Gramian factors from eigendecompositions,
-clipped at zero), so rank-deficient Gramians are handled.
+clipped at zero), so rank-deficient Gramians are handled. Two closed-loop-aware
+variants serve controller reduction (Zhou, Doyle and Glover 1996, Ch. 7 and 19):
+
+- balanced residualisation (singular perturbation; Liu and Anderson 1989): the
+  discarded states are set to their steady state, which keeps the DC gain
+  exactly and obeys the same error bound;
+- frequency-weighted balanced truncation (Enns 1984): with an input weight V the
+  controllability Gramian is that of C V (the (1,1) block of the Gramian of the
+  cascade), so the truncation error is small where V is large. For a controller C
+  in a loop with G the weight V = G/(1 + G C) makes ||(C - C_r) V||_inf < 1 a
+  small-gain guarantee that C_r still stabilises (Anderson and Liu 1989). Enns'
+  method has no a-priori error bound; the reported bound is then NaN.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import control
@@ -25,9 +37,15 @@ import numpy as np
 import scipy.linalg
 
 from hinfdesign.errors import InvalidArgumentError
-from hinfdesign.validation import require_positive
+from hinfdesign.validation import require_choice, require_positive
 
-__all__ = ["ReducedSystem", "reduce_controller", "balanced_realization", "stable_unstable_split"]
+__all__ = ["ReducedSystem", "reduce_controller", "balanced_realization", "stable_unstable_split", "split_modes",
+           "REDUCTION_METHODS"]
+
+#: How the discarded balanced states are removed: truncated or residualised (module docstring).
+REDUCTION_METHODS = ("truncate", "residualize")
+# Balanced states with a Hankel singular value below this (relative to the largest) are non-minimal.
+_NONMINIMAL_RTOL = 1e-14
 
 # Poles with Re(p) >= -_STABILITY_MARGIN * (1 + |p|) are kept in the unstable part.
 _STABILITY_MARGIN = 1e-9
@@ -61,6 +79,8 @@ class ReducedSystem:
 def stable_unstable_split(a, b, c, d):
     """Additive split G = G_stable + G_unstable by a block-diagonalising similarity (D kept in the stable part).
 
+    The modes with Re(p) < -1e-9 (1 + |p|) are the stable part (:func:`split_modes`).
+
     Parameters
     ----------
     a, b, c, d : array_like
@@ -73,12 +93,35 @@ def stable_unstable_split(a, b, c, d):
     unstable : tuple of numpy.ndarray
         (Au, Bu, Cu), the remaining modes.
     """
+    return split_modes(a, b, c, d, lambda re, im: re < -_STABILITY_MARGIN * (1.0 + np.hypot(re, im)))
+
+
+def split_modes(a, b, c, d, select):
+    """Additive split G = G_1 + G_2, G_1 holding the modes for which ``select(re, im)`` is true (D kept in G_1).
+
+    An ordered real Schur form puts the selected eigenvalues first and a Sylvester
+    equation decouples the two diagonal blocks.
+
+    Parameters
+    ----------
+    a, b, c, d : array_like
+        A state-space realisation of G.
+    select : callable
+        ``select(re, im) -> bool`` for an eigenvalue re + j im (scipy.linalg.schur's ``sort``).
+
+    Returns
+    -------
+    selected : tuple of numpy.ndarray
+        (A1, B1, C1, D).
+    rest : tuple of numpy.ndarray
+        (A2, B2, C2).
+    """
     a = np.asarray(a, dtype=float)
+    b, c, d = (np.asarray(x, dtype=float) for x in (b, c, d))
     n = a.shape[0]
     if n == 0:
         return (a, b, c, d), (np.zeros((0, 0)), np.zeros((0, b.shape[1])), np.zeros((c.shape[0], 0)))
-    t, z, k = scipy.linalg.schur(a, output="real",
-                                 sort=lambda re, im: re < -_STABILITY_MARGIN * (1.0 + np.hypot(re, im)))
+    t, z, k = scipy.linalg.schur(a, output="real", sort=select)
     bt, ct = z.T @ b, c @ z
     if k == n or k == 0:
         if k == n:
@@ -96,11 +139,23 @@ def _sqrt_factor(gramian: np.ndarray) -> np.ndarray:
     return v * np.sqrt(np.clip(w, 0.0, None))[None, :]
 
 
-def _balanced_truncation(a, b, c, d, order: int | None, rtol: float, atol: float):
+def _controllability_gramian(a, b, weight):
+    """P of (a, b), or with an input weight V = (av, bv, cv, dv) the (1,1) block of the Gramian of G V (Enns 1984)."""
+    if weight is None:
+        return scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
+    av, bv, cv, dv = weight
+    n, nv = a.shape[0], av.shape[0]
+    a_aug = np.block([[a, b @ cv], [np.zeros((nv, n)), av]])
+    b_aug = np.vstack([b @ dv, bv])
+    return scipy.linalg.solve_continuous_lyapunov(a_aug, -b_aug @ b_aug.T)[:n, :n]
+
+
+def _balanced_truncation(a, b, c, d, order: int | None, rtol: float, atol: float, *, method: str = "truncate",
+                         weight=None):
     n = a.shape[0]
     if n == 0:
         return (a, b, c, d), np.zeros(0), 0.0
-    p = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
+    p = _controllability_gramian(a, b, weight)
     q = scipy.linalg.solve_continuous_lyapunov(a.T, -c.T @ c)
     lp, lq = _sqrt_factor(p), _sqrt_factor(q)
     u, hsv, vt = np.linalg.svd(lq.T @ lp)
@@ -109,14 +164,28 @@ def _balanced_truncation(a, b, c, d, order: int | None, rtol: float, atol: float
         scale = max(hsv[0], abs(float(d.ravel()[0])) if d.size else 0.0, 1e-300)
         allowed = max(rtol * scale, atol)
         order = int(np.flatnonzero(tails <= allowed)[0])
-    order = min(order, int(np.count_nonzero(hsv > hsv[0] * 1e-14)) if hsv[0] > 0 else 0)
-    bound = float(2.0 * np.sum(hsv[order:]))
-    if order == 0:
+    minimal = int(np.count_nonzero(hsv > hsv[0] * _NONMINIMAL_RTOL)) if hsv[0] > 0 else 0
+    order = min(order, minimal)
+    bound = math.nan if weight is not None else float(2.0 * np.sum(hsv[order:]))
+    kept = minimal if method == "residualize" else order
+    if kept == 0:
         return (np.zeros((0, 0)), np.zeros((0, b.shape[1])), np.zeros((c.shape[0], 0)), d), hsv, bound
-    s_inv = 1.0 / np.sqrt(hsv[:order])
-    t_r = lp @ vt[:order].T * s_inv[None, :]
-    t_l = lq @ u[:, :order] * s_inv[None, :]
-    return (t_l.T @ a @ t_r, t_l.T @ b, c @ t_r, d), hsv, bound
+    s_inv = 1.0 / np.sqrt(hsv[:kept])
+    t_r = lp @ vt[:kept].T * s_inv[None, :]
+    t_l = lq @ u[:, :kept] * s_inv[None, :]
+    ab, bb, cb = t_l.T @ a @ t_r, t_l.T @ b, c @ t_r
+    if method == "residualize" and order < kept:
+        return _residualize(ab, bb, cb, d, order), hsv, bound
+    return (ab, bb, cb, d), hsv, bound
+
+
+def _residualize(a, b, c, d, order: int):
+    """Singular perturbation of the states after ``order``: x2 at its steady state (Liu and Anderson 1989)."""
+    a11, a12, a21, a22 = a[:order, :order], a[:order, order:], a[order:, :order], a[order:, order:]
+    b1, b2, c1, c2 = b[:order], b[order:], c[:, :order], c[:, order:]
+    x21 = np.linalg.solve(a22, a21)
+    x2b = np.linalg.solve(a22, b2)
+    return a11 - a12 @ x21, b1 - a12 @ x2b, c1 - c2 @ x21, d - c2 @ x2b
 
 
 def _ss_matrices(system):
@@ -127,7 +196,8 @@ def _ss_matrices(system):
     return tuple(np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
 
 
-def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: int | None = None) -> ReducedSystem:
+def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: int | None = None,
+                      method: str = "truncate", input_weight=None) -> ReducedSystem:
     """Reduce ``system`` by balanced truncation of its stable part (module docstring).
 
     Parameters
@@ -138,6 +208,10 @@ def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: i
         Keep the smallest order whose error bound is <= max(rtol * max(sigma_1, |D|), atol).
     order : int, optional
         Force the order of the stable part instead.
+    method : {"truncate", "residualize"}
+        Truncate the discarded balanced states or set them to their steady state.
+    input_weight : control.StateSpace or control.TransferFunction, optional
+        A stable input weight V for Enns' frequency-weighted balancing (module docstring).
 
     Returns
     -------
@@ -147,12 +221,19 @@ def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: i
 
     References
     ----------
-    Zhou, Doyle and Glover, *Robust and Optimal Control*, 1996, Ch. 7 (balanced truncation and its bound).
+    Zhou, Doyle and Glover, *Robust and Optimal Control*, 1996, Ch. 7 (balanced truncation and its bound)
+    and Ch. 19 (controller reduction); Enns, "Model reduction with balanced realizations: an error bound
+    and a frequency weighted generalization", IEEE CDC 1984; Liu and Anderson, "Singular perturbation
+    approximation of balanced systems", Int. J. Control 50(4), 1989; Anderson and Liu, "Controller
+    reduction: concepts and approaches", IEEE TAC 34(8), 1989.
     """
     rtol = require_positive("rtol", rtol)
+    method = require_choice("method", method, REDUCTION_METHODS)
     a, b, c, d = _ss_matrices(system)
+    weight = None if input_weight is None else _ss_matrices(input_weight)
     (as_, bs, cs, ds), (au, bu, cu) = stable_unstable_split(a, b, c, d)
-    (ar, br, cr, dr), hsv, bound = _balanced_truncation(as_, bs, cs, ds, order, rtol, atol)
+    (ar, br, cr, dr), hsv, bound = _balanced_truncation(as_, bs, cs, ds, order, rtol, atol, method=method,
+                                                        weight=weight)
     k, m = ar.shape[0], au.shape[0]
     a_out = scipy.linalg.block_diag(ar, au) if k + m else np.zeros((0, 0))
     b_out = np.vstack([br, bu])

@@ -41,7 +41,7 @@ from hinfdesign.numerics.norms import hinf_norm
 # through a right-coprime factorisation in the certificate (_controller_factors).
 _CONTROLLER_STABILITY_MARGIN = 1e-6
 from hinfdesign.numerics.polynomials import tf_coefficients
-from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller
+from hinfdesign.numerics.reduction import ReducedSystem
 
 __all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "finish_result"]
 
@@ -58,12 +58,9 @@ copyreg.pickle(control.StateSpace, _reduce_state_space)
 _CROSS_CHECK_RTOL = 1e-6
 _GRID_POINTS = 1500
 _GRID_DECADES = 5.0
-_MAX_REDUCTION_ATTEMPTS = 8
 # Certificates remembered by certify() (most recent first), and how many.
 _RECENT: list = []
 _RECENT_CERTIFICATES = 4
-# Frequencies of the necessary check that rejects a truncation before its full certificate.
-_SCREEN_POINTS = 200
 
 
 @dataclass(frozen=True)
@@ -307,7 +304,7 @@ class SynthesisResult:
     order : int
         States of ``controller`` as returned.
     reduced : ReducedSystem
-        Reduced-order controller (balanced truncation) with its error bound.
+        The lowest-order controller within the reduction tolerance (``order_search``).
     certificate, certificate_reduced : Certificate
         Certified performance of the full and reduced controllers (:func:`certify`).
     gamma_lower : float
@@ -328,6 +325,10 @@ class SynthesisResult:
         Warnings raised during the design.
     methods_tried : tuple of str
         For ``method="auto"``: every method run, with its certified gamma or why it failed.
+    order_search : LowestOrder or None
+        The lowest-order search that chose ``reduced`` (:mod:`hinfdesign.synthesis.order`).
+    sampled : SampledCertificate or None
+        The sampled loop of ``reduced`` at a rate, when one was given (:mod:`hinfdesign.synthesis.sampled`).
     """
 
     method: str
@@ -348,6 +349,8 @@ class SynthesisResult:
     notes: tuple = ()
     gamma_lower_exact: bool = False
     methods_tried: tuple = ()
+    order_search: object = None
+    sampled: object = None
 
     @property
     def gamma(self) -> float:
@@ -373,6 +376,8 @@ class SynthesisResult:
                 "solve_seconds": self.solve_seconds,
                 "options": self.options, "history": list(self.history), "notes": list(self.notes),
                 "methods_tried": list(self.methods_tried),
+                "order_search": None if self.order_search is None else self.order_search.to_dict(),
+                "sampled": None if self.sampled is None else self.sampled.to_dict(),
                 "problem": self.problem.to_dict()}
 
     def __str__(self) -> str:
@@ -382,85 +387,24 @@ class SynthesisResult:
                 f"closed loop {'stable' if self.closed_loop_stable else 'UNSTABLE'}; {self.solver} {self.solver_status}")
 
 
-def _unreduced(controller) -> ReducedSystem:
-    order = int(controller.nstates)
-    return ReducedSystem(system=controller, order=order, original_order=order, error_bound=0.0,
-                         hankel_singular_values=np.zeros(0))
-
-
-def _exceeds_on(problem, controller, omega, target: float) -> bool:
-    """Whether a stabilising ``controller`` is proven to have gamma > ``target`` by its gain on ``omega``.
-
-    For a stable loop every pointwise value |[W1 S; W2 C S; W3 T](j w)| is a lower bound on
-    the H-infinity norm, so a value above ``target`` rejects the controller without the full
-    certificate; an unstable loop (gamma = inf) is rejected too. False means "not rejected",
-    never "certified".
-    """
-    fact = problem.factorization()
-    poles = _closed_loop_poles(fact, _scaled_controller(controller, fact.omega0, fact.gain0))
-    if poles.size and np.max(poles.real) >= 0.0:
-        return True
-    gains = np.sqrt(np.sum(np.abs(stacked_response(problem, controller, omega)) ** 2, axis=1))
-    return bool(np.nanmax(gains) > target)
-
-
-def _performance_preserving_reduction(problem, controller, cert: Certificate, rtol: float):
-    """The lowest balanced truncation whose certified gamma is within ``rtol`` of the full controller's.
-
-    A truncation that destabilises the loop or loses more than ``rtol`` is discarded; when
-    none qualifies the controller itself is returned as its own reduction (with its certificate).
-    """
-    if not cert.closed_loop_stable:
-        return _unreduced(controller), cert
-    full = reduce_controller(controller, rtol=min(rtol, 1e-3))
-    target = cert.gamma * (1.0 + rtol)
-    hsv = full.hankel_singular_values
-    scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
-    orders = [k for k in range(hsv.size + 1) if 2.0 * float(np.sum(hsv[k:])) <= scale]
-
-    screen = problem.omega0 * np.geomspace(10 ** -_GRID_DECADES, 10 ** _GRID_DECADES, _SCREEN_POINTS)
-    if math.isfinite(cert.peak_frequency) and cert.peak_frequency > 0:
-        screen = np.append(screen, cert.peak_frequency)
-
-    def attempt(order):
-        candidate = reduce_controller(controller, rtol=1.0, order=order)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                if _exceeds_on(problem, candidate.system, screen, target):
-                    return None
-                candidate_cert = certify(problem, candidate.system)
-            except (ArithmeticError, np.linalg.LinAlgError):  # no coprime factors of this truncation: discard it
-                return None
-        return (candidate, candidate_cert) if candidate_cert.closed_loop_stable and candidate_cert.gamma <= target \
-            else None
-
-    # bisection for the lowest order that keeps the certificate (a larger truncation keeps more of the controller)
-    best, lo, hi = None, 0, len(orders) - 1
-    for _ in range(_MAX_REDUCTION_ATTEMPTS):
-        if lo > hi:
-            break
-        mid = (lo + hi) // 2
-        found = attempt(orders[mid])
-        if found is None:
-            lo = mid + 1
-        else:
-            best, hi = found, mid - 1
-    return best if best is not None else (_unreduced(controller), cert)
-
-
 def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, solver: str, solver_status: str,
                   solver_gamma: float, solve_seconds: float, options: dict, history=(),
                   notes=(), reduction_rtol: float = 1e-5) -> SynthesisResult:
-    """Certify ``controller`` and its reduction and assemble the result (shared by every method)."""
+    """Certify ``controller``, search its lowest order within ``reduction_rtol`` (relative on gamma,
+    :func:`hinfdesign.synthesis.order.lowest_order_controller`) and assemble the result (shared by every method)."""
     if isinstance(controller, control.TransferFunction):
         controller = control.ss(controller)
+    from hinfdesign.synthesis.order import lowest_order_controller
+
     cert = certify(problem, controller)
-    reduced, cert_reduced = _performance_preserving_reduction(problem, controller, cert, reduction_rtol)
     bound = lower_bound(problem)
     lower, source = bound.value, bound.source
+    search = lowest_order_controller(problem, controller, cert, gamma_tol=reduction_rtol, lower=lower,
+                                     lower_exact=bound.exact)
+    reduced, cert_reduced = search.reduced_system(), search.certificate
     return SynthesisResult(method=method, problem=problem, controller=controller, order=int(controller.nstates),
                            reduced=reduced, certificate=cert, certificate_reduced=cert_reduced, gamma_lower=lower,
                            gamma_lower_source=source, solver=solver, solver_status=solver_status,
                            solver_gamma=solver_gamma, solve_seconds=solve_seconds, options=dict(options),
-                           history=tuple(history), notes=tuple(notes), gamma_lower_exact=bound.exact)
+                           history=tuple(history), notes=tuple(notes), gamma_lower_exact=bound.exact,
+                           order_search=search)

@@ -19,6 +19,8 @@ def register(subparsers) -> None:
         epilog=examples("jointdesign synth", "jointdesign synth --method youla --basis 16 --json",
                         'jointdesign synth --plant "1/(s*(s+2))" --w1 "(s/2+5)/(s+0.05)" '
                         "--save design.json",
+                        'jointdesign synth --plant "50/(s*(0.02*s+1))" --w1 "(s/2+10)/(s+0.01)" --w2 0.1 '
+                        "--rate 1000",
                         'jointdesign synth --method youla --w2 "1e-4*(s/300+1)/(s/3000+1)"'))
     parser.add_argument("--method", choices=METHODS, default="auto",
                         help="auto: the closed form where it applies, else Riccati and LMI starts refined by "
@@ -53,10 +55,19 @@ def register(subparsers) -> None:
                              "1e-3 for riccati)")
     parser.add_argument("--backoff", type=float, default=None, metavar="REL",
                         help="lmi: relative gamma back-off for conditioning (default 1e-2)")
-    parser.add_argument("--rho", type=positive_float, default=1e-3, metavar="RHO",
-                        help="riccati: control penalty regularising D12")
-    parser.add_argument("--timeout", type=positive_float, default=30.0, metavar="S",
-                        help="riccati: time limit in seconds for control.hinfsyn in a subprocess")
+    parser.add_argument("--rho", type=positive_float, default=None, metavar="RHO",
+                        help="riccati: control penalty regularising D12 (default: none where D12 has full rank, "
+                             "else the method's retry penalty)")
+    parser.add_argument("--timeout", type=positive_float, default=None, metavar="S",
+                        help="riccati: time limit in seconds for control.hinfsyn in a subprocess (default 30)")
+    parser.add_argument("--gamma-tol", type=positive_float, default=None, metavar="REL",
+                        help="the controller reported first, saved and exported is the lowest-order one whose "
+                             "certified gamma is within REL (relative) of the full-order design's, or of the "
+                             "optimum where the lower bound is exact (default 1e-3)")
+    parser.add_argument("--rate", type=positive_float, default=None, metavar="HZ",
+                        help="sample rate of the loop: the controller's poles stay where Tustin at HZ is faithful "
+                             "(|p| <= 0.1 x Nyquist) and the sampled loop (ZOH plant, Tustin controller) is "
+                             "certified (default: 1000 for the joint, the simulator's rate; none for --plant)")
     parser.add_argument("--save", default=None, metavar="DESIGN.json",
                         help="write the certified design (plant, weights, controller, gamma, certificate) here; "
                              "use it with --controller-file and 'jointdesign export'")
@@ -98,11 +109,29 @@ def build_problem(args):
     return problem, (weight_at_infinity(args.omega_a) if closed_form else None)  # gamma* of Eq. 21
 
 
+#: The loop rate assumed for a design on the joint without --rate: the simulator's (studies.simulation).
+JOINT_RATE_HZ = 1000.0
+
+
+def loop_rate(args) -> float | None:
+    """--rate, else the simulator's rate for a design on the joint, else None (no rate checked)."""
+    if args.rate is not None:
+        return args.rate
+    return JOINT_RATE_HZ if args.plant is None else None
+
+
 def _synthesize(args):
-    """Run the chosen method through :func:`hinfdesign.synthesize`; return (result, gamma_analytic, seconds)."""
+    """Run the chosen method through :func:`hinfdesign.synthesize`; return (result, gamma_analytic, seconds).
+
+    Only the options the user gave are passed (a method's own defaults apply otherwise), and
+    --gamma-tol as the methods' ``reduction_rtol`` (the lowest-order search's tolerance,
+    :mod:`hinfdesign.synthesis.order`). With a loop rate the returned controller is kept in
+    its Tustin band and its sampled loop certified (:func:`hinfdesign.synthesis.order.at_rate`).
+    """
     import time
 
     from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
+    from hinfdesign.synthesis.order import DEFAULT_GAMMA_TOL, at_rate
     from hinfdesign.synthesis.registry import synthesize
 
     problem, gamma_analytic = build_problem(args)
@@ -114,13 +143,22 @@ def _synthesize(args):
     options = {"youla": youla, "auto": youla,
                "lmi": {"epsilon": args.epsilon, "backoff": args.backoff},
                "riccati": {"epsilon": args.epsilon, "rho": args.rho, "timeout": args.timeout}}.get(args.method, {})
+    options = {key: value for key, value in options.items() if value is not None}
+    gamma_tol = DEFAULT_GAMMA_TOL if args.gamma_tol is None else args.gamma_tol
+    closed_form = args.method == "analytic" or (args.method == "auto" and gamma_analytic is not None and not options)
+    if not closed_form:  # the closed form (Eq. 22) is first order: no search to tune
+        options["reduction_rtol"] = gamma_tol
     started = time.perf_counter()
     with flags(basis_size="--basis", basis_pole="--basis-pole", epsilon="--epsilon", backoff="--backoff",
-               rho="--rho", timeout="--timeout"):
+               rho="--rho", timeout="--timeout", reduction_rtol="--gamma-tol", gamma_tol="--gamma-tol",
+               rate_hz="--rate"):
         result = synthesize(problem, method=args.method, **options)
-    if not result.closed_loop_stable:
-        raise InfeasibleDesignError(f"the {args.method} design does not stabilise the loop (certified gamma "
-                                    f"{result.gamma:.4g}); try other --basis/--basis-pole/--epsilon values")
+        if not result.closed_loop_stable:
+            raise InfeasibleDesignError(f"the {args.method} design does not stabilise the loop (certified gamma "
+                                        f"{result.gamma:.4g}); try other --basis/--basis-pole/--epsilon values")
+        rate = loop_rate(args)
+        if rate is not None:
+            result = at_rate(result, rate_hz=rate, gamma_tol=gamma_tol)
     return result, gamma_analytic, time.perf_counter() - started
 
 
@@ -135,9 +173,15 @@ def run(args) -> dict:
                "gamma_excess": None if gamma_analytic is None else result.gamma / gamma_analytic - 1.0,
                "closed_loop_stable": result.closed_loop_stable, "order": result.order,
                "order_reduced": result.reduced.order, "gamma_reduced": result.certificate_reduced.gamma,
+               "order_search": None if result.order_search is None else result.order_search.to_dict(),
+               "rate_hz": None if result.sampled is None else result.sampled.rate_hz,
+               "sampled": None if result.sampled is None else result.sampled.to_dict(),
+               "gamma_sampled": None if result.sampled is None else result.sampled.gamma,
                "reduction_error_bound": result.reduced.error_bound,
                "controller": full["controller"], "controller_reduced": full["controller_reduced"],
-               "closed_loop_poles": full["closed_loop_poles"], "peak_frequency": result.certificate.peak_frequency,
+               "closed_loop_poles": full["closed_loop_poles"],
+               "closed_loop_poles_reduced": result.certificate_reduced.closed_loop_poles,
+               "peak_frequency": result.certificate.peak_frequency,
                "certificate_consistent": result.certificate.consistent,
                "solver": result.solver, "solver_status": result.solver_status, "solver_gamma": result.solver_gamma,
                "solve_seconds": result.solve_seconds, "seconds": seconds,
@@ -160,20 +204,37 @@ def text(payload: dict, args) -> str:
     gap = "" if bound in (None, 0) else f" ({fmt.number(payload['gamma'] / bound - 1, 2)} above the " \
         f"{'closed-form optimum' if payload['gamma_analytic'] is not None else 'lower bound'})"
     controller, reduced = payload["controller"], payload["controller_reduced"]
-    rows = [("method", f"{payload['method']} ({payload['solver']} {payload['solver_status']}, "
+    search = payload.get("order_search") or {}
+    met = "" if search.get("within_tolerance", True) else \
+        f"; NOT within {fmt.number(search['gamma_tol'], 2)} of the target {fmt.number(search['target'], 7)}"
+    rows = [("controller", f"{_controller(reduced)} (lowest order within the gamma tolerance{met})"),
+            ("certified gamma", f"{fmt.number(payload['gamma_reduced'], 7)} at order {reduced['order']}; full "
+                                f"order {payload['order']} at {fmt.number(payload['gamma'], 7)}{gap}"),
+            ("sampled", _sampled(payload.get("sampled"))),
+            ("full order", _controller(controller)),
+            ("method", f"{payload['method']} ({payload['solver']} {payload['solver_status']}, "
                        f"{fmt.number(payload['seconds'], 2)} s)"),
-            ("certified gamma", f"{fmt.number(payload['gamma'], 7)}{gap}"),
             ("lower bound", fmt.number(lower, 7) if lower is not None else "none"),
             ("closed-form gamma*", fmt.number(payload["gamma_analytic"], 7)
              if payload["gamma_analytic"] is not None else None),
             ("peak at", fmt.number(payload["peak_frequency"], unit="rad/s")),
             ("closed loop", ("stable" if payload["closed_loop_stable"] else "UNSTABLE")
-             + f", poles {fmt.poles(payload['closed_loop_poles'])}"),
-            ("controller", _controller(controller)),
-            ("reduced", f"gamma {fmt.number(payload['gamma_reduced'], 7)}, {_controller(reduced)}"),
+             + f", poles {fmt.poles(payload['closed_loop_poles_reduced'])} (order {reduced['order']})"),
             ("notes", "; ".join(payload["notes"]) if payload["notes"] else None),
             ("saved", payload.get("saved"))]
     return "\n".join(fmt.fields(rows))
+
+
+def _sampled(record: dict | None) -> str:
+    from studies.cli import text as fmt
+
+    if record is None:
+        return "no sample rate checked (--rate HZ)"
+    loop = "stable" if record["stable"] else "UNSTABLE"
+    band = "" if record["in_band"] else \
+        f"; a controller pole at {fmt.number(record['fastest_controller_pole'], 4)} rad/s is beyond the Tustin band"
+    return (f"at {fmt.number(record['rate_hz'], 6)} Hz (ZOH plant, Tustin controller): {loop}, sampled gamma "
+            f"{fmt.number(record['gamma'], 7)}{band}")
 
 
 def _controller(record: dict) -> str:

@@ -79,21 +79,6 @@ def test_integrating_controller_is_certified_through_its_coprime_factors():
     assert cert.gamma == pytest.approx(reference, rel=1e-8)
 
 
-@pytest.mark.parametrize("omega_a", [5.0, 50.0])
-def test_reduction_screen_rejects_only_what_the_certificate_would(omega_a):
-    # Eq. (22): |S W| = 3/omega_a^2 at every frequency, so any frequency set proves gamma > target for a
-    # target below gamma* and none proves it for a target above; the negated lead destabilises the loop
-    # (characteristic polynomial with negative coefficients), i.e. gamma = inf.
-    from hinfdesign.synthesis.result import _exceeds_on
-    problem, lead = paper_problem(omega_a=omega_a), lead_controller(omega_a, 0.71)
-    gamma_star = 3.0 / omega_a**2
-    omega = omega_a * np.geomspace(1e-3, 1e3, 7)
-    assert not _exceeds_on(problem, lead, omega, gamma_star * (1 + FLAT_RTOL))
-    assert _exceeds_on(problem, lead, omega, gamma_star * (1 - 1e-6))
-    assert _exceeds_on(problem, -lead, omega, math.inf)
-    assert not certify(problem, -lead).closed_loop_stable
-
-
 def test_a_remembered_certificate_is_the_certificate_of_the_same_realisation():
     # certify() remembers recent certificates by problem and exact matrices; a fresh computation on a new but
     # identical realisation must give the same numbers, and any change of the matrices a new certificate
