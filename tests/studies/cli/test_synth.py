@@ -84,3 +84,96 @@ def test_basis_flag_bound_is_the_library_bound():
     assert parser.parse_args(["synth", "--basis", str(MAX_BASIS_SIZE)]).basis == MAX_BASIS_SIZE
     with pytest.raises(InvalidArgumentError, match="--basis"):
         parser.parse_args(["synth", "--basis", str(MAX_BASIS_SIZE + 1)])
+
+
+# ---------------------------------------------------------------- lowest order, loop rate, forwarded options
+DC_MOTOR_ARGS = ["--plant", "50/(s*(0.02*s+1))", "--w1", "(s/2+10)/(s+0.01)", "--w2", "0.1"]
+
+
+def _ss_of(record):
+    import control
+    import numpy as np
+    return control.ss(*(np.atleast_2d(np.asarray(record[key], dtype=float)) for key in "ABCD"))
+
+
+@pytest.fixture(scope="module")
+def dc_motor_at_1khz():
+    import io
+    from contextlib import redirect_stdout
+    out = io.StringIO()
+    with redirect_stdout(out):
+        status = main(["synth", *DC_MOTOR_ARGS, "--rate", "1000", "--json"])
+    return status, json.loads(out.getvalue())
+
+
+def test_dc_motor_returns_a_low_order_controller_within_tolerance(dc_motor_at_1khz):
+    # python-control's mixsyn on this problem (integrator moved to -1e-4) returns order 3: the order bound.
+    status, payload = dc_motor_at_1khz
+    assert status == 0
+    assert payload["order_reduced"] <= 3 and payload["controller_reduced"]["order"] == payload["order_reduced"]
+    assert payload["gamma_reduced"] <= payload["gamma"] * (1 + 1e-3)
+    search = payload["order_search"]
+    assert search["full_order"] == payload["order"] and search["full_gamma"] == payload["gamma"]
+    assert search["within_tolerance"] is True and search["max_order"] == 3
+
+
+def test_dc_motor_sampled_at_1khz_passes_an_independent_c2d_check(dc_motor_at_1khz):
+    # ZOH plant and Tustin controller by control.c2d, the closed-loop poles and a dense unit-circle grid
+    # (tests/hinfdesign/synthesis/test_sampled.py): stable, sampled gamma <= 1.05 x the continuous one.
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    from tests.hinfdesign.synthesis.test_sampled import independent_sampled_check
+    status, payload = dc_motor_at_1khz
+    import control
+    s = control.tf("s")
+    problem = mixed_sensitivity_problem(50 / (s * (0.02 * s + 1)), w1=(s / 2 + 10) / (s + 0.01), w2=0.1)
+    stable, reference = independent_sampled_check(problem, _ss_of(payload["controller_reduced"]), 1000.0)
+    assert stable and payload["sampled"]["stable"] is True and payload["rate_hz"] == 1000.0
+    assert reference <= 1.05 * payload["gamma_reduced"]
+    assert payload["gamma_sampled"] == pytest.approx(reference, rel=1e-6)
+    assert payload["sampled"]["in_band"] is True  # every pole within 0.1 x Nyquist
+
+
+def test_own_plant_without_rate_says_no_rate_was_checked(capsys):
+    from studies.cli.commands.synth import text
+    status, out, _ = _run(["synth", "--method", "riccati", *DC_MOTOR_ARGS, "--json"], capsys)
+    payload = json.loads(out)
+    assert status == 0 and payload["sampled"] is None and payload["rate_hz"] is None
+    assert "no sample rate checked" in text(payload, None)
+
+
+def test_the_joint_is_checked_at_the_simulators_rate_and_gets_eq_22(capsys):
+    # Without --rate a design for the joint assumes 1 kHz; the paper's problem returns Eq. 22 (first order):
+    # C = 0.71 * 15^2 / 3 * (s/5 + 1)/(s/45 + 1) = (479.25 s + 2396.25)/(s + 45).
+    status, out, _ = _run(["synth", "--json"], capsys)
+    payload = json.loads(out)
+    assert status == 0 and payload["order_reduced"] == 1
+    num, den = payload["controller_reduced"]["num"], payload["controller_reduced"]["den"]
+    assert [n / den[0] for n in num] == pytest.approx([479.25, 2396.25], rel=1e-6)
+    assert [d / den[0] for d in den] == pytest.approx([1.0, 45.0], rel=1e-6)
+    assert payload["rate_hz"] == 1000.0 and payload["sampled"]["stable"] is True
+
+
+def test_riccati_from_the_cli_is_riccati_from_the_api(capsys):
+    # The CLI forwards only the options given: no --rho unless asked (the suite's lightly damped S/KS problem,
+    # whose peer reference is 0.6222624183, python-control/slycot).
+    from hinfdesign import synthesize
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+    import control
+    s = control.tf("s")
+    argv = ["--plant", "1/(s^2+0.02*s+1)", "--w1", "(s/2+0.5)/(s+5e-4)", "--w2", "0.1"]
+    status, out, _ = _run(["synth", "--method", "riccati", *argv, "--json"], capsys)
+    payload = json.loads(out)
+    api = synthesize(mixed_sensitivity_problem(1 / (s**2 + 0.02 * s + 1), w1=(s / 2 + 0.5) / (s + 5e-4), w2=0.1),
+                     method="riccati")
+    assert status == 0
+    assert payload["gamma"] == pytest.approx(api.gamma, rel=1e-9)
+    assert payload["gamma"] == pytest.approx(0.6222624183, rel=1e-4)
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["synth", "--gamma-tol", "0"], "--gamma-tol"),
+    (["synth", "--rate", "-5"], "--rate"),
+])
+def test_bad_tolerance_or_rate_exits_2(argv, fragment, capsys):
+    status, _, err = _run(argv, capsys)
+    assert status == 2 and fragment in err and err.count("\n") == 1
