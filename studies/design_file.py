@@ -65,6 +65,8 @@ def design_record(result, *, name: str = "design", expressions: dict | None = No
         "gamma": result.certificate_reduced.gamma, "gamma_lower": result.gamma_lower,
         "gamma_lower_source": result.gamma_lower_source,
         "gamma_full_order": result.gamma, "order_full": result.order,
+        "rate_hz": None if result.sampled is None else result.sampled.rate_hz,
+        "gamma_sampled": None if result.sampled is None else result.sampled.gamma,
         "certificate": result.certificate_reduced.to_dict(),
         "controller": controller, "options": result.options, "notes": list(result.notes),
         "versions": package_versions(),

@@ -37,6 +37,7 @@ import numpy as np
 import scipy.linalg
 
 from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.numerics.polynomials import geometric_mean_magnitude
 from hinfdesign.validation import require_choice, require_positive
 
 __all__ = ["ReducedSystem", "reduce_controller", "balanced_realization", "stable_unstable_split", "split_modes",
@@ -152,9 +153,24 @@ def _controllability_gramian(a, b, weight):
 
 def _balanced_truncation(a, b, c, d, order: int | None, rtol: float, atol: float, *, method: str = "truncate",
                          weight=None):
+    """Balanced truncation in the frequency scale s = w s' of the poles' geometric mean.
+
+    G(w s') = C (s' I - A/w)^-1 (B/w) + D has the same Hankel singular values, and the
+    Gramians of A/w are far better conditioned when the poles span many decades.
+    """
     n = a.shape[0]
     if n == 0:
         return (a, b, c, d), np.zeros(0), 0.0
+    w = geometric_mean_magnitude(np.linalg.eigvals(a))
+    if weight is not None:
+        av, bv, cv, dv = weight
+        weight = (av / w, bv / w, cv, dv)
+    (ar, br, cr, dr), hsv, bound = _scaled_balanced_truncation(a / w, b / w, c, d, order, rtol, atol,
+                                                               method=method, weight=weight)
+    return (ar * w, br * w, cr, dr), hsv, bound
+
+
+def _scaled_balanced_truncation(a, b, c, d, order, rtol, atol, *, method, weight):
     p = _controllability_gramian(a, b, weight)
     q = scipy.linalg.solve_continuous_lyapunov(a.T, -c.T @ c)
     lp, lq = _sqrt_factor(p), _sqrt_factor(q)

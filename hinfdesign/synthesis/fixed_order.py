@@ -16,8 +16,8 @@ certified by the caller.
 Parametrisation (modal, stable by construction; Zhou, Doyle and Glover 1996, Sec. 3.4):
 C(s) = D + sum_i c_i/(s + p_i) + sum_k (e_k s + f_k)/(s^2 + 2 zeta_k w_k s + w_k^2)
 + C_u (sI - A_u)^-1 B_u, with log p_i, log w_k, log zeta_k, the residues and D free and
-the controller's own non-stable modes (A_u, B_u: integrators the weights ask for) kept fixed
-with free output row C_u. An optional ``max_pole`` keeps every pole modulus below it.
+the controller's own non-stable and slow modes (A_u, B_u: the integral action the weights
+ask for, below ``SLOW_FRACTION`` omega0) kept fixed with free output row C_u. An optional ``max_pole`` keeps every pole modulus below it.
 """
 
 from __future__ import annotations
@@ -33,9 +33,13 @@ import scipy.optimize
 
 from hinfdesign.numerics.coprime import rational_response
 from hinfdesign.numerics.polynomials import tf_coefficients
-from hinfdesign.numerics.reduction import stable_unstable_split
+from hinfdesign.numerics.reduction import split_modes
 
-__all__ = ["refine_fixed_order", "GridObjective"]
+__all__ = ["refine_fixed_order", "GridObjective", "clip_poles", "SLOW_FRACTION"]
+
+#: Controller modes slower than this times the problem's frequency scale (integral action and its
+#: regularised stand-ins), like its non-stable modes, keep their poles in a refinement.
+SLOW_FRACTION = 1e-2
 
 # Modal coordinates are refused when the eigenvector matrix is worse conditioned than this.
 _MODAL_CONDITION = 1e8
@@ -62,7 +66,9 @@ class _Modal:
 
 def _modal_start(controller, omega0: float):
     a, b, c, d = (np.asarray(x, dtype=float) for x in (controller.A, controller.B, controller.C, controller.D))
-    (a_s, b_s, c_s, d_s), (a_u, b_u, c_u) = stable_unstable_split(a, b, c, d)
+    slow = SLOW_FRACTION * omega0
+    (a_s, b_s, c_s, d_s), (a_u, b_u, c_u) = split_modes(a, b, c, d,
+                                                        lambda re, im: re < 0.0 and np.hypot(re, im) >= slow)
     x, logs = [], []
     reals, pairs = [], []
     if a_s.shape[0]:
@@ -111,6 +117,36 @@ def _state_space(modal: _Modal, x: np.ndarray) -> control.StateSpace:
     if not blocks_a:
         return control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[x[i]]])
     return control.ss(scipy.linalg.block_diag(*blocks_a), np.vstack(blocks_b), np.hstack(blocks_c), [[x[i]]])
+
+
+def clip_poles(controller, max_pole: float, omega0: float) -> control.StateSpace | None:
+    """``controller`` with each stable pole faster than ``max_pole`` moved to it, every mode's DC gain kept.
+
+    A real mode c/(s + p) becomes c (p'/p)/(s + p'), a pair (e s + f)/(s^2 + 2 zeta w s + w^2) is
+    scaled in frequency to w' (zeta kept; e w'/w, f (w'/w)^2), with p', w' = ``max_pole``: a start
+    inside a pole band for :func:`refine_fixed_order`. None without a well-conditioned modal form.
+    """
+    controller = control.ss(controller)
+    start = _modal_start(controller, omega0)
+    if start is None:
+        return None
+    modal, x, _ = start
+    x = x.copy()
+    edge = math.log(max_pole / omega0) - 1e-9  # just inside, whatever the rounding of exp(log)
+    i = 0
+    for _ in range(modal.real_poles):
+        if x[i] > edge:
+            x[i + 1] *= math.exp(edge - x[i])
+            x[i] = edge
+        i += 2
+    for _ in range(modal.pairs):
+        if x[i] > edge:
+            ratio = math.exp(edge - x[i])
+            x[i + 2] *= ratio
+            x[i + 3] *= ratio * ratio
+            x[i] = edge
+        i += 4
+    return _state_space(modal, x)
 
 
 class GridObjective:

@@ -21,7 +21,10 @@ and Glover 1996, Ch. 7 and 19; Anderson and Liu 1989):
    V = G/(1 + G C), for which ||(C - C_r) V||_inf < 1 guarantees stability of the
    reduced loop.
 
-Each is screened on a frequency grid (stability of the loop exactly, then the grid
+each also from C with its modes slower than 1e-2 omega0 kept whole (integral action and its
+regularised stand-ins, which otherwise hold the largest Hankel singular values and spoil the
+balancing), and each of those with its modes beyond 1e3 omega0 replaced by their DC gain. Each is
+screened on a frequency grid (stability of the loop exactly, then the grid
 maximum, a lower bound on its gamma: a candidate above the target is dropped without
 a certificate); the best screened one is certified once
 (:func:`hinfdesign.synthesis.result.certify`). When it misses the target but is
@@ -30,8 +33,11 @@ where the truncations of a wide-band controller are poor starts), it is refined 
 (:func:`hinfdesign.synthesis.fixed_order.refine_fixed_order`) and the refined
 controller, screened, is certified once. With ``max_pole`` (the band where Tustin at
 the loop's rate is faithful, :func:`hinfdesign.synthesis.sampled.controller_band`)
-the faster stable modes of C are first replaced by their DC gain and every candidate
-and refinement keeps its poles inside the band.
+each candidate with a pole beyond it is replaced by two in-band versions, its fast modes
+replaced by their DC gain (:func:`hinfdesign.synthesis.sampled.within_band`) or its fast
+poles moved to the band's edge with their DC gains kept
+(:func:`hinfdesign.synthesis.fixed_order.clip_poles`), and every refinement keeps its
+poles inside the band.
 
 When no order up to the cap meets the target, the certified candidate with the
 smallest gamma is returned and ``within_tolerance`` is False; the full controller is
@@ -51,8 +57,8 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.polynomials import tf_coefficients
-from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller, stable_unstable_split
-from hinfdesign.synthesis.fixed_order import GridObjective, refine_fixed_order
+from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller, split_modes, stable_unstable_split
+from hinfdesign.synthesis.fixed_order import SLOW_FRACTION, GridObjective, clip_poles, refine_fixed_order
 from hinfdesign.synthesis.result import Certificate, certify
 from hinfdesign.synthesis.sampled import certify_sampled, controller_band, fastest_pole, within_band
 from hinfdesign.validation import require_positive
@@ -67,6 +73,9 @@ _REFINE_REACH = 0.1
 # The screening grid: this many points over this many decades either side of the problem's scale.
 _SCREEN_POINTS = 400
 _SCREEN_DECADES = 5.0
+# Modes beyond this times the problem's frequency scale are residualised in a second start for the reductions
+# (a parasitic pole far above the loop otherwise holds the largest Hankel singular values).
+_PARASITIC_FRACTION = 1e3
 
 
 @dataclass(frozen=True)
@@ -179,20 +188,50 @@ def _closed_loop_weight(problem, controller):
     return weight
 
 
-def _candidates(controller, order: int, weight):
-    """The reductions of ``controller`` (stable part to ``order`` states) by each method of the module docstring."""
+def _slow_split(problem, controller):
+    """(K_slow, K_rest) with K = K_slow + K_rest: the non-stable modes and those slower than
+    ``_SLOW_FRACTION`` omega0 (integral action and its regularised stand-ins) are kept whole."""
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (controller.A, controller.B, controller.C, controller.D))
+    slow = SLOW_FRACTION * problem.omega0
+    (a1, b1, c1, d1), (a2, b2, c2) = split_modes(a, b, c, d, lambda re, im: re < 0.0 and np.hypot(re, im) >= slow)
+    rest = control.ss(a1, b1, c1, d1)
+    kept = control.ss(a2, b2, c2, np.zeros((1, 1))) if a2.size else None
+    return kept, rest
+
+
+def _non_stable_order(system) -> int:
+    a = np.asarray(system.A, dtype=float)
+    return int(stable_unstable_split(a, system.B, system.C, system.D)[1][0].shape[0]) if a.size else 0
+
+
+def _candidates(problem, controller, order: int, weight):
+    """The reductions of ``controller`` to ``order`` states by each method of the module docstring.
+
+    From the controller itself and, when it has any, with its slow modes kept whole
+    (:func:`_slow_split`); each also without its parasitic modes. A start whose kept
+    modes alone exceed ``order`` gives nothing.
+    """
+    kept, rest = _slow_split(problem, controller)
+    starts = [("", None, controller)] + ([] if kept is None else [(" slow kept", kept, rest)])
+    fast = _PARASITIC_FRACTION * problem.omega0
+    starts += [(label + " without parasitics", k, within_band(r, fast)) for label, k, r in starts
+               if fastest_pole(r) > fast]
     variants = [("truncate", "truncate", None), ("residualize", "residualize", None)]
     if weight is not None:
         variants.append(("weighted", "truncate", weight))
-    for how, method, input_weight in variants:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                reduced = reduce_controller(controller, rtol=1.0, order=order, method=method,
-                                            input_weight=input_weight)
-            except (ArithmeticError, np.linalg.LinAlgError, ValueError):
-                continue
-        yield how, reduced.system
+    for label, kept, start in starts:
+        fixed = _non_stable_order(start) + (0 if kept is None else int(kept.nstates))
+        if order < fixed:
+            continue
+        for how, method, input_weight in variants:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                try:
+                    reduced = reduce_controller(start, rtol=1.0, order=order - fixed, method=method,
+                                                input_weight=input_weight).system
+                except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+                    continue
+            yield how + label, reduced if kept is None else control.parallel(kept, reduced)
 
 
 def _certified(problem, controller):
@@ -245,10 +284,8 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
     if math.isfinite(certificate.peak_frequency) and certificate.peak_frequency > 0:
         omega = np.sort(np.append(omega, certificate.peak_frequency))
     objective = GridObjective(problem, omega, max_pole=max_pole)
-    a = np.asarray(controller.A, dtype=float)
-    (a_s, _, _, _), (a_u, _, _) = stable_unstable_split(a, controller.B, controller.C, controller.D)
-    unstable = a_u.shape[0]
-    minimal = reduce_controller(controller, rtol=1.0, order=a_s.shape[0]).order if a_s.size else unstable
+    unstable = _non_stable_order(controller)
+    minimal = reduce_controller(controller, rtol=1.0, order=int(controller.nstates)).order
     weight = _closed_loop_weight(problem, controller)
     search = _Search(problem, objective, target)
     refined_orders = set()
@@ -256,8 +293,11 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
         if order == full_order and in_band:
             break  # the full controller itself, certified already
         screened = []
-        for how, candidate in _candidates(controller, order - unstable, weight):
+        for how, candidate in _candidates(problem, controller, order, weight):
             if max_pole is not None and fastest_pole(candidate) > max_pole:
+                clipped = clip_poles(candidate, max_pole, problem.omega0)
+                if clipped is not None:
+                    screened.append((objective(clipped), how + " clipped to band", clipped))
                 candidate, how = within_band(candidate, max_pole), how + " in band"
             screened.append((objective(candidate), how, candidate))
         screened = sorted((s for s in screened if math.isfinite(s[0])), key=lambda s: s[0])

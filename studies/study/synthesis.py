@@ -10,12 +10,18 @@ from hinfdesign.paper.weights import sensitivity_weight
 __all__ = ["synthesised_controller"]
 
 
-def synthesised_controller(spec, inertia_est: float, *, plant: str = "") -> JointController:
+#: The loop rate a study's synthesised controller runs at unless told otherwise: the simulator's.
+DEFAULT_RATE_HZ = 1000.0
+
+
+def synthesised_controller(spec, inertia_est: float, *, plant: str = "", rate_hz: float | None = DEFAULT_RATE_HZ,
+                           gamma_tol: float | None = None) -> JointController:
     """Design ``spec`` (method, weight expression or the Eq. 20 weight at omega_a) for ``plant``
     (an expression in s; empty: G = 1/(I_hat s^2)).
 
-    The reduced-order controller is used: its certified gamma is within the
-    design's reduction tolerance of the full one (see ``SynthesisResult``).
+    The lowest-order controller within ``gamma_tol`` of the full-order design is used
+    (:mod:`hinfdesign.synthesis.order`), its poles inside the band where Tustin at
+    ``rate_hz`` is faithful and its sampled loop certified (``design.sampled``).
 
     Parameters
     ----------
@@ -23,16 +29,29 @@ def synthesised_controller(spec, inertia_est: float, *, plant: str = "") -> Join
         A synthesis table of the study file.
     inertia_est : float
         I_hat.
+    plant : str
+        The plant as an expression in s (empty: the joint).
+    rate_hz : float or None
+        The loop's sample rate (None: no rate constraint or sampled certificate).
+    gamma_tol : float, optional
+        Relative tolerance of the lowest-order search (default
+        :data:`hinfdesign.synthesis.order.DEFAULT_GAMMA_TOL`).
 
     Returns
     -------
     JointController
     """
+    from hinfdesign.synthesis.order import DEFAULT_GAMMA_TOL, at_rate
     from hinfdesign.synthesis.registry import synthesize
 
     weight = spec.weight or sensitivity_weight(spec.omega_a)
     problem = mixed_sensitivity_problem(plant or joint_plant(inertia_est), w1=weight,
                                         label=f"study controller {spec.name}")
+    gamma_tol = DEFAULT_GAMMA_TOL if gamma_tol is None else gamma_tol
     options = {"basis_size": spec.basis} if spec.method == "youla" else {}
+    if spec.method != "analytic":
+        options["reduction_rtol"] = gamma_tol
     result = synthesize(problem, method=spec.method, **options)
+    if rate_hz is not None:
+        result = at_rate(result, rate_hz=rate_hz, gamma_tol=gamma_tol)
     return JointController(spec.name, result.reduced.system, inertia_est, design=result)
