@@ -10,6 +10,7 @@ with status ``"exception"``. The status returned is judged by the callers throug
 
 from __future__ import annotations
 
+import functools
 import warnings
 from dataclasses import dataclass
 
@@ -18,12 +19,35 @@ import numpy as np
 from hinfdesign.errors import SolverError
 
 __all__ = ["CLARABEL_TOLERANCE", "solve_with_clarabel", "minimize_max_norm", "small_matrix_threads",
-           "MaxNormSolution"]
+           "single_threaded_blas", "MaxNormSolution"]
 
 #: Gap and feasibility tolerance used for every synthesis program.
 CLARABEL_TOLERANCE = 1e-9
 
 
+def small_matrix_threads():
+    """A context in which BLAS runs on one thread (threadpoolctl).
+
+    The synthesis loops factor many small dense matrices (tens of columns); the
+    thread start-up of a multi-threaded BLAS costs more than the work there, by
+    a factor of about 30 for the Youla SOCP's SVD on a loaded 2-core machine.
+    Entering it costs about 2 ms, so it wraps whole routines, not single products.
+    """
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def single_threaded_blas(function):
+    """Decorator: run ``function`` inside :func:`small_matrix_threads`, so that it is as fast called directly
+    as through :func:`hinfdesign.synthesize` (the limit sits where the small-matrix work is done)."""
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        with small_matrix_threads():
+            return function(*args, **kwargs)
+    return wrapper
+
+
+@single_threaded_blas
 def solve_with_clarabel(problem, *, what: str, max_iter: int = 400) -> str:
     """Solve the cvxpy ``problem`` with Clarabel at :data:`CLARABEL_TOLERANCE` and return its status.
 
@@ -68,6 +92,7 @@ class MaxNormSolution:
     status: str
 
 
+@single_threaded_blas
 def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400,
                       tolerance: float = CLARABEL_TOLERANCE) -> MaxNormSolution:
     """min over z of max_k ||p0[k] + blocks[k] @ z||_2, straight to Clarabel's second-order cones.
@@ -118,14 +143,3 @@ def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400,
     status = {"Solved": "optimal", "AlmostSolved": "optimal_inaccurate"}.get(name, name)
     x = np.asarray(solution.x, dtype=float)
     return MaxNormSolution(x=x[1:], t=float(x[0]), status=status)
-
-
-def small_matrix_threads():
-    """A context in which BLAS runs on one thread (threadpoolctl).
-
-    The synthesis loops factor many small dense matrices (tens of columns); the
-    thread start-up of a multi-threaded BLAS costs more than the work there, by
-    a factor of about 30 for the Youla SOCP's SVD on a loaded 2-core machine.
-    """
-    from threadpoolctl import threadpool_limits
-    return threadpool_limits(limits=1, user_api="blas")

@@ -198,7 +198,7 @@ def closed_loop_polynomial(controller, inertia: float) -> tuple[np.ndarray, np.n
     return trim(np.polyadd(p, num_c)), p, num_c
 
 
-def stable_inertia_intervals(feedback, inertia_unit: float = 1.0) -> tuple[tuple[float, float], ...]:
+def stable_inertia_intervals(feedback, *, inertia_unit: float = 1.0) -> tuple[tuple[float, float], ...]:
     """Exact intervals of I / ``inertia_unit`` in (0, inf) for which the loop C/(I s^2) is stable.
 
     With I = rho I_u (I_u = ``inertia_unit``) the characteristic polynomial is
@@ -236,7 +236,7 @@ def stable_inertia_ratios(controller: JointController) -> tuple[tuple[float, flo
     tuple of (float, float)
         :func:`stable_inertia_intervals` in units of I_hat.
     """
-    return stable_inertia_intervals(controller, controller.inertia_est)
+    return stable_inertia_intervals(controller, inertia_unit=controller.inertia_est)
 
 
 def phase_margin(num_l, den_l) -> tuple[float, float]:

@@ -17,7 +17,7 @@ This module imports nothing, so the light :mod:`allocation` package can use it.
 from __future__ import annotations
 
 __all__ = ["ACCEPTED", "NOTED", "FAILED", "STATUS_TABLE", "DAQP_FLAGS", "INFEASIBLE_STATUSES",
-           "verdict", "is_accepted", "is_infeasible", "daqp_status"]
+           "SYNTHESIS_STATUSES", "verdict", "is_accepted", "is_infeasible", "daqp_status", "synthesis_status"]
 
 #: The solver found a solution to its full accuracy.
 ACCEPTED = "accepted"
@@ -61,6 +61,31 @@ STATUS_TABLE = {
 
 #: Statuses that certify (to the solver's accuracy) that the program has no feasible point.
 INFEASIBLE_STATUSES = frozenset({"infeasible", "infeasible_inaccurate"})
+
+
+#: The statuses a synthesis result reports, cvxpy's names for every method: a closed form or a Riccati
+#: solution that met its own checks is "optimal" (:func:`synthesis_status`).
+SYNTHESIS_STATUSES = ("optimal", "optimal_inaccurate", "infeasible", "infeasible_inaccurate", "unbounded",
+                      "unbounded_inaccurate", "infeasible_or_unbounded", "user_limit", "solver_error")
+_SYNTHESIS_ALIASES = {"ok": "optimal", "exact": "optimal", "exception": "solver_error"}
+
+
+def synthesis_status(status) -> str:
+    """``status`` in the one vocabulary of synthesis results (:data:`SYNTHESIS_STATUSES`).
+
+    Parameters
+    ----------
+    status : str
+        A solver's status: one of :data:`SYNTHESIS_STATUSES`, or "ok" / "exact" (a Riccati or closed-form
+        solution that met its own checks, "optimal") or "exception" ("solver_error").
+
+    Returns
+    -------
+    str
+        A member of :data:`SYNTHESIS_STATUSES`; an unknown status is "solver_error".
+    """
+    status = _SYNTHESIS_ALIASES.get(str(status), str(status))
+    return status if status in SYNTHESIS_STATUSES else "solver_error"
 
 
 def verdict(status) -> str:

@@ -1,32 +1,37 @@
 r"""Independent certification of H-infinity norms.
 
 A synthesis never reports its solver's gamma: it reports the norm of the
-returned controller on the exact problem, computed here by two methods that
-share no code with any solver:
+returned controller on the exact problem, computed here by one method that
+shares no code with any solver, the two-step Hamiltonian algorithm of
+Bruinsma and Steinbuch (1990), "A fast algorithm to compute the H-infinity
+norm of a transfer function matrix", Systems & Control Letters 14, 287-293.
+For gamma > sigma_max(D) the Hamiltonian
 
-1. the two-step Hamiltonian algorithm of Bruinsma and Steinbuch (1990), "A fast
-   algorithm to compute the H-infinity norm of a transfer function matrix",
-   Systems & Control Letters 14, 287-293. For gamma > sigma_max(D) the
-   Hamiltonian
+    H(gamma) = [[A - B R^-1 D^T C,          -gamma B R^-1 B^T],
+                [gamma C^T S^-1 C,    -A^T + C^T D R^-1 B^T]],
+    R = D^T D - gamma^2 I,   S = D D^T - gamma^2 I,
 
-       H(gamma) = [[A - B R^-1 D^T C,          -gamma B R^-1 B^T],
-                   [gamma C^T S^-1 C,    -A^T + C^T D R^-1 B^T]],
-       R = D^T D - gamma^2 I,   S = D D^T - gamma^2 I,
-
-   has an eigenvalue j omega iff gamma is a singular value of G(j omega); the
-   algorithm raises a lower bound by evaluating G at the midpoints of the
-   imaginary eigenvalues until none remain, which certifies an upper bound;
-2. a dense logarithmic frequency grid whose local maxima are refined by a
-   bounded scalar search (golden section / Brent, scipy).
+has an eigenvalue j omega iff gamma is a singular value of G(j omega); the
+algorithm raises a lower bound by evaluating G at the midpoints of the
+imaginary eigenvalues until none remain, which certifies an upper bound.
+The iteration is seeded by a coarse logarithmic grid (a starting lower bound
+only: the Hamiltonian test finds every crossing whatever the start).
 
 The system is frequency-scaled (s = omega0 s') and balanced before the
-Hamiltonian step, since this project's data span 1e-2 to 1e4.
+Hamiltonian step, since this project's data span 1e-2 to 1e4. A realisation
+whose float64 evaluation cannot be trusted (near pole-zero cancellations: the
+coarse seed exceeds the Hamiltonian's upper bound) is arbitrated by
+:func:`extended_precision_peak`: the gain is maximised locally around each
+candidate peak with every evaluation done in ``EXTENDED_DIGITS``-digit
+arithmetic (mpmath), and that value is reported instead of either float64
+estimate.
 """
 
 from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import control
@@ -38,16 +43,28 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_continuous_time
 from hinfdesign.numerics.polynomials import geometric_mean_magnitude
 
-__all__ = ["NormCertificate", "GridPeak", "hinf_norm", "frequency_response", "grid_peak"]
+__all__ = ["NormCertificate", "GridPeak", "hinf_norm", "frequency_response", "grid_peak", "extended_precision_peak",
+           "EXTENDED_DIGITS", "CONSISTENCY_RTOL"]
 
 # Relative width of the Hamiltonian bracket [lower, upper] on exit.
 DEFAULT_RTOL = 1e-9
-# An eigenvalue of H counts as imaginary when |Re| <= this times (1 + |lambda|), on the scaled system.
+# An eigenvalue of H counts as imaginary when |Re| <= this times (1 + |lambda|), on the scaled system: a few
+# thousand times the eigenvalue accuracy of a balanced pencil of unit scale (float64 eps 2.2e-16 times the
+# condition numbers met on well-posed loops, up to ~1e5).
 _IMAG_AXIS_TOL = 1e-7
-# Two certificates are consistent when the grid and Hamiltonian values agree to this relative tolerance.
-_CONSISTENCY_RTOL = 1e-6
+#: Two estimates of one gain agree when they differ by at most this, relative: the certificates' accuracy.
+CONSISTENCY_RTOL = 1e-6
+#: Decimal digits of the extended-precision arbitration: 40 digits absorb a condition number of 1e30
+#: and still give the 1e-6 of ``CONSISTENCY_RTOL``.
+EXTENDED_DIGITS = 40
 _MAX_ITERATIONS = 100
 _CHUNK = 256
+# The seed grid: this many points per decade over the poles' range widened by _SEED_MARGIN_DECADES either way.
+_SEED_POINTS_PER_DECADE = 10
+_SEED_MARGIN_DECADES = 2.0
+# The extended-precision local search spans a factor exp(+-this) around each candidate, to this log-frequency.
+_ARBITRATION_HALF_WIDTH = 0.05
+_ARBITRATION_XATOL = 1e-10
 
 
 @dataclass(frozen=True)
@@ -87,26 +104,31 @@ class NormCertificate:
         Certified upper bound from the Hamiltonian test (no imaginary eigenvalue at this level).
     peak_frequency : float
         Frequency (rad/s) of the peak; ``inf`` when the peak is D (at infinite frequency).
-    grid_value : float
-        The independent dense-grid estimate, refined at its local maxima.
+    seed_value : float
+        The coarse grid's largest gain (an attained lower bound, the iteration's start).
     stable : bool
         Whether every pole of the realisation lies in the open left half-plane.
     consistent : bool
-        Whether the Hamiltonian and grid estimates agree to 1e-6 relative.
+        Whether the seed does not exceed the Hamiltonian's upper bound (``CONSISTENCY_RTOL``); when it does,
+        ``value`` is the extended-precision arbitration (:func:`extended_precision_peak`).
+    arbitrated : bool
+        Whether ``value`` comes from the extended-precision arbitration.
     """
 
     value: float
     upper: float
     peak_frequency: float
-    grid_value: float
+    seed_value: float
     stable: bool
     consistent: bool
+    arbitrated: bool = False
 
     def __str__(self) -> str:
         if not self.stable:
             return "H-infinity norm: inf (unstable)"
+        how = "; extended-precision arbitration" if self.arbitrated else ""
         return (f"H-infinity norm {self.value:.10g} at {self.peak_frequency:.6g} rad/s "
-                f"(certified upper bound {self.upper:.10g}; grid {self.grid_value:.10g})")
+                f"(certified upper bound {self.upper:.10g}{how})")
 
 
 def _as_state_space(system) -> control.StateSpace:
@@ -117,6 +139,13 @@ def _as_state_space(system) -> control.StateSpace:
     if isinstance(system, control.StateSpace):
         return system
     raise InvalidArgumentError("system", type(system).__name__, "a control.TransferFunction or control.StateSpace")
+
+
+def _matrices(system) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    if isinstance(system, tuple):
+        return system
+    ss = _as_state_space(system)
+    return tuple(np.atleast_2d(np.asarray(x, dtype=float)) for x in (ss.A, ss.B, ss.C, ss.D))
 
 
 def frequency_response(system, omega: np.ndarray) -> np.ndarray:
@@ -134,10 +163,9 @@ def frequency_response(system, omega: np.ndarray) -> np.ndarray:
     numpy.ndarray
         Complex, shape (len(omega), outputs, inputs).
     """
-    ss = _as_state_space(system)
-    a, b, c, d = (np.asarray(x, dtype=float) for x in (ss.A, ss.B, ss.C, ss.D))
+    a, b, c, d = _matrices(system)
     omega = np.asarray(omega, dtype=float).ravel()
-    n = a.shape[0]
+    n = a.shape[0] if a.size else 0
     out = np.empty((omega.size, d.shape[0], d.shape[1]), dtype=complex)
     if n == 0:
         out[:] = d
@@ -159,6 +187,8 @@ def _sigma_max(system, omega: np.ndarray) -> np.ndarray:
 
 def grid_peak(system, *, points: int = 2000, omega_range: tuple[float, float] | None = None) -> GridPeak:
     """The peak gain on a dense log grid, refined by a bounded scalar search at its eight largest local maxima.
+
+    A reference for tests and studies; :func:`hinf_norm` does not use it.
 
     Parameters
     ----------
@@ -201,93 +231,181 @@ def grid_peak(system, *, points: int = 2000, omega_range: tuple[float, float] | 
     return GridPeak(gain=best_gain, frequency=best_w)
 
 
-def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, grid_points: int = 2000) -> NormCertificate:
-    """Certify ||G||_inf of a stable LTI system by the Hamiltonian method and a refined grid.
+def seed_frequencies(poles: np.ndarray) -> np.ndarray:
+    """The coarse seed grid (rad/s): 0, the poles' moduli and imaginary parts, and a log grid around them."""
+    mags = np.abs(poles[np.abs(poles) > 0]) if poles.size else np.zeros(0)
+    low, high = (mags.min(), mags.max()) if mags.size else (1.0, 1.0)
+    low, high = low * 10 ** -_SEED_MARGIN_DECADES, high * 10 ** _SEED_MARGIN_DECADES
+    points = max(int(_SEED_POINTS_PER_DECADE * math.log10(high / low)), 2)
+    return np.concatenate([[0.0], np.geomspace(low, high, points), mags, np.abs(poles.imag)])
+
+
+def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, seed: GridPeak | None = None,
+              extended_gain: Callable | None = None) -> NormCertificate:
+    """Certify ||G||_inf of a stable LTI system by the Hamiltonian method (module docstring).
 
     Parameters
     ----------
-    system : control.TransferFunction or control.StateSpace
+    system : control.TransferFunction, control.StateSpace or (A, B, C, D)
         A proper system; pass a minimal realisation (cancel shared poles first,
         e.g. the weight's integrators against the sensitivity's zeros).
     rtol : float
         Relative width of the Hamiltonian bracket.
-    grid_points : int
-        Size of the independent cross-check grid.
+    seed : GridPeak, optional
+        A gain known to be attained (e.g. from an independent formula), added to the coarse grid's seed.
+    extended_gain : callable, optional
+        omega (mpmath.mpf, rad/s) -> the gain at j omega in extended precision, for the arbitration; default
+        the realisation itself evaluated at ``EXTENDED_DIGITS`` digits.
 
     Returns
     -------
     NormCertificate
-        ``value`` = inf for an unstable system. A warning is issued when the
-        two methods disagree by more than 1e-6 relative.
+        ``value`` = inf for an unstable system.
     """
-    ss = _as_state_space(system)
-    a = np.asarray(ss.A, dtype=float)
-    if a.size and np.max(np.linalg.eigvals(a).real) >= 0:
-        return NormCertificate(value=math.inf, upper=math.inf, peak_frequency=math.nan, grid_value=math.inf,
+    a, b, c, d = _matrices(system)
+    poles = np.linalg.eigvals(a) if a.size else np.zeros(0, dtype=complex)
+    if poles.size and np.max(poles.real) >= 0:
+        return NormCertificate(value=math.inf, upper=math.inf, peak_frequency=math.nan, seed_value=math.inf,
                                stable=False, consistent=True)
-    grid = grid_peak(ss, points=grid_points)
-    grid_value, grid_w = grid.gain, grid.frequency
-    ham = _hamiltonian_peak(ss, rtol)
-    if grid_value > ham.upper:
-        # The grid attained more than the Hamiltonian claimed as an upper bound: restart
-        # the iteration from the grid's (attained) value instead of trusting the bracket.
-        ham = _hamiltonian_peak(ss, rtol, start=grid_value)
-        if ham.lower <= grid_value:
-            ham = _Bracket(lower=ham.lower, upper=ham.upper, frequency=grid_w)
-    ham_value, ham_upper, ham_w = ham.lower, ham.upper, ham.frequency
-    value, peak_w = (ham_value, ham_w) if ham_value >= grid_value else (grid_value, grid_w)
-    consistent = abs(ham_value - grid_value) <= _CONSISTENCY_RTOL * max(ham_value, grid_value, 1e-300) \
-        and value <= ham_upper * (1 + _CONSISTENCY_RTOL)
-    if not consistent:
-        warnings.warn(f"H-infinity norm estimates disagree: Hamiltonian {ham_value:.10g} (upper {ham_upper:.10g}), "
-                      f"grid {grid_value:.10g}", RuntimeWarning, stacklevel=2)
-    return NormCertificate(value=value, upper=max(ham_upper, value), peak_frequency=peak_w,
-                           grid_value=grid_value, stable=True, consistent=consistent)
+    omega = seed_frequencies(poles)
+    gains = _sigma_max((a, b, c, d), omega)
+    k = int(np.argmax(gains))
+    start = GridPeak(gain=float(gains[k]), frequency=float(omega[k]))
+    if seed is not None and seed.gain > start.gain:
+        start = seed
+    ham = _refine_flat_peak((a, b, c, d), _hamiltonian_peak((a, b, c, d), poles, rtol, start=start), rtol)
+    consistent = start.gain <= ham.upper * (1.0 + CONSISTENCY_RTOL)
+    if consistent:
+        return NormCertificate(value=ham.lower, upper=ham.upper, peak_frequency=ham.frequency,
+                               seed_value=start.gain, stable=True, consistent=True)
+    gain = extended_gain if extended_gain is not None else _extended_realisation_gain((a, b, c, d))
+    peak = extended_precision_peak(gain, [ham.frequency, start.frequency],
+                                   float_gain=lambda w: _sigma_max((a, b, c, d), w))
+    warnings.warn(f"H-infinity norm estimates disagree: Hamiltonian {ham.lower:.10g} (upper {ham.upper:.10g}), "
+                  f"seed {start.gain:.10g}; {EXTENDED_DIGITS}-digit arbitration {peak.gain:.10g}",
+                  RuntimeWarning, stacklevel=2)
+    return NormCertificate(value=peak.gain, upper=max(ham.upper, peak.gain), peak_frequency=peak.frequency,
+                           seed_value=start.gain, stable=True, consistent=False, arbitrated=True)
 
 
-def _hamiltonian_peak(ss: control.StateSpace, rtol: float, *, start: float = 0.0) -> _Bracket:
+def _extended_realisation_gain(matrices) -> Callable:
+    """omega -> sigma_max(C (j omega I - A)^-1 B + D) in ``EXTENDED_DIGITS``-digit arithmetic (column or row G)."""
+    import mpmath
+
+    a, b, c, d = (mpmath.matrix(x.tolist()) for x in matrices)
+    n = matrices[0].shape[0]
+
+    def gain(omega):
+        with mpmath.workdps(EXTENDED_DIGITS):
+            if omega == mpmath.inf:
+                response = d
+            else:
+                lhs = mpmath.mpc(0, omega) * mpmath.eye(n) - a
+                response = c * mpmath.lu_solve(lhs, b) + d if n else d
+            if response.rows == 1 or response.cols == 1:
+                return mpmath.sqrt(sum(abs(x) ** 2 for x in response))
+            return max(mpmath.svd_c(response, compute_uv=False))
+    return gain
+
+
+def extended_precision_peak(gain: Callable, candidates, *, float_gain: Callable | None = None) -> GridPeak:
+    """The largest local maximum near ``candidates`` (rad/s) of a gain evaluated by ``gain`` in mpmath.
+
+    Each finite positive candidate w is refined by a bounded scalar search (Brent) on log omega in
+    [w exp(-h), w exp(h)], h = ``_ARBITRATION_HALF_WIDTH``; 0 and inf are evaluated as they are. The search
+    runs on ``float_gain`` (float64, vectorised: omega array -> gains) when given, since a peak is flat to
+    second order and only its value needs the extended precision; the value is then ``gain`` at the point
+    found, and the search is repeated on ``gain`` itself where the two disagree by more than
+    ``CONSISTENCY_RTOL``.
+    """
+    import mpmath
+
+    def search(w, evaluate):
+        result = scipy.optimize.minimize_scalar(
+            lambda x: -evaluate(math.exp(x)),
+            bounds=(math.log(w) - _ARBITRATION_HALF_WIDTH, math.log(w) + _ARBITRATION_HALF_WIDTH),
+            method="bounded", options={"xatol": _ARBITRATION_XATOL})
+        return math.exp(result.x)
+
+    def extended(w):
+        return float(gain(mpmath.inf if math.isinf(w) else mpmath.mpf(w)))
+
+    best = GridPeak(gain=-math.inf, frequency=math.nan)
+    for w in candidates:
+        if not w >= 0:
+            continue
+        if w == 0 or math.isinf(w):
+            found = GridPeak(gain=extended(w), frequency=float(w))
+        else:
+            at = search(w, (lambda v: float(float_gain(np.array([v]))[0])) if float_gain is not None else extended)
+            value = extended(at)
+            if float_gain is not None and abs(value - float(float_gain(np.array([at]))[0])) > CONSISTENCY_RTOL * value:
+                at = search(w, extended)
+                value = extended(at)
+            found = GridPeak(gain=value, frequency=at)
+            at_w = extended(w)
+            if at_w > found.gain:
+                found = GridPeak(gain=at_w, frequency=float(w))
+        if found.gain > best.gain:
+            best = found
+    return best
+
+
+def _refine_flat_peak(matrices, ham: _Bracket, rtol: float) -> _Bracket:
+    """The bracket with its peak maximised locally (Brent on log omega within the seed grid's spacing).
+
+    Near a flat peak the two imaginary eigenvalues of H(gamma) that meet there form a near-double pair,
+    perturbed off the axis by ~sqrt(eps) and missed by the imaginary-axis test; the Hamiltonian then stops
+    up to ~1e-7 below the peak. The local maximum found is attained; where it exceeds the upper bound, that
+    bound is the peak plus the bracket's width (the only crossings missed are those of this pair).
+    """
+    w = ham.frequency
+    if not (math.isfinite(w) and w > 0):
+        return ham
+    half = math.log(10.0) / _SEED_POINTS_PER_DECADE
+    result = scipy.optimize.minimize_scalar(
+        lambda x: -_sigma_max(matrices, np.array([math.exp(x)]))[0],
+        bounds=(math.log(w) - half, math.log(w) + half), method="bounded", options={"xatol": 1e-10})
+    value = float(-result.fun)
+    if value <= ham.lower:
+        return ham
+    return _Bracket(lower=value, upper=max(ham.upper, (1.0 + 2.0 * rtol) * value), frequency=math.exp(result.x))
+
+
+def _hamiltonian_peak(matrices, poles: np.ndarray, rtol: float, *, start: GridPeak) -> _Bracket:
     """Two-step Bruinsma-Steinbuch iteration on the extended (inverse-free) Hamiltonian pencil.
 
     Returns the largest gain found, a certified upper bound and the gain's frequency. ``start``
-    is a gain already known to be attained (e.g. from the grid), used as the
-    initial lower bound.
+    is a gain already known to be attained (the seed), the initial lower bound.
     """
-    a, b, c, d = (np.asarray(x, dtype=float) for x in (ss.A, ss.B, ss.C, ss.D))
-    n = a.shape[0]
+    a, b, c, d = matrices
+    n = a.shape[0] if a.size else 0
     d_gain = float(np.linalg.norm(d, 2)) if d.size else 0.0
+    lower, best_w = (d_gain, math.inf) if d_gain >= start.gain else (start.gain, start.frequency)
     if n == 0:
         return _Bracket(lower=d_gain, upper=d_gain, frequency=math.inf)
-    poles = np.linalg.eigvals(a)
     # the scale of the poles' magnitudes; a realisation with a pole at s = 0 keeps unit scale
     omega0 = geometric_mean_magnitude(poles) if np.all(np.abs(poles) > 0) else 1.0
     a_s, t = scipy.linalg.matrix_balance(a / omega0, permute=False, separate=False)
     scale = np.diag(t)
     b_s = (b / omega0) / scale[:, None]
     c_s = c * scale[None, :]
-    scaled = control.ss(a_s, b_s, c_s, d)
-    candidates = np.concatenate([[0.0], np.abs(poles) / omega0, np.abs(poles.imag) / omega0])
-    gains = _sigma_max(scaled, candidates)
-    best = int(np.argmax(gains))
-    lower, best_w = float(gains[best]), float(candidates[best])
-    if d_gain >= lower:
-        lower, best_w = d_gain, math.inf
-    if start > lower:
-        lower = start
+    scaled = (a_s, b_s, c_s, d)
     m, p = b.shape[1], c.shape[0]
     for _ in range(_MAX_ITERATIONS):
         gamma = (1.0 + 2.0 * rtol) * lower
         omegas = _imaginary_eigenvalues(a_s, b_s, c_s, d, gamma, m, p)
         if omegas.size == 0:
-            return _Bracket(lower=lower, upper=gamma, frequency=best_w * omega0)
+            return _Bracket(lower=lower, upper=gamma, frequency=best_w)
         probes = np.concatenate([omegas, 0.5 * (omegas[:-1] + omegas[1:])])
         probe_gains = _sigma_max(scaled, probes)
         k = int(np.argmax(probe_gains))
         if probe_gains[k] <= lower * (1.0 + rtol):
             # Near-axis eigenvalues whose gains do not exceed the bound: gamma is within
             # the bracket tolerance of the peak.
-            return _Bracket(lower=lower, upper=gamma, frequency=best_w * omega0)
-        lower, best_w = float(probe_gains[k]), float(probes[k])
-    return _Bracket(lower=lower, upper=(1.0 + 2.0 * rtol) * lower, frequency=best_w * omega0)
+            return _Bracket(lower=lower, upper=gamma, frequency=best_w)
+        lower, best_w = float(probe_gains[k]), float(probes[k]) * omega0
+    return _Bracket(lower=lower, upper=(1.0 + 2.0 * rtol) * lower, frequency=best_w)
 
 
 def _imaginary_eigenvalues(a, b, c, d, gamma: float, m: int, p: int) -> np.ndarray:

@@ -29,7 +29,7 @@ import control
 import numpy as np
 import scipy.optimize
 
-from hinfdesign.analysis import stable_inertia_intervals as _inertia_intervals
+from hinfdesign.analysis import stable_inertia_intervals  # re-exported: the one definition
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.robust.inertia_range import InertiaRange
@@ -160,23 +160,6 @@ def _split(controller, inertia_est):
         return "controller", controller, est
     raise InvalidArgumentError("controller", type(controller).__name__,
                                "a JointController, control.TransferFunction or control.StateSpace")
-
-
-def stable_inertia_intervals(controller) -> tuple[tuple[float, float], ...]:
-    """Exact intervals of I in (0, inf) for which C/(I s^2) is stable.
-
-    Parameters
-    ----------
-    controller : JointController or control.TransferFunction or control.StateSpace
-        The controller C.
-
-    Returns
-    -------
-    tuple of (float, float)
-        :func:`hinfdesign.analysis.stable_inertia_intervals` in units of inertia (kg m^2).
-    """
-    _, feedback, _ = _split(controller, None)
-    return _inertia_intervals(feedback)
 
 
 def weighted_sensitivity(controller, inertia: float, *, weight=None) -> control.TransferFunction:

@@ -78,9 +78,15 @@ with its RHP poles mirrored), C S = T/G is stable with zeros at the p_j
 
 a Pick problem at the poles. For G = 1/(s - 1), W2 = 1: G_s = 1/(s + 1),
 ||C S|| >= 2, reached by C = 2 (C S = 2 (s - 1)/(s + 1)). Repeated RHP roots contribute once (the
-derivative constraints are dropped); if the Cauchy matrix of nearly
-coincident points is numerically singular, the largest single-point bound
-|v_k| is used. The largest of these is returned.
+derivative constraints are dropped). The largest of these is returned.
+
+Precision. Nearly coincident points (an RHP zero and pole 1e-6 apart) make
+the Cauchy matrix ill-conditioned (condition ~1e13), and float64 then loses
+~3 digits of gamma_NP, enough to flag as exact a value above the optimum.
+Such a Pick matrix is evaluated in extended precision (mpmath,
+:func:`pick_solution`); if it is singular even there, each point alone is
+still a valid bound and the largest |v_k| is returned, never flagged exact
+(``LowerBound.precision`` says which).
 """
 
 from __future__ import annotations
@@ -93,10 +99,13 @@ import numpy as np
 from hinfdesign.numerics.coprime import IMAGINARY_AXIS_TOL, rational_response
 from hinfdesign.numerics.polynomials import tf_coefficients, trim
 
-__all__ = ["LowerBound", "lower_bound", "pick_bound"]
+__all__ = ["LowerBound", "PickSolution", "lower_bound", "pick_bound", "pick_solution"]
 
 # Roots closer than this (relative to 1 + |root|, in units of omega0) are one root.
 _ROOT_MERGE_RTOL = 1e-7
+# The float64 Pick evaluation is kept while eps times the Cauchy matrix's condition number is below this
+# (its relative error); an exact bound must stay below the optimum to well within the certificates' 1e-6.
+_PICK_FLOAT_RTOL = 1e-10
 
 
 @dataclass(frozen=True)
@@ -111,11 +120,16 @@ class LowerBound:
         Which constraints give it.
     exact : bool
         True when the bound equals the optimum (infimum) of the problem (one-block problems).
+    precision : str
+        How the bound was evaluated: "float64", "extended" (an ill-conditioned Pick matrix in mpmath,
+        :func:`pick_solution`) or "single-point" (coincident points: the weaker largest one-point bound,
+        never exact).
     """
 
     value: float
     source: str
     exact: bool
+    precision: str = "float64"
 
     def __str__(self) -> str:
         return f"gamma >= {self.value:.10g} ({self.source}{'; exact' if self.exact else ''})"
@@ -130,16 +144,87 @@ def pick_bound(points, values) -> float:
         Distinct points of the open right half-plane.
     values : array_like of complex
         The interpolation values.
+
+    Returns
+    -------
+    float
+        gamma_NP, in float64 where the Cauchy matrix is well conditioned, else in extended precision
+        (:func:`pick_solution`).
+    """
+    return pick_solution(points, values).value
+
+
+@dataclass(frozen=True)
+class PickSolution:
+    """gamma_NP of a Pick problem and how it was evaluated.
+
+    Attributes
+    ----------
+    value : float
+    precision : str
+        "float64", or "extended" (mpmath at ``EXTENDED_DIGITS`` plus the Cauchy matrix's condition digits)
+        when float64 would lose more than ``_PICK_FLOAT_RTOL`` relative.
+    """
+
+    value: float
+    precision: str
+
+
+def pick_solution(points, values, *, scale: float = 1.0) -> PickSolution:
+    """gamma_NP^2 = lambda_max(L^-1 B L^-H), A = L L^H (module docstring), evaluated to full accuracy.
+
+    The relative error of the float64 evaluation is about eps times the condition number of the Cauchy
+    matrix A (nearly coincident points, e.g. an RHP pole and zero 1e-6 apart, give 1e13); above
+    ``_PICK_FLOAT_RTOL`` the same formula is evaluated with mpmath at ``EXTENDED_DIGITS`` + log10(cond)
+    digits, so the result keeps ``EXTENDED_DIGITS`` digits on the float64 data. ``scale`` divides the points
+    in the float64 evaluation (gamma_NP does not depend on it; the extended one uses the points as given).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When A is not positive definite even in extended precision (coincident points).
     """
     lam = np.asarray(points, dtype=complex).ravel()
     v = np.asarray(values, dtype=complex).ravel()
     if lam.size == 0:
-        return 0.0
-    a = 1.0 / (lam[:, None] + np.conj(lam)[None, :])
-    b = (v[:, None] * np.conj(v)[None, :]) * a
-    chol = np.linalg.cholesky(0.5 * (a + a.conj().T))
-    m = np.linalg.solve(chol, np.linalg.solve(chol, b).conj().T).conj().T
-    return float(math.sqrt(max(float(np.max(np.linalg.eigvalsh(0.5 * (m + m.conj().T)))), 0.0)))
+        return PickSolution(value=0.0, precision="float64")
+    a = 1.0 / (lam[:, None] + np.conj(lam)[None, :]) * scale
+    cond = float(np.linalg.cond(a))
+    if math.isfinite(cond) and cond * np.finfo(float).eps <= _PICK_FLOAT_RTOL:
+        b = (v[:, None] * np.conj(v)[None, :]) * a
+        chol = np.linalg.cholesky(0.5 * (a + a.conj().T))
+        m = np.linalg.solve(chol, np.linalg.solve(chol, b).conj().T).conj().T
+        value = float(math.sqrt(max(float(np.max(np.linalg.eigvalsh(0.5 * (m + m.conj().T)))), 0.0)))
+        return PickSolution(value=value, precision="float64")
+    return PickSolution(value=_pick_extended(lam, v, cond), precision="extended")
+
+
+def _pick_extended(lam: np.ndarray, v: np.ndarray, cond: float) -> float:
+    """:func:`pick_solution`'s formula in mpmath (Cholesky, triangular solves, Hermitian eigenvalues)."""
+    import mpmath
+
+    from hinfdesign.numerics.norms import EXTENDED_DIGITS
+
+    extra = int(math.ceil(math.log10(cond))) if math.isfinite(cond) and cond > 1 else 2 * EXTENDED_DIGITS
+    with mpmath.workdps(EXTENDED_DIGITS + extra):
+        pts = [mpmath.mpc(complex(x)) for x in lam]
+        vals = [mpmath.mpc(complex(x)) for x in v]
+        n = len(pts)
+        a = mpmath.matrix(n, n)
+        b = mpmath.matrix(n, n)
+        for k in range(n):
+            for j in range(n):
+                a[k, j] = 1 / (pts[k] + mpmath.conj(pts[j]))
+                b[k, j] = vals[k] * mpmath.conj(vals[j]) * a[k, j]
+        try:
+            chol = mpmath.cholesky(a)
+        except ValueError:
+            raise np.linalg.LinAlgError("Cauchy matrix not positive definite in extended precision") from None
+        inv = mpmath.inverse(chol)
+        m = inv * b * inv.transpose_conj()
+        m = (m + m.transpose_conj()) / 2
+        eigenvalues = mpmath.eighe(m, eigvals_only=True)
+        return float(mpmath.sqrt(max(max(mpmath.re(x) for x in eigenvalues), 0)))
 
 
 def _roots(poly) -> np.ndarray:
@@ -180,33 +265,39 @@ def _analytic_at(weight, points, omega0: float) -> np.ndarray:
     return np.array([np.all(np.abs(poles - p) > _ROOT_MERGE_RTOL * (omega0 + abs(p))) for p in points], dtype=bool)
 
 
-def _block_bound(weight, ones, zeros, omega0: float) -> float:
-    """gamma_NP of F = W X with X = 1 at ``ones`` and X = 0 at ``zeros`` (rad/s), at points where W is analytic."""
+def _block_bound(weight, ones, zeros, omega0: float) -> tuple[float, str]:
+    """gamma_NP of F = W X with X = 1 at ``ones`` and X = 0 at ``zeros`` (rad/s), at points where W is analytic.
+
+    Returns the bound and how it was evaluated (:class:`PickSolution`'s precision, or "single-point" when
+    even the extended evaluation finds the points coincident: then each point alone is a valid bound).
+    """
     points = np.concatenate([ones, zeros])
     if points.size == 0:
-        return 0.0
+        return 0.0, "float64"
     keep = _analytic_at(weight, points, omega0)
     values = np.concatenate([_weight_at(weight, ones), np.zeros(zeros.size)])[keep]
+    return _pick_or_single(points[keep], values, omega0)
+
+
+def _pick_or_single(points, values, omega0: float) -> tuple[float, str]:
     try:
-        return pick_bound(points[keep] / omega0, values)
-    except np.linalg.LinAlgError:  # nearly coincident points (a near pole-zero cancellation): each alone is a bound
-        return float(np.max(np.abs(values), initial=0.0))
+        solution = pick_solution(points, values, scale=omega0)
+    except np.linalg.LinAlgError:
+        return float(np.max(np.abs(values), initial=0.0)), "single-point"
+    return solution.value, solution.precision
 
 
-def _control_block_bound(weight, num, den, poles, p_rhp, omega0: float) -> float:
+def _control_block_bound(weight, num, den, poles, p_rhp, omega0: float) -> tuple[float, str]:
     """gamma_NP of H = W2 C S / B_p with H(p_j) = W2(p_j)/G_s(p_j) (module docstring), simple RHP poles."""
     keep = _analytic_at(weight, p_rhp, omega0)
     p_rhp = p_rhp[keep]
     if p_rhp.size == 0:
-        return 0.0
+        return 0.0, "float64"
     others = poles[_side(poles, omega0) <= 0]
     g_s = np.array([np.polyval(num, p) / (den[0] * np.prod(p - others) * np.prod(p + np.conj(p_rhp)))
                     for p in p_rhp])
     values = _weight_at(weight, p_rhp) / g_s
-    try:
-        return pick_bound(p_rhp / omega0, values)
-    except np.linalg.LinAlgError:
-        return float(np.max(np.abs(values)))
+    return _pick_or_single(p_rhp, values, omega0)
 
 
 def lower_bound(problem) -> LowerBound:
@@ -228,36 +319,39 @@ def lower_bound(problem) -> LowerBound:
     p_rhp, p_repeated = _distinct(poles[_side(poles, w0) > 0])
     axis_zeros, axis_poles = zeros[_side(zeros, w0) == 0], poles[_side(poles, w0) == 0]
     strictly_proper = num.size < den.size
-    candidates = [(0.0, "none")]
+    candidates = [(0.0, "none", "float64")]
     if problem.w1 is not None:
-        value = _block_bound(problem.w1, z_rhp, p_rhp, w0)
+        value, precision = _block_bound(problem.w1, z_rhp, p_rhp, w0)
         if value > 0:
-            candidates.append((value, _points_text("W1 S", z_rhp, p_rhp, "S")))
+            candidates.append((value, _points_text("W1 S", z_rhp, p_rhp, "S"), precision))
         if strictly_proper:
             value = abs(complex(rational_response(*tf_coefficients(problem.w1), [math.inf])[0]))
-            candidates.append((value, "|W1(inf)| (S(inf) = 1 for a strictly proper plant)"))
+            candidates.append((value, "|W1(inf)| (S(inf) = 1 for a strictly proper plant)", "float64"))
         for w_z in sorted(set(np.round(np.abs(axis_zeros.imag), 12))):
             value = abs(complex(rational_response(*tf_coefficients(problem.w1), [w_z])[0]))
-            candidates.append((value, f"|W1(j{w_z:g})| (S = 1 at the plant's imaginary-axis zero)"))
+            candidates.append((value, f"|W1(j{w_z:g})| (S = 1 at the plant's imaginary-axis zero)", "float64"))
     if problem.w2 is not None and p_rhp.size and not p_repeated:
-        value = _control_block_bound(problem.w2, num, den, poles, p_rhp, w0)
+        value, precision = _control_block_bound(problem.w2, num, den, poles, p_rhp, w0)
         if value > 0:
             candidates.append((value, "Nevanlinna-Pick bound on W2 C S (C S / B_p = 1/G_s at the RHP poles "
-                                      f"{', '.join(f'{p:.4g}' for p in p_rhp)} rad/s)"))
+                                      f"{', '.join(f'{p:.4g}' for p in p_rhp)} rad/s)", precision))
     if problem.w3 is not None:
-        value = _block_bound(problem.w3, p_rhp, z_rhp, w0)
+        value, precision = _block_bound(problem.w3, p_rhp, z_rhp, w0)
         if value > 0:
-            candidates.append((value, _points_text("W3 T", p_rhp, z_rhp, "T")))
+            candidates.append((value, _points_text("W3 T", p_rhp, z_rhp, "T"), precision))
         for w_p in sorted(set(np.round(np.abs(axis_poles.imag), 12))):
             value = abs(complex(rational_response(*tf_coefficients(problem.w3), [w_p])[0]))
-            candidates.append((value, f"|W3(j{w_p:g})| (T = 1 at the plant's imaginary-axis pole)"))
-    value, source = max(candidates, key=lambda item: item[0])
+            candidates.append((value, f"|W3(j{w_p:g})| (T = 1 at the plant's imaginary-axis pole)", "float64"))
+    value, source, precision = max(candidates, key=lambda item: item[0])
     weights = [w for w in (problem.w1, problem.w2, problem.w3) if w is not None]
     exact = (len(weights) == 1 and problem.w2 is None and _classic(weights[0]) and den.size - num.size <= 1
-             and not (z_repeated or p_repeated) and axis_zeros.size == 0 and axis_poles.size == 0)
+             and not (z_repeated or p_repeated) and axis_zeros.size == 0 and axis_poles.size == 0
+             and precision != "single-point")
     if exact:
         source += "; one-block problem, so this is the optimum"
-    return LowerBound(value=float(value), source=source, exact=bool(exact))
+    if precision != "float64":
+        source += f" [{'extended-precision Pick matrix' if precision == 'extended' else 'points nearly coincident: the largest single-point bound'}]"
+    return LowerBound(value=float(value), source=source, exact=bool(exact), precision=precision)
 
 
 def _points_text(block: str, ones, zeros, name: str) -> str:

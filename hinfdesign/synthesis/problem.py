@@ -15,12 +15,15 @@ The stacked map is a column, so its H-infinity norm is
 sup_w sqrt(|W1 S|^2 + |W2 C S|^2 + |W3 T|^2). A problem holds the plant and
 weights in physical units and a frequency scale omega0 (the log-centre of the
 plant's and weights' pole and zero moduli and of the weights' unit crossovers,
-:func:`problem_scale`), which every solver uses to scale.
+:func:`problem_scale`), which every solver uses to scale. What follows from the
+problem alone (its coprime factorisation, scaled weights and interpolation
+lower bound) is computed once per problem object, on first use, and kept on it.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 
@@ -35,7 +38,7 @@ from hinfdesign.validation import require_positive, require_continuous_time
 from hinfdesign.paper.weights import PAPER_OMEGA_A, sensitivity_weight
 
 __all__ = ["MixedSensitivityProblem", "PaperParameters", "mixed_sensitivity_problem", "paper_problem", "OBJECTIVES",
-           "stacked_response"]
+           "stacked_response", "stacked_gain_extended"]
 
 #: Names of the three weighted closed-loop maps, in stacking order.
 OBJECTIVES = ("w1_s", "w2_cs", "w3_t")
@@ -50,7 +53,7 @@ class PaperParameters:
     inertia_est: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class MixedSensitivityProblem:
     """A SISO mixed-sensitivity problem in physical units (weights may be ``None``).
 
@@ -84,28 +87,43 @@ class MixedSensitivityProblem:
         return {name: w for name, w in zip(OBJECTIVES, (self.w1, self.w2, self.w3)) if w is not None}
 
     def factorization(self, *, coprime_pole: float | None = None) -> CoprimeFactorization:
-        """Coprime factors of the plant in this problem's frequency scale."""
+        """Coprime factors of the plant in this problem's frequency scale (the default one computed once)."""
+        if coprime_pole is None:
+            return self.default_factorization
         return coprime_factorization(self.plant, omega0=self.omega0, coprime_pole=coprime_pole,
                                      axis_pole=self.bandwidth)
 
-    def scaled_weights(self, factorization: CoprimeFactorization) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """Weights as (num, den) in x = s/omega0; W2 absorbs 1/gain0 because C = C_scaled/gain0."""
+    @functools.cached_property
+    def default_factorization(self) -> CoprimeFactorization:
+        """The coprime factors with the default pole choice (:func:`~hinfdesign.numerics.coprime.coprime_factorization`)."""
+        return coprime_factorization(self.plant, omega0=self.omega0, axis_pole=self.bandwidth)
+
+    @functools.cached_property
+    def _monic_scaled_weights(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         out = {}
         for name, weight in self.weights().items():
             num, den = tf_coefficients(weight)
             num, den = scale_polynomial(num, self.omega0), scale_polynomial(den, self.omega0)
-            lead = den[0]
-            num, den = num / lead, den / lead
-            if name == "w2_cs":
-                num = num / factorization.gain0
-            out[name] = (num, den)
+            out[name] = (num / den[0], den / den[0])
         return out
 
-    def lower_bound(self) -> tuple[float, str]:
-        """(value, source) of :func:`hinfdesign.synthesis.bounds.lower_bound` (interpolation bounds)."""
+    def scaled_weights(self, factorization: CoprimeFactorization) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Weights as (num, den) in x = s/omega0, den monic; W2 absorbs 1/gain0 because C = C_scaled/gain0."""
+        out = dict(self._monic_scaled_weights)
+        if "w2_cs" in out:
+            num, den = out["w2_cs"]
+            out["w2_cs"] = (num / factorization.gain0, den)
+        return out
+
+    @functools.cached_property
+    def interpolation_bound(self):
+        """:func:`hinfdesign.synthesis.bounds.lower_bound` of this problem (a ``LowerBound``)."""
         from hinfdesign.synthesis.bounds import lower_bound
-        bound = lower_bound(self)
-        return bound.value, bound.source
+        return lower_bound(self)
+
+    def lower_bound(self) -> tuple[float, str]:
+        """(value, source) of :attr:`interpolation_bound`."""
+        return self.interpolation_bound.value, self.interpolation_bound.source
 
     def to_dict(self) -> dict:
         out = {"label": self.label, "omega0": self.omega0}
@@ -113,6 +131,9 @@ class MixedSensitivityProblem:
             num, den = tf_coefficients(system)
             out[name] = {"num": num, "den": den}
         return out
+
+    def __repr__(self) -> str:
+        return f"MixedSensitivityProblem(label={self.label!r}, objectives={tuple(self.weights())}, omega0={self.omega0:.4g})"
 
     def __str__(self) -> str:
         names = ", ".join(self.weights())
@@ -258,3 +279,48 @@ def stacked_response(problem: MixedSensitivityProblem, controller, omega) -> np.
         if weight is not None:
             out[:, j] = rational_response(*tf_coefficients(weight), omega) * maps[name]
     return out
+
+
+def stacked_gain_extended(problem: MixedSensitivityProblem, controller):
+    """omega (mpmath number, rad/s) -> |[W1 S; W2 C S; W3 T](j omega)|_2 in extended precision.
+
+    The formula of :func:`stacked_response`, every operation in
+    :data:`~hinfdesign.numerics.norms.EXTENDED_DIGITS`-digit arithmetic (mpmath) on the exact float64
+    coefficients of G and W and the controller's state-space matrices (C(j w) = c (j w I - A)^-1 b + d by an
+    LU solve); omega = mpmath.inf gives the limit. For the certificate's arbitration
+    (:mod:`hinfdesign.synthesis.result`).
+    """
+    import mpmath
+
+    from hinfdesign.numerics.norms import EXTENDED_DIGITS
+
+    if isinstance(controller, control.TransferFunction):
+        controller = control.ss(controller)
+    with mpmath.workdps(EXTENDED_DIGITS):
+        n = int(controller.nstates)
+        d = mpmath.matrix(np.atleast_2d(np.asarray(controller.D, dtype=float)).tolist())
+        a, b, c = (mpmath.matrix(np.atleast_2d(np.asarray(x, dtype=float)).tolist()) if n else None
+                   for x in (controller.A, controller.B, controller.C))
+        polys = {"g": tf_coefficients(problem.plant)}
+        for name in ("w1", "w2", "w3"):
+            if getattr(problem, name) is not None:
+                polys[name] = tf_coefficients(getattr(problem, name))
+        polys = {k: ([mpmath.mpf(float(x)) for x in num], [mpmath.mpf(float(x)) for x in den])
+                 for k, (num, den) in polys.items()}
+
+    def value(name, s):
+        num, den = polys[name]
+        if s == mpmath.inf:
+            return num[0] / den[0] if len(num) == len(den) else mpmath.mpf(0)
+        return mpmath.polyval(num, s) / mpmath.polyval(den, s)
+
+    def gain(omega):
+        with mpmath.workdps(EXTENDED_DIGITS):
+            s = mpmath.inf if omega == mpmath.inf else mpmath.mpc(0, omega)
+            k = d[0, 0] if (n == 0 or s == mpmath.inf) else \
+                (c * mpmath.lu_solve(s * mpmath.eye(n) - a, b))[0, 0] + d[0, 0]
+            g = value("g", s)
+            sens = 1 / (1 + g * k)
+            maps = {"w1": sens, "w2": k * sens, "w3": g * k * sens}
+            return mpmath.sqrt(sum(abs(value(name, s) * maps[name]) ** 2 for name in maps if name in polys))
+    return gain

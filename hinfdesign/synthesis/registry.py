@@ -43,9 +43,9 @@ def _analytic(problem, **options):
     started = time.perf_counter()
     design = analytic_hinf_design(omega_a=params.omega_a, b=params.b, inertia_est=params.inertia_est)
     return finish_result(method="analytic", problem=problem, controller=design.controller, solver="closed form",
-                         solver_status="exact", solver_gamma=design.gamma_star,
-                         solve_seconds=time.perf_counter() - started,
-                         options={"omega_a": params.omega_a, "b": design.b})
+                         solver_status="optimal", solver_gamma=design.gamma_star,
+                         solve_seconds=time.perf_counter() - started, options={},
+                         outputs={"omega_a": params.omega_a, "b": design.b})
 
 
 def _youla_function():
@@ -79,8 +79,9 @@ def _auto(problem, **options):
     # Youla's default warm start runs Riccati (and LMI when its basis does not converge) itself and
     # keeps their designs as Q = 0, so its result is the certified best; its record lists every start
     result = _youla(problem, **options)
-    return dataclasses.replace(result, methods_tried=tuple(result.options.get("starts") or ())
-                               + (f"{result.method}: {result.gamma:.10g}",))
+    starts = result.outputs.get("starts") or result.options.get("starts") or ()
+    name = f"{result.method}-{result.variant}" if result.variant else result.method
+    return dataclasses.replace(result, methods_tried=tuple(starts) + (f"{name}: {result.gamma:.10g}",))
 
 
 _COMPOSED = {"auto": _auto, "analytic": _analytic}
@@ -111,7 +112,8 @@ def synthesize(problem, *, method: str = "auto", **options):
     allowed = _allowed_options(method)
     unknown = sorted(set(options) - allowed)
     if unknown:
-        raise InvalidArgumentError("options", unknown, f"options of method {method!r}: "
+        raise InvalidArgumentError("options", unknown, f"options of method {method!r}"
+                                   + (" (passed on to its Youla synthesis)" if method == "auto" else "") + ": "
                                    + (", ".join(sorted(allowed)) or "none"))
     from hinfdesign._convex import small_matrix_threads
     with small_matrix_threads():
@@ -121,7 +123,11 @@ def synthesize(problem, *, method: str = "auto", **options):
 
 
 def _allowed_options(method: str) -> set[str]:
-    """Keyword options the method accepts (read from the method's own signature; auto takes Youla's)."""
+    """Keyword options the method accepts (read from the method's own signature).
+
+    ``auto`` runs Youla with its warm starts, so it takes Youla's options (passed on unchanged); any other
+    option is refused by name with the list of the allowed ones.
+    """
     if method == "analytic":
         return set()
     import inspect

@@ -13,60 +13,59 @@ takes the problem and the returned controller only and computes
 
    with C = Nc Mc^-1 a right-coprime factorisation of the controller (Mc = 1
    for a stable one), every factor stable, so the realisation is stable iff
-   the loop is, whatever the controller's own poles; its
-   norm is certified by the Hamiltonian method (:func:`hinfdesign.norms.hinf_norm`,
-   Bruinsma and Steinbuch 1990);
-3. an independent dense frequency grid of W/(1 + G C) etc. evaluated pointwise
-   from G, C and W (no factorisation), with the limit at infinity.
+   the loop is, whatever the controller's own poles; its norm is certified by
+   the Hamiltonian method (:func:`hinfdesign.numerics.norms.hinf_norm`,
+   Bruinsma and Steinbuch 1990), seeded by a coarse grid of the pointwise map;
+3. one independent check: W/(1 + G C) etc. evaluated pointwise from G, C
+   and W (no factorisation, :func:`~hinfdesign.synthesis.problem.stacked_response`)
+   at the seed grid and at the Hamiltonian's peak.
 
-gamma is the larger of (2) and (3); a warning is issued when they disagree.
+When the check disagrees with the Hamiltonian by more than
+``CONSISTENCY_RTOL`` (the realisation of (2) is ill-conditioned, e.g. near a
+pole-zero cancellation), the pointwise map is maximised locally around both
+candidate peaks in ``EXTENDED_DIGITS``-digit arithmetic
+(:func:`hinfdesign.numerics.norms.extended_precision_peak`) and that value is
+gamma (``arbitrated``), never the larger of two disagreeing float64 numbers.
 """
 
 from __future__ import annotations
 
-import copyreg
 import math
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, is_dataclass
 
 import control
 import numpy as np
 
+from hinfdesign._convex import single_threaded_blas
 from hinfdesign.numerics.coprime import realize_common_denominator
-from hinfdesign.synthesis.bounds import lower_bound
-from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem, stacked_response
-from hinfdesign.numerics.norms import hinf_norm
-
-# A controller pole with real part above -this (relative to the largest pole modulus) is factored
-# through a right-coprime factorisation in the certificate (_controller_factors).
-_CONTROLLER_STABILITY_MARGIN = 1e-6
+from hinfdesign.numerics.norms import (CONSISTENCY_RTOL, GridPeak, extended_precision_peak, hinf_norm,
+                                       seed_frequencies)
 from hinfdesign.numerics.polynomials import tf_coefficients
 from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller
+from hinfdesign.solver_status import synthesis_status
+from hinfdesign.synthesis.problem import (OBJECTIVES, MixedSensitivityProblem, stacked_gain_extended,
+                                          stacked_response)
 
-__all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "finish_result"]
+__all__ = ["Certificate", "SynthesisResult", "certify", "controller_to_dict", "finish_result",
+           "DEFAULT_REDUCTION_RTOL"]
 
-
-def _reduce_state_space(system):
-    """Pickle a ``control.StateSpace`` by its matrices and sample time (its update functions are lambdas)."""
-    return control.ss, (system.A, system.B, system.C, system.D, system.dt)
-
-
-# Results carry StateSpace controllers; this lets them pickle (multiprocessing, caches).
-copyreg.pickle(control.StateSpace, _reduce_state_space)
-
-# Relative disagreement between the Hamiltonian and the pointwise grid that triggers a warning.
-_CROSS_CHECK_RTOL = 1e-6
-_GRID_POINTS = 1500
-_GRID_DECADES = 5.0
-_MAX_REDUCTION_ATTEMPTS = 8
-# Certificates remembered by certify() (most recent first), and how many.
-_RECENT: list = []
-_RECENT_CERTIFICATES = 4
-# Frequencies of the necessary check that rejects a truncation before its full certificate.
+# A controller pole with real part above -this (relative to the largest pole modulus, at least 1 in scaled
+# units) is factored through a right-coprime factorisation in the certificate (_controller_factors).
+_CONTROLLER_STABILITY_MARGIN = 1e-6
+#: The relative loss of certified gamma a reduced-order controller may cost (every method's default).
+DEFAULT_REDUCTION_RTOL = 1e-4
+# Reduction screen and bisection (_performance_preserving_reduction): frequencies of the necessary check that
+# rejects a truncation before its full certificate, over omega0 times 10^(+-decades), and the bisection's steps.
 _SCREEN_POINTS = 200
+_SCREEN_DECADES = 5.0
+_MAX_REDUCTION_ATTEMPTS = 8
+# A gain at 0 or inf is checked at omega0 divided or multiplied by this: a rational map is then within
+# ~1/_LIMIT_FACTOR relative of its limit, below CONSISTENCY_RTOL.
+_LIMIT_FACTOR = 1e9
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Certificate:
     """The certified performance of one controller on the exact problem.
 
@@ -75,30 +74,39 @@ class Certificate:
     gamma : float
         ||[W1 S; W2 C S; W3 T]||_inf (inf if the loop is unstable).
     gamma_upper : float
-        Hamiltonian upper bound.
-    gamma_grid : float
-        Pointwise dense-grid value (independent cross-check).
+        Hamiltonian upper bound (of the realisation; equal to gamma when ``arbitrated``).
+    gamma_pointwise : float
+        The pointwise map's gain at ``peak_frequency`` (float64, independent of the realisation).
     peak_frequency : float
         rad/s (inf when the peak is at infinite frequency).
     closed_loop_poles : ndarray
         Poles of the feedback loop (rad/s).
     closed_loop_stable : bool
     consistent : bool
-        Whether Hamiltonian and grid agree to 1e-6 relative.
+        Whether the Hamiltonian and the pointwise check agree to ``CONSISTENCY_RTOL`` in float64.
+    arbitrated : bool
+        Whether gamma is the extended-precision arbitration (module docstring).
     """
 
     gamma: float
     gamma_upper: float
-    gamma_grid: float
+    gamma_pointwise: float
     peak_frequency: float
     closed_loop_poles: np.ndarray
     closed_loop_stable: bool
     consistent: bool
+    arbitrated: bool = False
+
+    def __repr__(self) -> str:
+        how = ", arbitrated" if self.arbitrated else ""
+        return (f"Certificate(gamma={self.gamma:.10g}, peak_frequency={self.peak_frequency:.6g}, "
+                f"stable={self.closed_loop_stable}, consistent={self.consistent}{how})")
 
     def to_dict(self) -> dict:
-        return {"gamma": self.gamma, "gamma_upper": self.gamma_upper, "gamma_grid": self.gamma_grid,
+        return {"gamma": self.gamma, "gamma_upper": self.gamma_upper, "gamma_pointwise": self.gamma_pointwise,
                 "peak_frequency": self.peak_frequency, "closed_loop_stable": self.closed_loop_stable,
-                "closed_loop_poles": self.closed_loop_poles, "consistent": self.consistent}
+                "closed_loop_poles": self.closed_loop_poles, "consistent": self.consistent,
+                "arbitrated": self.arbitrated}
 
 
 def _ss(a, b, c, d):
@@ -222,58 +230,59 @@ def _weighted_map(problem: MixedSensitivityProblem, fact, ctrl):
     return a, b, c, d
 
 
+@single_threaded_blas
 def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float | None = None) -> Certificate:
     """Certify ``controller`` on ``problem`` independently of how it was designed (module docstring).
 
-    The last few consistent certificates are remembered by problem (the object itself) and the
-    controller's exact matrices: a synthesis certifies its design while choosing it and again
-    when it returns it, and the same inputs give the same certificate.
+    Parameters
+    ----------
+    problem : MixedSensitivityProblem
+    controller : control.StateSpace or control.TransferFunction
+        C(s) for u = C (r - y), physical units.
+    coprime_pole : float, optional
+        The plant factorisation's pole (rad/s) for the realisation of item 2; the value does not depend on it.
     """
-    key = _certificate_key(problem, controller, coprime_pole)
-    for known, cert in _RECENT:
-        if key is not None and known[0] is problem and known[1] == key[1] and \
-                all(np.array_equal(x, y) for x, y in zip(known[2], key[2])):
-            return cert
-    cert = _certify(problem, controller, coprime_pole)
-    if key is not None and cert.consistent:
-        _RECENT.insert(0, (key, cert))
-        del _RECENT[_RECENT_CERTIFICATES:]
-    return cert
-
-
-def _certificate_key(problem, controller, coprime_pole):
-    if not isinstance(controller, control.StateSpace):
-        return None
-    return problem, coprime_pole, tuple(np.array(x, dtype=float) for x in
-                                        (controller.A, controller.B, controller.C, controller.D))
-
-
-def _certify(problem: MixedSensitivityProblem, controller, coprime_pole) -> Certificate:
     fact = problem.factorization(coprime_pole=coprime_pole)
     ctrl = _scaled_controller(controller, fact.omega0, fact.gain0)
     poles = _closed_loop_poles(fact, ctrl)
     stable = bool(poles.size == 0 or np.max(poles.real) < 0.0)
     if not stable:
-        return Certificate(gamma=math.inf, gamma_upper=math.inf, gamma_grid=math.inf, peak_frequency=math.nan,
+        return Certificate(gamma=math.inf, gamma_upper=math.inf, gamma_pointwise=math.inf, peak_frequency=math.nan,
                            closed_loop_poles=poles, closed_loop_stable=False, consistent=True)
-    a, b, c, d = _weighted_map(problem, fact, ctrl)
+    omega0 = fact.omega0
+
+    def pointwise(omega):
+        return np.sqrt(np.sum(np.abs(stacked_response(problem, controller, omega)) ** 2, axis=1))
+
+    # the seed grid in rad/s; 0 is left out (the pointwise formula meets the weights' integrators there)
+    omega = seed_frequencies(poles)
+    omega = omega[omega > 0]
+    gains = pointwise(omega)
+    k = int(np.nanargmax(gains))
+    seed = GridPeak(gain=float(gains[k]), frequency=float(omega[k]) / omega0)
+    extended = stacked_gain_extended(problem, controller)
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        cert = hinf_norm(control.ss(a, b, c, d))
-    omega = problem.omega0 * np.geomspace(10 ** -_GRID_DECADES, 10 ** _GRID_DECADES, _GRID_POINTS)
-    grid = np.sqrt(np.sum(np.abs(stacked_response(problem, controller, omega)) ** 2, axis=1))
-    at_inf = float(np.linalg.norm(d))
-    grid_value = max(float(np.max(grid)), at_inf)
-    gamma = max(cert.value, grid_value)
-    consistent = gamma <= cert.upper * (1.0 + _CROSS_CHECK_RTOL) and \
-        abs(cert.value - grid_value) <= 1e-3 * gamma
-    if not consistent:
-        warnings.warn(f"weighted-norm certificate inconsistent: Hamiltonian {cert.value:.10g} "
-                      f"(upper {cert.upper:.10g}), pointwise grid {grid_value:.10g}", RuntimeWarning, stacklevel=3)
-    peak = cert.peak_frequency * fact.omega0 if cert.value >= grid_value else \
-        (math.inf if at_inf >= np.max(grid) else float(omega[int(np.argmax(grid))]))
-    return Certificate(gamma=gamma, gamma_upper=max(cert.upper, gamma), gamma_grid=grid_value, peak_frequency=peak,
-                       closed_loop_poles=poles, closed_loop_stable=True, consistent=consistent)
+        ham = hinf_norm(tuple(np.atleast_2d(x) for x in _weighted_map(problem, fact, ctrl)), seed=seed,
+                        extended_gain=lambda w: extended(w * omega0))
+    peak = ham.peak_frequency * omega0
+    at_peak = _pointwise_at(problem, controller, peak, pointwise)
+    if not ham.arbitrated and abs(at_peak - ham.value) <= CONSISTENCY_RTOL * ham.value:
+        return Certificate(gamma=ham.value, gamma_upper=ham.upper, gamma_pointwise=at_peak, peak_frequency=peak,
+                           closed_loop_poles=poles, closed_loop_stable=True, consistent=True)
+    # the realisation and the pointwise map disagree: arbitrate on the pointwise map (module docstring)
+    best = extended_precision_peak(extended, [peak, seed.frequency * omega0], float_gain=pointwise)
+    return Certificate(gamma=best.gain, gamma_upper=best.gain, gamma_pointwise=at_peak, peak_frequency=best.frequency,
+                       closed_loop_poles=poles, closed_loop_stable=True, consistent=False, arbitrated=True)
+
+
+def _pointwise_at(problem, controller, omega: float, pointwise) -> float:
+    """The pointwise map's gain at one frequency (rad/s); at infinity its limit, from the proper parts."""
+    if math.isfinite(omega) and omega > 0:
+        return float(pointwise(np.array([omega]))[0])
+    # a gain at 0 or inf: evaluate just inside, where the rational functions are analytic
+    return float(pointwise(np.array([_LIMIT_FACTOR * problem.omega0 if math.isinf(omega) else problem.omega0 / _LIMIT_FACTOR]))[0])
 
 
 def controller_to_dict(system) -> dict:
@@ -293,14 +302,17 @@ def controller_to_dict(system) -> dict:
             "B": np.asarray(system.B), "C": np.asarray(system.C), "D": np.asarray(system.D)}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class SynthesisResult:
     """A certified H-infinity design.
 
     Attributes
     ----------
     method : str
-        "youla-socp", "youla-kyp", "lmi", "riccati" or "analytic".
+        One of :data:`hinfdesign.synthesis.registry.METHODS` other than "auto": "youla", "lmi", "riccati" or
+        "analytic".
+    variant : str
+        The method's formulation ("socp" or "kyp" for Youla, "" when the method has one).
     problem : MixedSensitivityProblem
     controller : control.StateSpace
         C(s) for u = C (r - y), physical units.
@@ -315,18 +327,22 @@ class SynthesisResult:
     gamma_lower_source : str
     gamma_lower_exact : bool
         Whether ``gamma_lower`` is the problem's optimum (:func:`hinfdesign.synthesis.bounds.lower_bound`).
-    solver, solver_status : str
+    solver : str
+    solver_status : str
+        One of :data:`hinfdesign.solver_status.STATUSES`.
     solver_gamma : float
         The solver's own objective (information only; never the achieved level).
     solve_seconds : float
         Time spent in the solver itself (wall-clock time is the caller's to measure).
     options : dict
-        The method's options (basis size and pole, epsilon, back-off, ...).
+        The options the call used, so that ``synthesize(problem, method=method, **options)`` repeats it.
+    outputs : dict
+        What the method computed beyond the controller (levels, starts, coefficients, ...).
     history : tuple of dict
         Iterations (cutting planes, epsilon sweep, ...).
     notes : tuple of str
         Warnings raised during the design.
-    methods_tried : tuple of str
+    methods_tried : tuple
         For ``method="auto"``: every method run, with its certified gamma or why it failed.
     """
 
@@ -348,6 +364,8 @@ class SynthesisResult:
     notes: tuple = ()
     gamma_lower_exact: bool = False
     methods_tried: tuple = ()
+    variant: str = ""
+    outputs: dict = field(default_factory=dict)
 
     @property
     def gamma(self) -> float:
@@ -359,9 +377,11 @@ class SynthesisResult:
         return self.certificate.closed_loop_stable
 
     def to_dict(self) -> dict:
-        return {"method": self.method, "gamma": self.gamma, "gamma_upper": self.certificate.gamma_upper,
-                "gamma_grid": self.certificate.gamma_grid, "gamma_lower": self.gamma_lower,
-                "gamma_lower_source": self.gamma_lower_source, "gamma_reduced": self.certificate_reduced.gamma,
+        return {"method": self.method, "variant": self.variant, "gamma": self.gamma,
+                "gamma_upper": self.certificate.gamma_upper, "gamma_pointwise": self.certificate.gamma_pointwise,
+                "certificate_arbitrated": self.certificate.arbitrated, "gamma_lower": self.gamma_lower,
+                "gamma_lower_source": self.gamma_lower_source, "gamma_lower_exact": self.gamma_lower_exact,
+                "gamma_reduced": self.certificate_reduced.gamma,
                 "peak_frequency": self.certificate.peak_frequency,
                 "closed_loop_stable": self.closed_loop_stable, "closed_loop_poles": self.certificate.closed_loop_poles,
                 "certificate_consistent": self.certificate.consistent,
@@ -371,15 +391,67 @@ class SynthesisResult:
                 "controller_reduced": controller_to_dict(self.reduced.system),
                 "solver": self.solver, "solver_status": self.solver_status, "solver_gamma": self.solver_gamma,
                 "solve_seconds": self.solve_seconds,
-                "options": self.options, "history": list(self.history), "notes": list(self.notes),
-                "methods_tried": list(self.methods_tried),
+                "options": self.options, "outputs": self.outputs, "history": list(self.history),
+                "notes": list(self.notes), "methods_tried": list(self.methods_tried),
                 "problem": self.problem.to_dict()}
+
+    def __reduce__(self):
+        # pickled by value: python-control's StateSpace holds lambdas, so its systems travel as their matrices
+        # (no process-wide copyreg registration)
+        return _rebuild, (type(self), {f.name: _to_picklable(getattr(self, f.name)) for f in fields(self)})
+
+    def __repr__(self) -> str:
+        name = f"{self.method}-{self.variant}" if self.variant else self.method
+        return (f"SynthesisResult(method={name!r}, gamma={self.gamma:.10g}, order={self.order}, "
+                f"stable={self.closed_loop_stable}, status={self.solver_status!r})")
 
     def __str__(self) -> str:
         gap = f", {self.gamma / self.gamma_lower - 1:.2e} above the lower bound" if self.gamma_lower > 0 else ""
-        return (f"{self.method} design on {self.problem.label or 'problem'}: certified gamma = {self.gamma:.10g}"
+        name = f"{self.method} ({self.variant})" if self.variant else self.method
+        return (f"{name} design on {self.problem.label or 'problem'}: certified gamma = {self.gamma:.10g}"
                 f"{gap}; order {self.order} (reduced {self.reduced.order}, gamma {self.certificate_reduced.gamma:.10g}); "
                 f"closed loop {'stable' if self.closed_loop_stable else 'UNSTABLE'}; {self.solver} {self.solver_status}")
+
+
+@dataclass(frozen=True)
+class _PickledStateSpace:
+    """A continuous- or discrete-time StateSpace by its matrices and sample time."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    dt: object
+
+
+@dataclass(frozen=True)
+class _PickledDataclass:
+    """A frozen dataclass holding systems, by its type and fields."""
+
+    cls: type
+    values: dict
+
+
+def _to_picklable(value):
+    if isinstance(value, control.StateSpace):
+        return _PickledStateSpace(np.asarray(value.A), np.asarray(value.B), np.asarray(value.C),
+                                  np.asarray(value.D), value.dt)
+    if is_dataclass(value) and not isinstance(value, type) and any(
+            isinstance(getattr(value, f.name), control.StateSpace) for f in fields(value)):
+        return _PickledDataclass(type(value), {f.name: _to_picklable(getattr(value, f.name)) for f in fields(value)})
+    return value
+
+
+def _from_picklable(value):
+    if isinstance(value, _PickledStateSpace):
+        return control.ss(value.a, value.b, value.c, value.d, value.dt)
+    if isinstance(value, _PickledDataclass):
+        return value.cls(**{k: _from_picklable(v) for k, v in value.values.items()})
+    return value
+
+
+def _rebuild(cls, values: dict):
+    return cls(**{k: _from_picklable(v) for k, v in values.items()})
 
 
 def _unreduced(controller) -> ReducedSystem:
@@ -418,7 +490,7 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
     scale = max(float(hsv[0]) if hsv.size else 0.0, 1e-300)
     orders = [k for k in range(hsv.size + 1) if 2.0 * float(np.sum(hsv[k:])) <= scale]
 
-    screen = problem.omega0 * np.geomspace(10 ** -_GRID_DECADES, 10 ** _GRID_DECADES, _SCREEN_POINTS)
+    screen = problem.omega0 * np.geomspace(10 ** -_SCREEN_DECADES, 10 ** _SCREEN_DECADES, _SCREEN_POINTS)
     if math.isfinite(cert.peak_frequency) and cert.peak_frequency > 0:
         screen = np.append(screen, cert.peak_frequency)
 
@@ -449,18 +521,26 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
     return best if best is not None else (_unreduced(controller), cert)
 
 
+@single_threaded_blas
 def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, solver: str, solver_status: str,
-                  solver_gamma: float, solve_seconds: float, options: dict, history=(),
-                  notes=(), reduction_rtol: float = 1e-5) -> SynthesisResult:
-    """Certify ``controller`` and its reduction and assemble the result (shared by every method)."""
+                  solver_gamma: float, solve_seconds: float, options: dict, history=(), notes=(),
+                  reduction_rtol: float = DEFAULT_REDUCTION_RTOL, certificate: Certificate | None = None,
+                  outputs: dict | None = None, variant: str | None = None) -> SynthesisResult:
+    """Certify ``controller`` and its reduction and assemble the result (shared by every method).
+
+    ``certificate`` is the controller's :func:`certify` when the caller has it already (it is not recomputed).
+    ``method`` may carry its variant after a hyphen ("youla-socp"), which goes to ``variant``.
+    """
     if isinstance(controller, control.TransferFunction):
         controller = control.ss(controller)
-    cert = certify(problem, controller)
+    method, _, suffix = method.partition("-")
+    cert = certificate if certificate is not None else certify(problem, controller)
+    # the reduction: one step, given the full controller and its certificate
     reduced, cert_reduced = _performance_preserving_reduction(problem, controller, cert, reduction_rtol)
-    bound = lower_bound(problem)
-    lower, source = bound.value, bound.source
-    return SynthesisResult(method=method, problem=problem, controller=controller, order=int(controller.nstates),
-                           reduced=reduced, certificate=cert, certificate_reduced=cert_reduced, gamma_lower=lower,
-                           gamma_lower_source=source, solver=solver, solver_status=solver_status,
-                           solver_gamma=solver_gamma, solve_seconds=solve_seconds, options=dict(options),
+    bound = problem.interpolation_bound
+    return SynthesisResult(method=method, variant=variant if variant is not None else suffix, problem=problem,
+                           controller=controller, order=int(controller.nstates), reduced=reduced, certificate=cert,
+                           certificate_reduced=cert_reduced, gamma_lower=bound.value, gamma_lower_source=bound.source,
+                           solver=solver, solver_status=synthesis_status(solver_status), solver_gamma=solver_gamma,
+                           solve_seconds=solve_seconds, options=dict(options), outputs=dict(outputs or {}),
                            history=tuple(history), notes=tuple(notes), gamma_lower_exact=bound.exact)

@@ -94,8 +94,8 @@ from hinfdesign.synthesis.lmi.sgc import solve_sgc
 from hinfdesign.synthesis.lmi.weight_states import measure_weight_states
 from hinfdesign.synthesis.parasitic import PARASITIC_CUTOFF, residualize_fast_modes
 from hinfdesign.synthesis.problem import MixedSensitivityProblem
-from hinfdesign.synthesis.bounds import lower_bound
-from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
+from hinfdesign._convex import single_threaded_blas
+from hinfdesign.synthesis.result import DEFAULT_REDUCTION_RTOL, SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_positive
 
 __all__ = ["lmi_synthesis", "lmi_epsilon_sweep", "lmi_frequency_scales", "DEFAULT_BACKOFF", "DEFAULT_EPSILON"]
@@ -110,26 +110,25 @@ _SLOW_ROOT_RATIO = 1e-3
 # larger (smaller) is tried, at most _SCALE_EXTENSIONS times.
 _SCALE_STEP = 3.0
 _SCALE_EXTENSIONS = 2
-# No further scale once the certified gamma is this close above an exact lower bound, or within
-# [1 - _GAP_FLOOR, 1 + _GAP_STOP] times the smallest LMI minimum (module docstring). Measured on the reference
-# suite (studies.bench.synthesis_suite), back to back: median LMI time 1.6 s CPU for the balanced formulation
-# alone without this stop, 1.0 s for both formulations with it, every problem within 1e-3 of its reference but
-# the infimum of the paper's b = 2.5 omega_a (2.7e-3, unchanged); without the floor, an LMI minimum 1e-2 too
-# high stopped one problem at 8.5e-3 above its reference.
+# No further scale once the certified gamma is within _STOP_RTOL above an exact lower bound (the acceptance of the
+# LMI is 1e-3; a tenth of it leaves the reconstruction's loss room), or within [1 - _GAP_FLOOR, 1 + _GAP_STOP]
+# times the smallest LMI minimum (module docstring): the LMI's minimum is a lower bound on the epsilon-shifted
+# problem, so a certified gamma that close to it cannot improve by more than the gap at another scale. A certified
+# gamma further below the minimum than _GAP_FLOOR (ten times Clarabel's relative accuracy at its tolerance
+# on these programs) shows an inaccurate minimum, which is not trusted as a stop.
 _STOP_RTOL = 1e-4
 _GAP_STOP = 1e-4
 _GAP_FLOOR = 1e-5
-# The next formulation is tried only while the certified gamma is further than this from the smallest LMI
-# minimum, above (a reconstruction lost accuracy) or below (the LMI's minimum is inaccurate). Measured on the
-# suite: RobustAndOptimalControl.jl's DC servo ends 6.9e-5 above that minimum (9.9e-5 above its reference) in
-# the first formulation and 5.2e-5 above the reference after the fallback; no other result changes between
-# 1e-3 and this value.
+# The second formulation is tried only while the certified gamma is further than this from the smallest LMI
+# minimum, above (a reconstruction lost accuracy) or below (the LMI's minimum is inaccurate): half the
+# _GAP_STOP, so that the fallback runs whenever the first formulation alone could not have stopped the scales.
 _FALLBACK_GAP = 5e-5
 
 
+@single_threaded_blas
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
                   backoff: float = DEFAULT_BACKOFF, variable_bound: float | None = None,
-                  reduction_rtol: float = 1e-4, scales: tuple | None = None) -> SynthesisResult:
+                  reduction_rtol: float = DEFAULT_REDUCTION_RTOL, scales: tuple | None = None) -> SynthesisResult:
     """Full-order LMI synthesis (module docstring); gamma certified on the exact, unshifted problem.
 
     Parameters
@@ -139,9 +138,9 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     backoff : float
         Relative gamma back-off of the conditioning solve, in [0, 1).
     variable_bound : float, optional
-        If given, X, Y <= variable_bound I (balanced, normalised plant). Measured on the
-        paper's problem: 1e6 makes epsilon = 1e-3 solvable but only at gamma ~ 1e2, i.e.
-        the optimum needs ||X||, ||Y|| > 1e6 there (module docstring).
+        If given, X, Y <= variable_bound I (balanced, normalised plant): better conditioned solves,
+        at the price of the optimum wherever it needs larger ||X||, ||Y|| (the paper's problem at
+        epsilon = 1e-3 needs more than 1e6).
     scales : tuple of float, optional
         Frequency scales (rad/s) of the generalized plant, each solved in turn; by default
         :func:`lmi_frequency_scales`.
@@ -186,17 +185,18 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     chosen = min(stable, key=lambda k: stable[k][0])
     plant, solution = run.solutions[stable[chosen][2]]
     w_lmi = plant.omega0
-    options = {"epsilon": epsilon, "backoff": backoff, "omega0": w_lmi,
-               "scales": tuple(w for w, label in run.tried if label == _FORMULATIONS[0].label),
+    options = {"epsilon": epsilon, "backoff": backoff, "variable_bound": variable_bound,
+               "reduction_rtol": reduction_rtol, "scales": None if extend else tuple(scales)}
+    outputs = {"omega0": w_lmi, "scales": tuple(w for w, label in run.tried if label == _FORMULATIONS[0].label),
                "formulations": tuple(dict.fromkeys(label for _, label in run.tried)),
                "generalized_plant_order": plant.a.shape[0], "formulation": stable[chosen][2][1],
-               "solver_gamma_min": run.gamma_min(),
-               "coupling_condition": solution.coupling_condition,
-               "reconstruction": chosen, "variable_bound": variable_bound, "loop_shift_d22": float(plant.d22[0, 0]),
+               "solver_gamma_min": run.gamma_min(), "coupling_condition": solution.coupling_condition,
+               "reconstruction": chosen, "loop_shift_d22": float(plant.d22[0, 0]),
                "certified_by_reconstruction": {k: v[0] for k, v in run.certified.items()}}
     return finish_result(method="lmi", problem=problem, controller=stable[chosen][1], solver="CLARABEL",
                          solver_status=solution.status, solver_gamma=solution.solver_gamma,
-                         solve_seconds=solve_seconds, options=options, notes=notes, reduction_rtol=reduction_rtol)
+                         solve_seconds=solve_seconds, options=options, outputs=outputs, notes=notes,
+                         reduction_rtol=reduction_rtol, certificate=stable[chosen][3])
 
 
 @dataclass(frozen=True)
@@ -291,9 +291,9 @@ class _Judge:
         controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            gamma = certify(self.run.problem, controller).gamma
-        self.run.certified[f"{name}, {self.where}"] = (gamma, controller, self.origin)
-        return gamma
+            cert = certify(self.run.problem, controller)
+        self.run.certified[f"{name}, {self.where}"] = (cert.gamma, controller, self.origin, cert)
+        return cert.gamma
 
 
 def _extended_scale(best_at: dict) -> list:
@@ -310,7 +310,7 @@ def _extended_scale(best_at: dict) -> list:
 
 def _stop_level(problem: MixedSensitivityProblem) -> float:
     """The certified gamma at which no further scale is tried: _STOP_RTOL above an exact lower bound, else 0."""
-    bound = lower_bound(problem)
+    bound = problem.interpolation_bound
     return bound.value * (1 + _STOP_RTOL) if bound.exact else 0.0
 
 

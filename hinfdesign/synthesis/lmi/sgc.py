@@ -190,12 +190,31 @@ class _SgcProgram:
         if variable_bound is not None:
             self.constraints += [x << variable_bound * np.eye(n), y << variable_bound * np.eye(n)]
 
-    def solve(self, objective, extra=()) -> str:
-        """Solve with Clarabel; return the status ("exception" if Clarabel raised)."""
+        # the level of the conditioning solves, a parameter: each program below is compiled once (DPP) and
+        # re-solved at every level of the back-off and the bisection
+        self.level = cp.Parameter(nonneg=True, value=1.0)
+        bound = cp.Variable()
+        eye = np.eye(n)
+        self._programs = {
+            "gamma": (self.gamma, []),
+            "trace": (cp.trace(x) + cp.trace(y), [gamma <= self.level]),
+            "max eigenvalue": (bound, [gamma <= self.level, x << bound * eye, y << bound * eye]),
+        }
+        self._compiled = {}
+
+    def solve(self, objective: str, level: float | None = None) -> str:
+        """Solve ``objective`` ("gamma", or "trace" / "max eigenvalue" at gamma <= ``level``) with Clarabel.
+
+        Returns the status ("exception" if Clarabel raised).
+        """
         import cvxpy as cp
-        problem = cp.Problem(cp.Minimize(objective), self.constraints + list(extra))
+        if objective not in self._compiled:
+            target, extra = self._programs[objective]
+            self._compiled[objective] = cp.Problem(cp.Minimize(target), self.constraints + extra)
+        if level is not None:
+            self.level.value = float(level)
         try:
-            return solve_with_clarabel(problem, what="the LMI", max_iter=500)
+            return solve_with_clarabel(self._compiled[objective], what="the LMI", max_iter=500)
         except SolverError:
             return "exception"
 
@@ -211,11 +230,9 @@ def _matrices(plant: GeneralizedPlant):
 
 def _stage2(program: _SgcProgram, gamma_min: float, backoff: float, notes: list) -> _Stage2 | None:
     """Conditioning solve (module docstring, step 3); None if every back-off failed."""
-    import cvxpy as cp
     for attempt in range(_BACKOFF_RETRIES + 1):
         level = backoff * _BACKOFF_GROWTH ** attempt
-        status = program.solve(cp.trace(program.x) + cp.trace(program.y),
-                               [program.gamma <= gamma_min * (1 + level)])
+        status = program.solve("trace", gamma_min * (1 + level))
         if is_accepted(status):
             if attempt:
                 notes.append(f"the back-off LMI failed at back-off {backoff:g}; solved at {level:g}")
@@ -250,7 +267,7 @@ def solve_sgc(plant: GeneralizedPlant, backoff: float, notes: list,
     solver_gamma, last_status, cond = np.inf, "", np.inf
     for rebalance in range(_REBALANCE_PASSES + 1):
         program = _SgcProgram(plant, variable_bound)
-        status = program.solve(program.gamma)
+        status = program.solve("gamma")
         if not is_accepted(status):
             if rebalance == 0:
                 _raise_stage1_failure(status)
@@ -305,20 +322,16 @@ def _bisect_levels(program: _SgcProgram, plant: GeneralizedPlant, gamma_min: flo
     the certified gammas only ever keep the best candidate, so a solver
     inaccuracy can cost accuracy but never a false claim.
     """
-    import cvxpy as cp
     best = min((judge(k, name) for name, k in candidates.items()), default=np.inf) / sigma
     lo, hi = gamma_min, best if np.isfinite(best) else gamma_min * (1 + _BACKOFF_GROWTH * _FINE_BACKOFF_RATIO)
     found = {}
-    bound, eye = cp.Variable(), np.eye(program.x.shape[0])
-    objectives = {"trace": (cp.trace(program.x) + cp.trace(program.y), []),
-                  "max eigenvalue": (bound, [program.x << bound * eye, program.y << bound * eye])}
     for step in range(_BISECTION_STEPS):
         if hi <= lo * (1 + _BISECTION_RTOL):
             break
         level = 0.5 * (lo + hi)
         solved, certified = False, np.inf
-        for what, (objective, extra) in objectives.items():
-            if not is_accepted(program.solve(objective, [program.gamma <= level, *extra])):
+        for what in ("trace", "max eigenvalue"):
+            if not is_accepted(program.solve(what, level)):
                 continue
             solved = True
             name = f"explicit, level {level * sigma:.8g} ({what})"

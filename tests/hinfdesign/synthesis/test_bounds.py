@@ -116,16 +116,31 @@ def test_an_independent_design_approaches_the_exact_bound_from_above(plant, weig
     assert bound.value * (1 - PICK_RTOL) <= result.gamma <= bound.value * (1 + INFIMUM_RTOL)
 
 
-def test_a_numerically_singular_pick_matrix_falls_back_to_single_points(monkeypatch):
-    # If the Cholesky factor of the Cauchy matrix fails, each interpolation point alone still bounds the level:
-    # ||W1 S|| >= |W1(z)| at the zero z = 3 (value 0 at the pole).
+def test_a_singular_pick_matrix_falls_back_to_single_points_and_is_not_exact(monkeypatch):
+    # If the Cauchy matrix is singular even in extended precision, each interpolation point alone still bounds
+    # the level: ||W1 S|| >= |W1(z)| at the zero z = 3 (value 0 at the pole); that weaker bound is not the optimum.
     from hinfdesign.synthesis import bounds
 
-    def singular(points, values):
+    def singular(points, values, **_):
         raise np.linalg.LinAlgError("not positive definite")
-    monkeypatch.setattr(bounds, "pick_bound", singular)
+    monkeypatch.setattr(bounds, "pick_solution", singular)
     bound = bounds.lower_bound(mixed_sensitivity_problem("(s-3)/(s-1)", w1=W_A))
     assert bound.value == pytest.approx(abs(_w_a(3.0)), rel=1e-12)
+    assert bound.precision == "single-point" and not bound.exact
+
+
+def test_near_cancellation_pick_matrix_is_evaluated_in_extended_precision():
+    # G = (s - 1)/(s - p), p = 1 + 1e-6: the zero z = 1 and pole p give (as in the test above)
+    # gamma* = |W1(z)| (z + p)/(p - z) = (1.5/1.01) (2 + d)/d, d = p - 1 (exact in float64 by Sterbenz), the
+    # attained optimum of this one-block problem (hinfdesign.synthesis.bounds). The Cauchy matrix has
+    # condition ~1e13, so float64 would lose ~3 digits; the bound must not exceed the optimum beyond rounding.
+    p = 1.0 + 1e-6
+    d = p - 1.0
+    optimum = (1.5 / 1.01) * (2.0 + d) / d
+    import control
+    bound = lower_bound(mixed_sensitivity_problem(control.tf([1.0, -1.0], [1.0, -p]), w1=W_A))
+    assert bound.precision == "extended" and bound.exact
+    assert bound.value == pytest.approx(optimum, rel=1e-12)
 
 
 def test_control_block_bound_at_an_rhp_pole():

@@ -22,7 +22,7 @@ def test_lead_controller_is_certified_at_gamma_star(omega_a, inertia):
     cert = certify(paper_problem(omega_a=omega_a, inertia_est=inertia), lead_controller(omega_a, inertia))
     assert cert.closed_loop_stable and cert.consistent
     assert cert.gamma == pytest.approx(3.0 / omega_a**2, rel=FLAT_RTOL)
-    assert cert.gamma_grid == pytest.approx(3.0 / omega_a**2, rel=FLAT_RTOL)
+    assert cert.gamma_pointwise == pytest.approx(3.0 / omega_a**2, rel=FLAT_RTOL)
     # closed-loop poles: the triple zero of W at -omega_a (Eq. 21 denominator); a triple root is
     # only determined to ~eps^(1/3) relative
     np.testing.assert_allclose(cert.closed_loop_poles, -omega_a, rtol=1e-4)
@@ -94,16 +94,23 @@ def test_reduction_screen_rejects_only_what_the_certificate_would(omega_a):
     assert not certify(problem, -lead).closed_loop_stable
 
 
-def test_a_remembered_certificate_is_the_certificate_of_the_same_realisation():
-    # certify() remembers recent certificates by problem and exact matrices; a fresh computation on a new but
-    # identical realisation must give the same numbers, and any change of the matrices a new certificate
-    # (Eq. 22's lead gives |S W| = 3/omega_a^2; the gain 1.01 lead does not).
-    from hinfdesign.synthesis.result import _certify
+def test_certify_keeps_no_state_between_calls():
+    # Eq. 22's lead gives |S W| = 3/omega_a^2 on the paper's problem; the lead times 1.01 does not. Certifying
+    # in either order gives each controller its own value: no memo of an earlier call leaks into a later one.
     problem = paper_problem(omega_a=15.0)
-    first = certify(problem, control.ss(lead_controller(15.0, 0.71)))
-    again = certify(problem, control.ss(lead_controller(15.0, 0.71)))
-    fresh = _certify(problem, control.ss(lead_controller(15.0, 0.71)), None)
-    assert again.gamma == first.gamma == fresh.gamma and again.peak_frequency == fresh.peak_frequency
-    changed = certify(problem, control.ss(1.01 * lead_controller(15.0, 0.71)))
-    assert changed.gamma != first.gamma
-    assert changed.gamma == _certify(problem, control.ss(1.01 * lead_controller(15.0, 0.71)), None).gamma
+    lead = control.ss(lead_controller(15.0, 0.71))
+    first = certify(problem, 1.01 * lead)
+    exact = certify(problem, lead)
+    assert exact.gamma == pytest.approx(3.0 / 15.0**2, rel=FLAT_RTOL)
+    assert first.gamma != pytest.approx(exact.gamma, rel=1e-6)
+    assert certify(problem, 1.01 * lead).gamma == first.gamma
+
+
+def test_importing_the_result_module_leaves_pickling_alone():
+    # a library import must not change how python-control objects pickle for the whole process
+    import copyreg
+    import importlib
+
+    import hinfdesign.synthesis.result as result_module
+    importlib.reload(result_module)
+    assert control.StateSpace not in copyreg.dispatch_table

@@ -49,7 +49,7 @@ def test_python_control_robust_siso_design_2_with_a_1e8_weight():
     factored = mixed_sensitivity_problem(SP_PLANT, w1=f"(s/{1.5 ** 0.5!r}+10)^2/(s+1e-3)^2", w2="1")
     for problem in (suite_problem(reference), factored):
         result = _check(problem, reference.reference_gamma, below=1e-4)
-        assert result.options["formulation"] == "measured W1 states"
+        assert result.outputs["formulation"] == "measured W1 states"
 
 
 def test_rhp_zero_and_pole_biproper_plant_reaches_the_interpolation_optimum():
@@ -58,7 +58,7 @@ def test_rhp_zero_and_pole_biproper_plant_reaches_the_interpolation_optimum():
     # biproper). Designed on the loop-shifted plant (D22 = -1). Measured 1.7e-5 above.
     problem = mixed_sensitivity_problem("(s-3)/(s-1)", w1="(s/2+1)/(s+0.01)")
     result = _check(problem, 5.0 / 3.01, below=1e-12)
-    assert result.options["loop_shift_d22"] != 0.0
+    assert result.outputs["loop_shift_d22"] != 0.0
 
 
 def test_rhp_zero_and_pole_strictly_proper_plant_approaches_the_infimum():
@@ -85,8 +85,8 @@ def test_unstable_plant_s_ks_t_falls_back_to_balanced_weights():
     # tried (hinfdesign.synthesis.lmi.design); measured 1.5e-4 above.
     reference = next(p for p in REFERENCE_PROBLEMS if p.name == "plant_unstable_s_ks_t")
     result = _check(suite_problem(reference), reference.reference_gamma, below=1e-5)
-    assert result.options["formulations"] == ("measured W1 states", "balanced weights")
-    assert result.options["formulation"] == "balanced weights"
+    assert result.outputs["formulations"] == ("measured W1 states", "balanced weights")
+    assert result.outputs["formulation"] == "balanced weights"
 
 
 # The whole suite (-m reference_suite): 1e-3 above the reference; above an infimum, approached only as a controller

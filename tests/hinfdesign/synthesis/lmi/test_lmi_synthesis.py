@@ -54,7 +54,7 @@ def test_lmi_shifted_optimum_and_youla_bracket_the_unattained_infimum():
     lmi = lmi_synthesis(problem, epsilon=0.1)
     youla = youla_synthesis(problem, basis_size=8)
     bound = lmi.gamma_lower
-    assert bound * (1 - 1e-8) <= lmi.options["solver_gamma_min"] <= bound * (1 + 1e-3)
+    assert bound * (1 - 1e-8) <= lmi.outputs["solver_gamma_min"] <= bound * (1 + 1e-3)
     assert bound < youla.gamma and bound < lmi.gamma <= bound * (1 + 1e-2)
 
 
@@ -77,7 +77,7 @@ def test_mixed_sensitivity_lmi_and_youla_bracket_the_optimum():
     lmi = lmi_synthesis(problem, epsilon=1e-3)
     youla = youla_synthesis(problem, basis_size=16, basis_pole=15.0)
     bound = lmi.gamma_lower
-    shifted_min = lmi.options["solver_gamma_min"]
+    shifted_min = lmi.outputs["solver_gamma_min"]
     assert bound == pytest.approx(0.2, rel=1e-12)
     assert lmi.closed_loop_stable and youla.closed_loop_stable
     assert bound * (1 - SOLVER_RTOL) <= shifted_min
@@ -97,7 +97,7 @@ def test_biproper_plant_by_loop_shifting_approaches_the_interpolation_optimum():
     result = lmi_synthesis(problem)
     optimum = 2.0 / 2.001
     assert result.closed_loop_stable
-    assert result.options["loop_shift_d22"] != 0.0
+    assert result.outputs["loop_shift_d22"] != 0.0
     assert optimum * (1 - 1e-12) <= result.gamma
     # measured 2.6e-4 above (the fine back-off candidate of hinfdesign.synthesis.lmi.sgc); the reference
     # suite's acceptance for the LMI is 1e-3
