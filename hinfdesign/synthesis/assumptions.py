@@ -9,10 +9,16 @@ Zhou, Doyle and Glover, *Robust and Optimal Control* (1996), Sections 14.1 and
 - A4: [A - jwI, B1; C2, D21] has full row rank for every real w.
 
 Each failure is reported with what to change, in the manner of
-RobustAndOptimalControl.jl's ``hinfassumptions``. A3 and A4 can only fail
-where the pencil loses rank; the check evaluates the smallest singular value
-at w = 0, at the imaginary parts of the eigenvalues of A, and on a log grid
-spanning the eigenvalues' magnitudes, relative to the matrix norm.
+RobustAndOptimalControl.jl's ``hinfassumptions``. A3 and A4 fail exactly
+when the system matrix loses rank somewhere on the imaginary axis: when its
+normal rank is short, or at an invariant zero on the axis. Both come from the
+regular pencil whose generalized eigenvalues are the invariant zeros
+(Emami-Naeini and Van Dooren, Automatica 18(4), 1982; SLICOT AB08ND), not
+from singular values on a frequency grid: a realisation with a cluster of
+eigenvalues near 0 (a weight's pole at 1e-3 rad/s beside a plant's
+integrators shifted to the same place) has a pencil whose smallest singular
+value at w = 0 is the cube of the cluster's distance, a rank loss on any
+grid threshold although no zero exists.
 
 The paper's weighted-sensitivity problem fails A2 (no control penalty: D12 = 0),
 A1 (the weight's integrators are not stabilisable through u) and A4 (the
@@ -34,6 +40,9 @@ __all__ = ["Assumption", "check_hinf_assumptions", "require_hinf_assumptions"]
 _RANK_RTOL = 1e-9
 # Eigenvalues with real part >= -this (relative to their modulus) are treated as not stable.
 _STABILITY_RTOL = 1e-12
+# An invariant zero with |Re| <= this times (1 + |zero|) lies on the imaginary axis (the tolerance of
+# hinfdesign.numerics.coprime.IMAGINARY_AXIS_TOL, on the same scaled plant).
+_AXIS_RTOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -60,6 +69,21 @@ def _rank_deficient(matrix: np.ndarray, *, columns: bool) -> bool:
     return bool(sv[full - 1] <= _RANK_RTOL * max(sv[0], 1.0))
 
 
+def _axis_rank_loss(a, b, c, d, *, columns: bool) -> float | None:
+    """A frequency (scaled) where [A - jwI, B; C, D] loses column (row) rank, or None (module docstring)."""
+    import scipy.linalg
+    import slycot
+
+    n, m, p = a.shape[0], b.shape[1], c.shape[0]
+    nu, rank, *_, af, bf = slycot.ab08nd(n, m, p, a, b, c, d, equil="S")
+    if rank < (m if columns else p):
+        return 0.0
+    zeros = scipy.linalg.eigvals(af[:nu, :nu], bf[:nu, :nu]) if nu else np.zeros(0, dtype=complex)
+    zeros = zeros[np.isfinite(zeros)]
+    on_axis = zeros[np.abs(zeros.real) <= _AXIS_RTOL * (1.0 + np.abs(zeros))]
+    return float(np.min(np.abs(on_axis.imag))) if on_axis.size else None
+
+
 def _unstable_modes(a: np.ndarray) -> np.ndarray:
     eig = np.linalg.eigvals(a)
     return eig[eig.real >= -_STABILITY_RTOL * np.maximum(np.abs(eig), 1.0)]
@@ -76,12 +100,8 @@ def check_hinf_assumptions(plant, *, nmeas: int = 1, ncon: int = 1) -> tuple[Ass
     unstable = _unstable_modes(a)
     stabilisable = not any(_rank_deficient(np.hstack([a - lam * eye, b2]), columns=False) for lam in unstable)
     detectable = not any(_rank_deficient(np.vstack([a - lam * eye, c2]), columns=True) for lam in unstable)
-    eig = np.linalg.eigvals(a)
-    mags = np.abs(eig[np.abs(eig) > 0])
-    lo, hi = (mags.min() / 100, mags.max() * 100) if mags.size else (1e-3, 1e3)
-    omegas = np.unique(np.concatenate([[0.0], np.abs(eig.imag), np.geomspace(lo, hi, 200)]))
-    a3 = [w for w in omegas if _rank_deficient(np.block([[a - 1j * w * eye, b2], [c1, d12]]), columns=True)]
-    a4 = [w for w in omegas if _rank_deficient(np.block([[a - 1j * w * eye, b1], [c2, d21]]), columns=False)]
+    a3 = _axis_rank_loss(a, b2, c1, d12, columns=True)
+    a4 = _axis_rank_loss(a, b1, c2, d21, columns=False)
     return (
         Assumption("A1 (A, B2) stabilisable", stabilisable,
                    f"{unstable.size} mode(s) with Re >= 0" if unstable.size else "A is stable",
@@ -94,11 +114,11 @@ def check_hinf_assumptions(plant, *, nmeas: int = 1, ncon: int = 1) -> tuple[Ass
                    "feedthrough, rho > 0)"),
         Assumption("A2 D21 full row rank", not _rank_deficient(d21, columns=False), f"D21 = {d21.ravel()}",
                    "add measurement noise to the exogenous inputs"),
-        Assumption("A3 no imaginary-axis zeros of (A, B2, C1, D12)", not a3,
-                   f"rank lost at w = {a3[0]:.4g} rad/s" if a3 else "full column rank on the grid",
+        Assumption("A3 no imaginary-axis zeros of (A, B2, C1, D12)", a3 is None,
+                   f"rank lost at w = {a3:.4g} (scaled)" if a3 is not None else "no zero on the axis",
                    "shift the imaginary-axis poles (epsilon > 0) or add a control penalty"),
-        Assumption("A4 no imaginary-axis zeros of (A, B1, C2, D21)", not a4,
-                   f"rank lost at w = {a4[0]:.4g} rad/s" if a4 else "full row rank on the grid",
+        Assumption("A4 no imaginary-axis zeros of (A, B1, C2, D21)", a4 is None,
+                   f"rank lost at w = {a4:.4g} (scaled)" if a4 is not None else "no zero on the axis",
                    "drive the plant's imaginary-axis modes from the exogenous input (shift the plant's poles, "
                    "epsilon > 0)"),
     )

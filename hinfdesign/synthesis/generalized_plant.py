@@ -39,6 +39,7 @@ from dataclasses import dataclass, replace
 
 import control
 import numpy as np
+import scipy.linalg
 
 from hinfdesign.errors import InvalidArgumentError, SolverError
 from hinfdesign.numerics.coprime import realize_common_denominator, split_imaginary_axis_factor
@@ -164,7 +165,7 @@ def _scaled_plant(problem: MixedSensitivityProblem, omega0: float) -> _ScaledPla
 
 def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift_plant: bool = False,
                       rho: float = 0.0, omega0: float | None = None,
-                      balanced_weights: bool = False) -> GeneralizedPlant:
+                      balanced_weights: bool = False, balanced_plant: bool = False) -> GeneralizedPlant:
     """Build the scaled generalized plant of the module docstring (D22 = -D_g, nonzero for a biproper plant).
 
     Parameters
@@ -183,6 +184,11 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
         spanning 1e-6 to 1); a weight whose poles were shifted by epsilon keeps the canonical
         form (measured with the LMI on the paper's problem: 7.3e-4 above gamma* against
         4.0e-3 balanced).
+    balanced_plant : bool
+        Realise the plant in its controllable canonical form diagonally balanced
+        (:func:`scipy.linalg.matrix_balance`, powers of two, so exact): the companion form of a
+        plant with modes at 40 and 120 rad/s on omega0 = 1 has entries from 1 to 2e7, and the
+        Riccati equations of SB10AD lose their accuracy on it.
 
     Raises
     ------
@@ -196,6 +202,9 @@ def generalized_plant(problem: MixedSensitivityProblem, *, epsilon: float, shift
     if shift_plant:
         n, d = _shift_axis_poles(n, d, epsilon)
     ag, bg, cg, dg = realize_common_denominator([n], d)
+    if balanced_plant and ag.size:
+        ag, (scaling, _) = scipy.linalg.matrix_balance(ag, permute=False, separate=True)
+        bg, cg = bg / scaling[:, None], cg * scaling[None, :]
     d_g = float(dg[0, 0])
     weights = replace(problem, omega0=omega0).scaled_weights(fact)
     blocks = []

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import multiprocessing
 import time
+from dataclasses import dataclass
 
 import control
 import numpy as np
@@ -41,7 +42,7 @@ from hinfdesign.synthesis.problem import MixedSensitivityProblem
 from hinfdesign.synthesis.result import SynthesisResult, finish_result
 from hinfdesign.validation import require_positive
 
-__all__ = ["riccati_synthesis", "DEFAULT_EPSILON", "DEFAULT_RHO"]
+__all__ = ["riccati_synthesis", "riccati_controller", "RiccatiDesign", "DEFAULT_EPSILON", "DEFAULT_RHO"]
 
 DEFAULT_EPSILON = 1e-3
 DEFAULT_RHO = 1e-3
@@ -82,6 +83,67 @@ def _hinfsyn_with_time_limit(system: control.StateSpace, timeout: float):
     return payload, gamma
 
 
+@dataclass(frozen=True)
+class RiccatiDesign:
+    """hinfsyn's controller (physical units, not yet certified) and what produced it.
+
+    ``solver_gamma`` is hinfsyn's level on the regularised problem, ``rho`` the penalty used.
+    """
+
+    controller: control.StateSpace
+    solver_gamma: float
+    solve_seconds: float
+    epsilon: float
+    rho: float
+    omega0: float
+    loop_shift_d22: float
+    notes: tuple
+
+    def __repr__(self) -> str:
+        return (f"RiccatiDesign(order={self.controller.nstates}, solver_gamma={self.solver_gamma:.6g}, "
+                f"rho={self.rho:g})")
+
+
+def _validated(timeout, rho):
+    timeout = require_positive("timeout", timeout)
+    if not np.isfinite(timeout):
+        raise InvalidArgumentError("timeout", timeout, "a finite number of seconds")
+    return timeout, (None if rho is None else require_positive("rho", rho))
+
+
+def riccati_controller(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
+                       rho: float | None = None, timeout: float = 30.0) -> RiccatiDesign:
+    """hinfsyn's controller on the regularised problem (module docstring), without certificate or reduction.
+
+    The warm start of :mod:`hinfdesign.synthesis.youla.starts` needs only this; the options
+    are those of :func:`riccati_synthesis`.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the regularised problem still violates an assumption (named, with the fix).
+    SolverError
+        On timeout, crash or an exception of hinfsyn.
+    """
+    timeout, rho = _validated(timeout, rho)
+    if rho is None:
+        plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True)
+        penalties = [0.0, DEFAULT_RHO] if np.max(np.abs(plant.d12), initial=0.0) > _D12_RANK_TOL else [DEFAULT_RHO]
+    else:
+        penalties = [rho]
+    for penalty in penalties:
+        try:
+            # without the penalty, hinfsyn (SB10AD) judges the assumptions itself; its controller is
+            # certified either way
+            return _solve(problem, epsilon=epsilon, rho=penalty, timeout=timeout, check=penalty > 0.0)
+        except (InvalidArgumentError, SolverError):
+            # without the penalty, SB10AD or the loop shift's well-posedness can fail where z = rho u
+            # restores it
+            if penalty == penalties[-1]:
+                raise
+    raise AssertionError("unreachable: the last penalty raises or returns")
+
+
 def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON, rho: float | None = None,
                       timeout: float = 30.0, reduction_rtol: float = 1e-4) -> SynthesisResult:
     """control.hinfsyn on the regularised problem (module docstring), certified on the exact one.
@@ -107,31 +169,23 @@ def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFA
         On timeout, crash or an exception of hinfsyn, or when its controller does not
         stabilise the exact (unregularised) loop.
     """
-    timeout = require_positive("timeout", timeout)
-    if not np.isfinite(timeout):
-        raise InvalidArgumentError("timeout", timeout, "a finite number of seconds")
-    if rho is None:
-        plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True)
-        penalties = [0.0, DEFAULT_RHO] if np.max(np.abs(plant.d12), initial=0.0) > _D12_RANK_TOL else [DEFAULT_RHO]
-    else:
-        penalties = [require_positive("rho", rho)]
-    for penalty in penalties:
-        try:
-            # without the penalty, hinfsyn (SB10AD) judges the assumptions itself: the grid check of
-            # hinfdesign.synthesis.assumptions flags near-axis zeros of weights with poles at 1e-3 rad/s
-            # (S&P Example 2.11) that SB10AD solves; its controller is certified either way
-            return _solve(problem, epsilon=epsilon, rho=penalty, timeout=timeout, reduction_rtol=reduction_rtol,
-                          check=penalty > 0.0)
-        except (InvalidArgumentError, SolverError):
-            # without the penalty, SB10AD or the loop shift's well-posedness can fail where z = rho u
-            # restores it
-            if penalty == penalties[-1]:
-                raise
+    design = riccati_controller(problem, epsilon=epsilon, rho=rho, timeout=timeout)
+    result = finish_result(method="riccati", problem=problem, controller=design.controller,
+                           solver="control.hinfsyn", solver_status="ok", solver_gamma=design.solver_gamma,
+                           solve_seconds=design.solve_seconds,
+                           options={"epsilon": epsilon, "rho": design.rho, "timeout": timeout,
+                                    "omega0": design.omega0, "loop_shift_d22": design.loop_shift_d22},
+                           notes=list(design.notes), reduction_rtol=reduction_rtol)
+    if not result.closed_loop_stable:
+        worst = float(np.max(result.certificate.closed_loop_poles.real))
+        raise SolverError(f"control.hinfsyn's controller (gamma {design.solver_gamma:.6g} on the regularised "
+                          f"problem) does not stabilise the exact loop (closed-loop pole with Re = {worst:.3g} "
+                          "rad/s); change epsilon or rho", solver="control.hinfsyn", status="unstable closed loop")
+    return result
 
 
-def _solve(problem, *, epsilon: float, rho: float, timeout: float, reduction_rtol: float,
-           check: bool = True) -> SynthesisResult:
-    plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True, rho=rho)
+def _solve(problem, *, epsilon: float, rho: float, timeout: float, check: bool = True) -> RiccatiDesign:
+    plant = generalized_plant(problem, epsilon=epsilon, shift_plant=True, rho=rho, balanced_plant=True)
     shifted = plant.loop_shifted()
     if check:
         require_hinf_assumptions(shifted.state_space())
@@ -145,15 +199,6 @@ def _solve(problem, *, epsilon: float, rho: float, timeout: float, reduction_rto
         notes.append(f"{k.a.shape[0] - ak.shape[0]} parasitic mode(s) of hinfsyn's controller beyond "
                      f"{PARASITIC_CUTOFF:g} omega0 residualised")
     w0, g0 = plant.omega0, plant.gain0
-    controller = control.ss(ak * w0, bk * w0, ck / g0, dk / g0)
-    result = finish_result(method="riccati", problem=problem, controller=controller, solver="control.hinfsyn",
-                           solver_status="ok", solver_gamma=gamma, solve_seconds=solve_seconds,
-                           options={"epsilon": epsilon, "rho": rho, "timeout": timeout, "omega0": w0,
-                                    "loop_shift_d22": float(plant.d22[0, 0])},
-                           notes=notes, reduction_rtol=reduction_rtol)
-    if not result.closed_loop_stable:
-        worst = float(np.max(result.certificate.closed_loop_poles.real))
-        raise SolverError(f"control.hinfsyn's controller (gamma {gamma:.6g} on the regularised problem) does not "
-                          f"stabilise the exact loop (closed-loop pole with Re = {worst:.3g} rad/s); change epsilon "
-                          "or rho", solver="control.hinfsyn", status="unstable closed loop")
-    return result
+    return RiccatiDesign(controller=control.ss(ak * w0, bk * w0, ck / g0, dk / g0), solver_gamma=gamma,
+                         solve_seconds=solve_seconds, epsilon=epsilon, rho=rho, omega0=w0,
+                         loop_shift_d22=float(plant.d22[0, 0]), notes=tuple(notes))

@@ -10,6 +10,11 @@ Conventions (both peers, checked against their sources):
     den_G * den_K + num_G * num_K.
   * plant and weights are (num, den) coefficient sequences, highest power
     first; a weight of None means "no such block".
+  * mixsyn (SLICOT SB10AD underneath both) needs the generalized plant's
+    imaginary-axis modes stabilisable and detectable, which a plant's
+    integrators are not: each plant pole on the imaginary axis is moved to
+    Re = -AXIS_SHIFT (the peer solves that perturbed problem; its controller
+    is certified on the exact one).
 
 Import-time dependencies: numpy + stdlib only.  python-control/slycot are only
 imported inside a child interpreter; Octave is only run as a subprocess.
@@ -38,6 +43,8 @@ __all__ = [
 ]
 
 PY_PEER = "python-control mixsyn"
+#: Real part (rad/s) given to the plant's imaginary-axis poles before a peer's mixsyn (module docstring).
+AXIS_SHIFT = 1e-4
 OCT_PEER = "octave mixsyn"
 
 
@@ -95,6 +102,17 @@ def _clean_tf(tf, name: str):
     if len(num) > len(den):
         raise ValueError(f"{name} is improper")
     return num, den
+
+
+def _shift_axis_poles(pair):
+    """The plant (num, den) with each imaginary-axis root of den moved to Re = -AXIS_SHIFT."""
+    num, den = pair
+    roots = np.roots(den) if len(den) > 1 else np.zeros(0, dtype=complex)
+    on_axis = np.abs(roots.real) <= 1e-8 * (1.0 + np.abs(roots))
+    if not np.any(on_axis):
+        return pair
+    roots = np.where(on_axis, -AXIS_SHIFT + 1j * roots.imag, roots)
+    return num, [float(x) for x in den[0] * np.real(np.poly(roots))]
 
 
 def _mat_to_tuple(M) -> tuple:
@@ -188,7 +206,7 @@ def python_control_mixsyn(plant, w1=None, w2=None, w3=None, *, timeout=30.0) -> 
     """control.mixsyn(G, w1, w2, w3) in a killable child interpreter."""
     t0 = time.perf_counter()
     try:
-        spec = {"plant": _clean_tf(plant, "plant"), "w1": _clean_tf(w1, "w1"),
+        spec = {"plant": _shift_axis_poles(_clean_tf(plant, "plant")), "w1": _clean_tf(w1, "w1"),
                 "w2": _clean_tf(w2, "w2"), "w3": _clean_tf(w3, "w3")}
     except ValueError as e:
         return _result(PY_PEER, "failed", f"bad input: {e}", t0)
@@ -290,7 +308,7 @@ def octave_mixsyn(plant, w1=None, w2=None, w3=None, *, timeout=60.0) -> PeerResu
     """octave-control's [K, N, gamma] = mixsyn(G, W1, W2, W3) via octave-cli."""
     t0 = time.perf_counter()
     try:
-        P = _clean_tf(plant, "plant")
+        P = _shift_axis_poles(_clean_tf(plant, "plant"))
         W = [_clean_tf(w, n) for w, n in ((w1, "w1"), (w2, "w2"), (w3, "w3"))]
     except ValueError as e:
         return _result(OCT_PEER, "failed", f"bad input: {e}", t0)

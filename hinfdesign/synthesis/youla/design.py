@@ -76,6 +76,7 @@ from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_choice
 from hinfdesign.synthesis.youla.kyp import solve_kyp
 from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
+from hinfdesign.synthesis.youla.solution import BasisSolution
 from hinfdesign.synthesis.youla.starts import WARM_STARTS, automatic_design
 
 __all__ = ["YoulaAffineMaps", "youla_affine_maps", "youla_controller", "youla_synthesis", "default_basis_pole",
@@ -96,6 +97,8 @@ _MAX_CUTS = 12
 _DENSE_EXTRA_DECADES = 4.0
 # Points per decade of that dense grid.
 _DENSE_PER_DECADE = 150
+# V(inf) = X(inf) - N(inf) Q(inf) counts as zero (C improper) below this, relative to its larger term.
+_WELL_POSED_RTOL = 1e-12
 # An inaccurate solve is only warned about when the certified gamma and the solver's value differ by more than this.
 _INACCURATE_GAP = 1e-6
 
@@ -263,7 +266,9 @@ def youla_controller(factorization: CoprimeFactorization, basis: LaguerreBasis, 
     c = np.hstack([ch, df @ cq, cf])
     d = dh + df @ dq
     d_v = float(d[1, 0])
-    if abs(d_v) <= 1e-12 * max(1.0, float(np.max(np.abs(d)))):
+    # V(inf) = X(inf) - N(inf) Q(inf) vanishes relative to its own two terms, not to U(inf): a plant
+    # whose gain normalisation g0 is 1e12 has a scaled U(inf) of that order while V(inf) = X(inf) = 1
+    if abs(d_v) <= _WELL_POSED_RTOL * max(abs(float(dh[1, 0])), abs(float(df[1, 0] * dq[0, 0]))):
         raise SolverError("the Youla controller is not well posed: X(inf) - N(inf) Q(inf) = 0; "
                           "change the basis or the coprime pole", solver="youla", status="ill-posed")
     a_c = a - b @ c[1:2] / d_v
@@ -287,39 +292,6 @@ def _status_check(problem_status: str, solver: str, notes: list) -> None:
         return
     raise SolverError("the convex program was not solved; try a smaller basis, a basis pole nearer the "
                       "closed-loop bandwidth, or the other formulation", solver=solver, status=str(problem_status))
-
-
-@dataclass(frozen=True)
-class BasisSolution:
-    """The certified optimum of the convex program over one basis.
-
-    Attributes
-    ----------
-    basis : LaguerreBasis or OrthonormalBasis
-        In scaled frequency.
-    coefficients : ndarray
-    certified_gamma : float
-        Certified norm of the design (:func:`~hinfdesign.synthesis.result.certify`).
-    solver_gamma : float
-        The convex program's own optimum (information only).
-    status : str
-    history : tuple of dict
-    solve_seconds : float
-    lmi_states : int or None
-        States of the bounded-real LMI (KYP formulation only).
-    grid_x : ndarray or None
-        The SOCP's final grid with its cuts (scaled frequency; SOCP only).
-    """
-
-    basis: object
-    coefficients: np.ndarray
-    certified_gamma: float
-    solver_gamma: float
-    status: str
-    history: tuple
-    solve_seconds: float
-    lmi_states: int | None = None
-    grid_x: np.ndarray | None = None
 
 
 def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int, max_cuts: int, backoff: float,

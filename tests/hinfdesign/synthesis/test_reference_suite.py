@@ -62,7 +62,7 @@ def test_default_synthesis_reaches_the_reference(name):
     _check(reference, auto)
     _check(reference, youla)
     assert auto.gamma <= youla.gamma * (1 + AUTO_RTOL)
-    assert any(entry.startswith("youla") for entry in auto.methods_tried)
+    assert any(str(entry).startswith("youla") for entry in auto.methods_tried)
 
 
 @pytest.mark.reference_suite

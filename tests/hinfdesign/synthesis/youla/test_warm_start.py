@@ -46,8 +46,8 @@ def test_auto_keeps_a_centred_design_when_the_problem_basis_fails():
     assert result.closed_loop_stable
     assert result.options["centred_at"] in ("riccati", "lmi")
     assert abs(result.gamma / reference.reference_gamma - 1) <= 1e-4
-    basis_alone = [s for s in result.options["starts"] if s.startswith("youla (problem basis)")]
-    assert basis_alone and float(basis_alone[0].split(": ")[1]) > 10 * reference.reference_gamma
+    basis_alone = [s for s in result.options["starts"] if s.method == "youla (problem basis)"]
+    assert basis_alone and basis_alone[0].certified_gamma > 10 * reference.reference_gamma
 
 
 @pytest.mark.parametrize("warm_start, match", [
