@@ -3,7 +3,7 @@
 For each controller of a study file (default: the paper study): exact margins
 and stable inertia ratios at the nominal inertia, and the simulated tracking
 and actuator forces in each Section 5 scenario (experiment-like motion, the
-study's actuator and allocation settings, the scenarios scaled to the study's
+study's geometry, sample rate, actuator and allocation settings, the scenarios scaled to the study's
 estimate, the controller redesigned for each scenario's I_hat).
 """
 
@@ -97,6 +97,7 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
     from studies.montecarlo.executors import progress_bar
     from studies.study.runner import build_controller
     from studies.study.config import study_trajectory
+    from studies.study.sections.kinematics import geometry_from_config
 
     specs = {spec.name: spec for spec in config.controllers}
     names = list(specs) if names is None else names
@@ -110,6 +111,7 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
     scenario_objs = {name: study_scenario(name, config.inertia.estimate) for name in scenarios}
     trajectory = study_trajectory(config)
     actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()
+    geometry = geometry_from_config(config)
     designs = {}
     bar = progress_bar(len(names) * len(scenario_objs), description="compare", enabled=progress)
     for name in names:
@@ -124,7 +126,7 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
             result = simulate(controller, JointParameters.batch(inertia=np.array([scenario.inertia])), trajectory,
                               duration=trajectory.default_duration, rate_hz=config.simulation.rate_hz,
                               actuator=actuator, allocator=Allocator(config.simulation.allocation),
-                              seed=config.study.seed, record=False)
+                              geometry=geometry, seed=config.study.seed, record=False)
             record["tracking"][label] = result.metrics.run(0)
             bar.update(1)
         designs[name] = record

@@ -10,13 +10,21 @@ and may set ``text``, a function ``(payload, args) -> str`` giving the readable 
 Exit status: 0 on success, 1 when a design or a solve fails, 2 on bad input,
 always with one line on stderr and never a traceback (``--traceback`` shows it
 for debugging). Warnings the library raises on the way become the result's
-``notes`` (for a dict payload) and at most one ``note:`` line on stderr.
+``notes`` (for a dict payload) and one ``note:`` line on stderr per kind of note
+(notes that differ only in their numbers and quoted names), with its count;
+``--verbose`` prints every note.
+
+Start-up: the parser and the commands' modules import no numerical library; the
+input files a command names (:data:`INPUT_FILES`) are checked (a regular file,
+within the size cap of :mod:`studies.files`) before the handler runs, so a bad
+argument or a missing file is refused before numpy, scipy, control or cvxpy load.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import warnings
 
@@ -26,10 +34,16 @@ from studies.cli.help import HelpFormatter, examples
 from studies.cli.commands import (allocate, analyze, bench, compare, design, export, montecarlo, robust, simulate,
                                   study, sweep, synth)
 
-__all__ = ["main", "build_parser", "CommandLineError", "COMMANDS"]
+__all__ = ["main", "build_parser", "CommandLineError", "COMMANDS", "INPUT_FILES", "check_input_files", "note_kind"]
 
 # The subcommands, in the order of --help; each module's ``register`` adds its parser.
 COMMANDS = (design, synth, analyze, export, allocate, simulate, sweep, montecarlo, compare, robust, study, bench)
+
+
+#: Argument destination -> (flag in messages, what the file holds) for the files commands read: checked by
+#: :func:`check_input_files` before any handler imports the numerical stack.
+INPUT_FILES = {"controller_file": ("--controller-file", "a design file"), "design": ("DESIGN.json", "a design file"),
+               "study": ("STUDY.toml", "a study file (TOML)")}
 
 
 class CommandLineError(InvalidArgumentError):
@@ -71,7 +85,27 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for command in COMMANDS:
         command.register(sub)
+    for subparser in dict.fromkeys(sub.choices.values()):
+        subparser.add_argument("--verbose", action="store_true",
+                               help="print every note on stderr (default: one line per kind of note, counted)")
     return parser
+
+
+def check_input_files(args) -> None:
+    """Refuse, before any numerical import, an input file of :data:`INPUT_FILES` that is missing, not a
+    regular file, or larger than :data:`studies.files.SMALL_FILE_MAX_BYTES`.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
+    from studies.files import SMALL_FILE_MAX_BYTES, read_bounded_bytes
+
+    for dest, (flag, what) in INPUT_FILES.items():
+        path = getattr(args, dest, None)
+        if isinstance(path, str):
+            read_bounded_bytes(path, cap_bytes=SMALL_FILE_MAX_BYTES, what=what, name=flag)
 
 
 def _text(payload, args) -> str:
@@ -96,10 +130,11 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help(sys.stderr)
             return 2
+        check_input_files(args)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             payload = args.handler(args)
-        payload = _with_notes(payload, _notes(caught))
+        payload = _with_notes(payload, _notes(caught), verbose=getattr(args, "verbose", False))
         if getattr(args, "json", False):
             from studies.jsonio import dumps
             print(dumps(payload))
@@ -134,17 +169,34 @@ def _notes(caught) -> list[str]:
     return list(dict.fromkeys(m for m in messages if m))
 
 
-def _with_notes(payload, notes: list[str]):
-    """Add the warnings to a dict payload's ``notes`` and say so in one line on stderr."""
+def note_kind(message: str) -> str:
+    """The kind of a note: its text with quoted names and numbers replaced by ``#``."""
+    return _NUMBERS.sub("#", _QUOTED.sub("#", message))
+
+
+_QUOTED = re.compile(r"'[^']*'|\"[^\"]*\"")
+_NUMBERS = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def _with_notes(payload, notes: list[str], *, verbose: bool = False):
+    """Add the warnings to a dict payload's ``notes``; on stderr, one line per kind of note with its count
+    (every note with ``verbose``)."""
     if not notes:
         return payload
-    more = f" (and {len(notes) - 1} more)" if len(notes) > 1 else ""
     if isinstance(payload, dict):
         existing = payload.get("notes")
         existing = existing if isinstance(existing, list) else []
         payload = {**payload, "notes": [*existing, *(n for n in notes if n not in existing)]}
-        more += "; see the result's notes" if more else ""
-    print(f"jointdesign: note: {notes[0]}{more}", file=sys.stderr)
+    if verbose:
+        for note in notes:
+            print(f"jointdesign: note: {note}", file=sys.stderr)
+        return payload
+    kinds: dict[str, list[str]] = {}
+    for note in notes:
+        kinds.setdefault(note_kind(note), []).append(note)
+    for same in kinds.values():
+        more = f" ({len(same)} notes of this kind; --verbose shows all)" if len(same) > 1 else ""
+        print(f"jointdesign: note: {same[0]}{more}", file=sys.stderr)
     return payload
 
 

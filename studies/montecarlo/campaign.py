@@ -24,7 +24,7 @@ from hinfdesign.validation import require_in_range, require_positive
 
 from studies.resources import require_resources, simulation_seconds
 
-__all__ = ["Uncertainty", "MonteCarloResult", "monte_carlo", "summarise"]
+__all__ = ["Uncertainty", "MonteCarloResult", "monte_carlo", "summarise", "require_campaign_fits"]
 
 _QUANTILES = (0.05, 0.5, 0.95)
 # Bytes per sample of the drawn parameters, and of each controller's metrics.
@@ -81,7 +81,9 @@ def _run_chunk(task: dict) -> dict:
 
     from studies.simulation.joint import JointParameters, simulate
 
-    controller = paper_controller(task["controller"], inertia_est=task["inertia_est"])
+    controller = task["controller"]
+    if isinstance(controller, str):
+        controller = paper_controller(controller, inertia_est=task["inertia_est"])
     params = JointParameters.batch(**task["parameters"])
     with warnings.catch_warnings(record=True) as caught:  # returned, so that a worker prints nothing itself
         warnings.simplefilter("always")
@@ -129,6 +131,35 @@ class MonteCarloResult:
         return "\n".join(lines)
 
 
+def require_campaign_fits(samples: int, controllers: int, *, duration: float, rate_hz: float = 1000.0,
+                          executor=None, chunk_size: int = 50, name: str = "samples") -> None:
+    """Refuse a campaign of ``samples`` joints per controller beyond this machine (:mod:`studies.resources`).
+
+    Parameters
+    ----------
+    samples, controllers : int
+        Joints per controller, and controllers.
+    duration, rate_hz : float
+        Simulated time (s) and sample rate (Hz) of each run.
+    executor : optional
+        Its ``worker_count`` divides the time (by CPUs, not processes).
+    chunk_size : int
+        Joints per task.
+    name : str
+        The argument named in the message.
+    """
+    from studies.montecarlo.executors import max_workers
+
+    rate_hz = require_positive("rate_hz", rate_hz)
+    steps = require_positive("duration", duration) * rate_hz
+    chunk = min(chunk_size, samples)
+    chunks = controllers * math.ceil(samples / chunk)
+    parallel = min(getattr(executor, "worker_count", 1), max_workers() // 4)  # CPUs, not processes
+    require_resources(name, samples, what=f"{chunks} chunks of {chunk} joints, {steps:.0f} steps each",
+                      memory_bytes=samples * _SAMPLE_BYTES * (1 + controllers),
+                      seconds=chunks * simulation_seconds(steps, chunk) / parallel)
+
+
 def summarise(metrics: dict) -> dict:
     """Stable fraction and quantiles (5, 50, 95 %) of the metrics over the stable runs.
 
@@ -166,8 +197,8 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
 
     Parameters
     ----------
-    controllers : sequence of str
-        Paper controller names.
+    controllers : sequence of str, or dict of str to JointController
+        Paper controller names (each designed for ``inertia_est``), or controllers by name (a study's).
     samples : int
         Number of random joints (>= 1).
     trajectory
@@ -200,30 +231,25 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     """
     from hinfdesign.errors import InvalidArgumentError
 
-    from studies.montecarlo.executors import SerialExecutor, max_workers, progress_bar
+    from studies.montecarlo.executors import SerialExecutor, progress_bar
 
     if not isinstance(samples, int) or samples < 1:
         raise InvalidArgumentError("samples", samples, "an integer >= 1")
     if not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidArgumentError("chunk_size", chunk_size, "an integer >= 1")
     executor = SerialExecutor() if executor is None else executor
-    rate_hz = require_positive("rate_hz", options.get("rate_hz", 1000.0))
-    steps = require_positive("duration", duration) * rate_hz
-    chunk = min(chunk_size, samples)
-    chunks = len(controllers) * math.ceil(samples / chunk)
-    parallel = min(getattr(executor, "worker_count", 1), max_workers() // 4)  # CPUs, not processes
-    require_resources("samples", samples, what=f"{chunks} chunks of {chunk} joints, {steps:.0f} steps each",
-                      memory_bytes=samples * _SAMPLE_BYTES * (1 + len(controllers)),
-                      seconds=chunks * simulation_seconds(steps, chunk) / parallel)
+    require_campaign_fits(samples, len(controllers), duration=duration, rate_hz=options.get("rate_hz", 1000.0),
+                          executor=executor, chunk_size=chunk_size)
     root = np.random.SeedSequence(seed)
     param_seq, noise_seq = root.spawn(2)
     params = uncertainty.draw(np.random.default_rng(param_seq), samples, inertia_est)
     starts = list(range(0, samples, chunk_size))
     noise_seeds = noise_seq.spawn(len(starts))
     options = dict(options, duration=duration)
-    tasks = [{"controller": name, "inertia_est": inertia_est, "trajectory": trajectory, "options": options,
+    designs = controllers if isinstance(controllers, dict) else {name: name for name in controllers}
+    tasks = [{"controller": design, "inertia_est": inertia_est, "trajectory": trajectory, "options": options,
               "seed": noise_seeds[i], "parameters": {k: v[s:s + chunk_size] for k, v in params.items()}}
-             for name in controllers for i, s in enumerate(starts)]
+             for design in designs.values() for i, s in enumerate(starts)]
     sizes = [len(t["parameters"]["inertia"]) for t in tasks]
     with progress_bar(sum(sizes), description="montecarlo", enabled=progress) as bar:
         done = iter(sizes)
@@ -231,7 +257,7 @@ def monte_carlo(controllers=("hinf", "pid"), *, samples: int, trajectory, durati
     for category, message in dict.fromkeys(w for out in outputs for w in out.pop("warnings", ())):
         warnings.warn(message, category, stacklevel=2)  # once each, in this process
     metrics = {}
-    for c, name in enumerate(controllers):
+    for c, name in enumerate(designs):
         parts = outputs[c * len(starts):(c + 1) * len(starts)]
         metrics[name] = {key: np.concatenate([np.asarray(p[key]) for p in parts]) for key in parts[0]}
     return MonteCarloResult(samples=samples, seed=seed, parameters=params, metrics=metrics, executor=str(executor))

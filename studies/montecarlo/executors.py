@@ -66,7 +66,8 @@ def dask_available() -> bool:
     return find_spec("distributed") is not None
 
 
-def progress_bar(total: int, *, description: str = "", enabled: bool | None = None):
+def progress_bar(total: int, *, description: str = "", enabled: bool | None = None, unit: str = "",
+                 eta: bool = True):
     """A tqdm progress bar on stderr.
 
     Parameters
@@ -77,6 +78,11 @@ def progress_bar(total: int, *, description: str = "", enabled: bool | None = No
         The bar's label.
     enabled : bool or None
         None shows it only when stderr is a terminal.
+    unit : str
+        What a step is ("sections"), shown after the count.
+    eta : bool
+        Show the remaining time; off for steps of very different lengths, where tqdm's estimate (the mean
+        step so far) says nothing.
 
     Returns
     -------
@@ -85,6 +91,10 @@ def progress_bar(total: int, *, description: str = "", enabled: bool | None = No
     from tqdm import tqdm
 
     disable = (not sys.stderr.isatty()) if enabled is None else not enabled
+    if not eta:
+        bar_format = "{desc}: {n_fmt}/{total_fmt}" + (f" {unit}" if unit else "") + " [{elapsed}]{postfix}"
+        return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False,
+                    bar_format=bar_format)
     return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False)
 
 

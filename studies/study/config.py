@@ -19,6 +19,8 @@ from typing import Any, get_args, get_origin, get_type_hints
 
 from hinfdesign.errors import InvalidArgumentError
 
+from studies.cli.arguments import MAX_MAGNITUDE, MIN_MAGNITUDE
+
 __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
@@ -30,6 +32,8 @@ PAPER_STUDY_PATH = Path(__file__).resolve().parents[1] / "paper.toml"
 #: Largest study file, and most entries of a list or of [[controllers]] (each entry is a design or a run).
 MAX_STUDY_BYTES = 1_000_000
 MAX_ENTRIES = 32
+#: Seeds are integers in [0, 2**63), as the command line's --seed.
+_SEED_LIMIT = 2**63
 SECTION_NAMES = ("kinematics", "allocation", "loops", "synthesis", "sweep", "simulation", "montecarlo", "robust")
 
 
@@ -72,17 +76,34 @@ class InertiaConfig:
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """One design: kind "analytic" (Eq. 22), "pid", "pd", "synthesis" (numerical, with method and weight),
-    or "file" (a design saved by ``jointdesign synth --save``, read from ``file``; its feedback is fixed)."""
+    """One design: kind "analytic" (Eq. 22), "pid", "pd", "synthesis" (numerical: method, weights w1, w2, w3
+    and an optional plant of its own), or "file" (a design saved by ``jointdesign synth --save``, read from
+    ``file``; its feedback is fixed).
+
+    ``role`` says which of the paper's designs this one stands for in the paper's claims: "h-infinity" (the
+    H-infinity design of Section 4.2), "servo" (the servo PID of Section 4.1) or "baseline" (the PD of
+    Figure 4); each role is held by at most one controller, and a claim whose roles no controller holds is
+    reported as not evaluated. ``weight`` is the older name of ``w1``.
+    """
     name: str = ""
     kind: str = "analytic"
+    role: str = ""
     omega_a: float = 15.0
     pole_scale_rad_s: float = 10.0
     zeta: float = 0.9
     method: str = "youla"
     weight: str = ""
+    w1: str = ""
+    w2: str = ""
+    w3: str = ""
+    plant: str = ""
     basis: int = 32
     file: str = ""
+
+    @property
+    def w1_expression(self) -> str:
+        """W1 as written (``w1``, else ``weight``; empty: Eq. 20 at ``omega_a``)."""
+        return self.w1 or self.weight
 
 
 @dataclass(frozen=True)
@@ -132,7 +153,9 @@ class SimulationConfig:
 
 @dataclass(frozen=True)
 class MonteCarloConfig:
+    """The Monte Carlo campaign; ``controllers`` names the study's controllers it runs (empty: all of them)."""
     samples: int = 200
+    controllers: tuple[str, ...] = ()
     executor: str = "process"
     ratio_min: float = 0.5
     ratio_max: float = 2.0
@@ -154,8 +177,8 @@ class StudyConfig:
     inertia: InertiaConfig = InertiaConfig()
     plant: PlantConfig = PlantConfig()
     controllers: tuple[ControllerConfig, ...] = (
-        ControllerConfig(name="hinf", kind="analytic"), ControllerConfig(name="pid", kind="pid"),
-        ControllerConfig(name="pd", kind="pd"))
+        ControllerConfig(name="hinf", kind="analytic", role="h-infinity"),
+        ControllerConfig(name="pid", kind="pid", role="servo"), ControllerConfig(name="pd", kind="pd", role="baseline"))
     allocation: AllocationConfig = AllocationConfig()
     synthesis: SynthesisConfig = SynthesisConfig()
     sweep: SweepConfig = SweepConfig()
@@ -169,6 +192,7 @@ class StudyConfig:
 _CHOICES = {
     ("controllers", "kind"): ("analytic", "pid", "pd", "synthesis", "file"),
     ("controllers", "method"): ("youla", "lmi"),
+    ("controllers", "role"): ("", "h-infinity", "servo", "baseline"),
     ("simulation", "actuator"): ("hydraulic", "ideal"),
     ("simulation", "allocation"): ("two-norm", "inf-norm", "qp", "preload"),
     ("simulation", "scenarios"): ("nominal", "overestimated", "overestimated-swapped", "underestimated"),
@@ -205,22 +229,12 @@ def load_study(path: str | Path, *, quick: bool = False, source: str | None = No
     StudyFileError
         If the file cannot be read or is not a valid study.
     """
-    path = Path(path)
-    try:
-        size = path.stat().st_size
-        if size > MAX_STUDY_BYTES:
-            raise StudyFileError(f"study file {str(path)!r} has {size} bytes: a study file has at most "
-                                 f"{MAX_STUDY_BYTES} bytes")
-        text = path.read_text(encoding="utf-8")
-    except StudyFileError:
-        raise
-    except UnicodeDecodeError as exc:
-        raise StudyFileError(f"study file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason}); "
-                             f"a study file is TOML") from None
-    except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
-        raise StudyFileError(f"study file {str(path)!r} cannot be read: "
-                             f"{getattr(exc, 'strerror', None) or exc}") from None
+    from studies.files import read_bounded_text
 
+    try:
+        text = read_bounded_text(path, cap_bytes=MAX_STUDY_BYTES, what="a study file (TOML)", name="study")
+    except InvalidArgumentError as exc:
+        raise StudyFileError(f"study file {str(path)!r} cannot be read: {exc}") from None
     return parse_study(text, source=str(path) if source is None else source, quick=quick)
 
 
@@ -271,6 +285,11 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
             if len(set(names)) != len(names) or "" in names:
                 raise StudyFileError(f"{source}, line {line_of(text, 'controllers')}: every [[controllers]] "
                                      f"needs a distinct non-empty name, got {names}")
+            roles = [c.role for c in values[key] if c.role]
+            if len(set(roles)) != len(roles):
+                repeated = next(r for i, r in enumerate(roles) if r in roles[:i])
+                raise StudyFileError(f"{source}, line {line_of(text, 'role', 'controllers')}: controllers.role="
+                                     f"{repeated!r} is held by two controllers: each role at most once")
         else:
             if not isinstance(value, dict):
                 raise StudyFileError(f"{source}, line {line_of(text, key)}: [{key}] must be a table")
@@ -283,7 +302,13 @@ def parse_study(text: str, *, source: str = "<study>", quick: bool = False) -> S
         except InvalidArgumentError as exc:
             raise StudyFileError(f"{source}, line {line_of(text, 'expression', 'plant')}: plant.expression: "
                                  f"{exc}") from None
-    return StudyConfig(**values, source=source, source_text=text)
+    config = StudyConfig(**values, source=source, source_text=text)
+    unknown = [n for n in config.montecarlo.controllers if n not in {c.name for c in config.controllers}]
+    if unknown:
+        raise StudyFileError(f"{source}, line {line_of(text, 'controllers', 'montecarlo')}: montecarlo.controllers="
+                             f"{unknown[0]!r} is invalid: must name one of the study's controllers "
+                             f"({', '.join(c.name for c in config.controllers)})")
+    return config
 
 
 def _build(cls, table: dict, table_name: str, source: str, text: str):
@@ -302,7 +327,8 @@ def _build(cls, table: dict, table_name: str, source: str, text: str):
 
 # (table, key, low, high, closed): a value in [low, high] if closed, else in (low, high);
 # (table, low key, high key): low <= high.
-_RANGES = (("geometry", "psi_deg", 0.0, 180.0, False), ("allocation", "blend", 0.0, 1.0, True))
+_RANGES = (("geometry", "psi_deg", 0.0, 180.0, False), ("allocation", "blend", 0.0, 1.0, True),
+           ("controllers", "zeta", 0.0, 1.0, "low-open"), ("study", "seed", 0, _SEED_LIMIT, "high-open"))
 _ORDERED = (("sweep", "ratio_min", "ratio_max"), ("montecarlo", "ratio_min", "ratio_max"),
             ("robust", "inertia_min", "inertia_max"))
 
@@ -310,7 +336,8 @@ _ORDERED = (("sweep", "ratio_min", "ratio_max"), ("montecarlo", "ratio_min", "ra
 def _check_together(table: str, built, source: str, text: str) -> None:
     """Ranges beyond positivity, pairs that must be ordered, and weight expressions, named by key and line."""
     ranges = list(_RANGES)
-    if table in ("controllers", "synthesis"):
+    # The basis sizes bound a Youla design only; the bound lives with the synthesis (a numerical import).
+    if table == "synthesis" or (table == "controllers" and built.kind == "synthesis" and built.method == "youla"):
         from hinfdesign.synthesis.youla.design import MAX_BASIS_SIZE
 
         ranges += [("controllers", "basis", 1, MAX_BASIS_SIZE, True), ("synthesis", "basis_sizes", 1, MAX_BASIS_SIZE,
@@ -320,8 +347,11 @@ def _check_together(table: str, built, source: str, text: str) -> None:
             continue
         value = getattr(built, key)
         for item in value if isinstance(value, tuple) else (value,):
-            if not (low <= item <= high if closed else low < item < high):
-                interval = f"[{low:g}, {high:g}]" if closed else f"({low:g}, {high:g})"
+            low_ok = low < item if closed in (False, "low-open") else low <= item
+            high_ok = item < high if closed in (False, "high-open") else item <= high
+            if not (low_ok and high_ok):
+                interval = (f"{'(' if closed in (False, 'low-open') else '['}{low:g}, "
+                            f"{high:g}{')' if closed in (False, 'high-open') else ']'}")
                 raise StudyFileError(f"{source}, line {line_of(text, key, table)}: {table}.{key}={item!r} is "
                                      f"invalid: must lie in {interval}")
     for name, low_key, high_key in _ORDERED:
@@ -329,13 +359,37 @@ def _check_together(table: str, built, source: str, text: str) -> None:
             raise StudyFileError(f"{source}, line {line_of(text, high_key, table)}: {table}.{high_key}="
                                  f"{getattr(built, high_key)!r} is invalid: must be >= {table}.{low_key}="
                                  f"{getattr(built, low_key)!r}")
-    if table == "controllers" and built.weight:
+    if table == "controllers":
+        _check_controller(built, source, text)
+
+
+def _check_controller(spec, source: str, text: str) -> None:
+    """A [[controllers]] table's keys agree with its kind, and its expressions parse (named by key and line)."""
+    def where(key: str) -> str:
+        return f"{source}, line {line_of(text, key, 'controllers')}"
+
+    if spec.weight and spec.w1:
+        raise StudyFileError(f"{where('weight')}: controllers.weight and controllers.w1 both set for {spec.name!r}: "
+                             "weight is the older name of w1, give one")
+    expressions = {k: getattr(spec, k) for k in ("weight", "w1", "w2", "w3", "plant") if getattr(spec, k)}
+    if expressions and spec.kind != "synthesis":
+        key = next(iter(expressions))
+        raise StudyFileError(f"{where(key)}: controllers.{key} is invalid for kind {spec.kind!r} "
+                             f"(controller {spec.name!r}): weights and a plant belong to kind 'synthesis'")
+    if spec.kind == "file" and not spec.file:
+        raise StudyFileError(f"{where('kind')}: controllers.file missing: controller {spec.name!r} of kind 'file' needs file = "
+                             "\"DESIGN.json\" (a design saved by 'jointdesign synth --save')")
+    if spec.file and spec.kind != "file":
+        raise StudyFileError(f"{where('file')}: controllers.file is invalid for kind {spec.kind!r} "
+                             f"(controller {spec.name!r}): it belongs to kind 'file'")
+    if expressions:
         from hinfdesign.synthesis.tf_expression import parse_tf
 
-        try:
-            parse_tf(built.weight, name="weight")
-        except InvalidArgumentError as exc:
-            raise StudyFileError(f"{source}, line {line_of(text, 'weight', table)}: controllers.{exc}") from None
+        for key, expression in expressions.items():
+            try:
+                parse_tf(expression, name=key)
+            except InvalidArgumentError as exc:
+                raise StudyFileError(f"{where(key)}: controllers.{exc}") from None
 
 
 def _coerce(value, hint, label: str):
@@ -370,6 +424,10 @@ def _check_range(table: str, key: str, value, where: str) -> None:
         bad = [v for v in items if not (v > 0 and v == v and v != float("inf"))]
         if bad:
             raise StudyFileError(f"{where}: {table}.{key}={bad[0]!r} is invalid: must be a finite number > 0")
+        bad = [v for v in items if not MIN_MAGNITUDE <= v <= MAX_MAGNITUDE]
+        if bad:
+            raise StudyFileError(f"{where}: {table}.{key}={bad[0]!r} is invalid: must lie in "
+                                 f"[{MIN_MAGNITUDE:g}, {MAX_MAGNITUDE:g}] (as the command line's numbers)")
 
 
 def _merge(base: dict, overrides: dict) -> dict:

@@ -57,6 +57,11 @@ def save_figure(fig, out_dir: Path, name: str, caption: str, columns: dict[str, 
     FigureRef
     """
     import matplotlib.pyplot as plt
+    from matplotlib.text import Text
+
+    # Names in labels are text, never mathtext: a controller named "$\\frobnicate$" is drawn as written.
+    for text in fig.findobj(Text):
+        text.set_parse_math(False)
     figures, data = out_dir / "figures", out_dir / "data"
     figures.mkdir(parents=True, exist_ok=True)
     data.mkdir(parents=True, exist_ok=True)

@@ -26,18 +26,28 @@ class Claim:
         The claim, as the paper makes it.
     measured : dict
         The numbers it was judged on.
-    holds : bool
-        The verdict.
+    holds : bool or None
+        The verdict; None when the claim could not be evaluated (``reason`` says why).
     reason : str
-        Why, in numbers (always given; essential when ``holds`` is False).
+        Why, in numbers (always given; essential when ``holds`` is False or None).
     """
 
     id: str
     source: str
     statement: str
     measured: dict
-    holds: bool
+    holds: bool | None
     reason: str
+
+    @property
+    def evaluated(self) -> bool:
+        """Whether the claim was judged (``holds`` is a bool)."""
+        return self.holds is not None
+
+    @property
+    def verdict(self) -> str:
+        """"holds", "does not hold" or "not evaluated"."""
+        return "not evaluated" if self.holds is None else "holds" if self.holds else "does not hold"
 
     def to_dict(self) -> dict:
         """The claim as a JSON-ready dict.
@@ -47,7 +57,8 @@ class Claim:
         dict
         """
         return {"id": self.id, "source": self.source, "statement": self.statement, "measured": self.measured,
-                "holds": bool(self.holds), "reason": self.reason}
+                "holds": None if self.holds is None else bool(self.holds), "evaluated": self.evaluated,
+                "verdict": self.verdict, "reason": self.reason}
 
 
 @dataclass(frozen=True)
@@ -74,9 +85,12 @@ class FigureRef:
 
 @dataclass(frozen=True)
 class SectionResult:
+    """One section of a report; ``error`` is the one-line reason when the section failed."""
+
     name: str
     title: str
     blocks: tuple[Paragraph | Table | FigureRef, ...] = ()
     claims: tuple[Claim, ...] = ()
     data: dict = field(default_factory=dict)
     seconds: float = 0.0
+    error: str = ""

@@ -21,7 +21,8 @@ padding:0 1em;line-height:1.45;color:#222}table{border-collapse:collapse;margin:
 width:100%;table-layout:auto}.wide{display:block;max-width:100%;overflow-x:auto}
 th,td{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:anywhere;min-width:5.5em}th{background:#eee}
 @media (max-width:900px){body{font-size:0.9em}th,td{padding:2px 4px}}
-.holds{color:#176f2c;font-weight:bold}.fails{color:#b00020;font-weight:bold}figure{margin:1.5em 0}
+.holds{color:#176f2c;font-weight:bold}.fails{color:#b00020;font-weight:bold}.skipped{color:#8a6100;font-weight:bold}
+td.num{overflow-wrap:normal;white-space:nowrap}figure{margin:1.5em 0}
 img{max-width:100%}figcaption{font-size:0.9em;color:#444}code{background:#f4f4f4;padding:0 3px}"""
 
 
@@ -77,14 +78,21 @@ def write_report(out_dir: Path, *, title: str, preamble: list[Paragraph | Table]
     """
     out_dir.mkdir(parents=True, exist_ok=True)
     claims = [c for s in sections for c in s.claims]
-    failed = [c.id for c in claims if not c.holds]
-    summary = Paragraph(f"**{len(claims) - len(failed)} of {len(claims)} claims hold**"
-                        + (f"; not holding: {', '.join(failed)}." if failed else "."))
+    held = sum(c.holds is True for c in claims)
+    failed = [c.id for c in claims if c.holds is False]
+    skipped = [c.id for c in claims if c.holds is None]
+    summary = Paragraph(f"**{held} of {len(claims)} claims hold**"
+                        + (f"; not holding: {', '.join(failed)}" if failed else "")
+                        + (f"; not evaluated: {', '.join(skipped)}" if skipped else "") + ".")
+    broken = [s.name for s in sections if s.error]
+    if broken:
+        summary = Paragraph(summary.text + f" **Failed sections: {', '.join(broken)}** (marked below).")
     preamble = [summary, *preamble]
-    claims_table = Table(headers=("claim", "paper", "the paper says", "holds", "why, in numbers", "measured"),
-                         rows=tuple((c.id, c.source, c.statement, c.holds, c.reason, format_value(c.measured))
-                                    for c in claims),
-                         caption="Every claim of the paper, judged on the numbers computed in this run.")
+    claims_table = Table(headers=("claim", "paper", "the paper says", "verdict", "why, in numbers", "measured"),
+                         rows=tuple((c.id, c.source, c.statement, _Verdict(c.verdict), c.reason,
+                                     format_value(c.measured)) for c in claims),
+                         caption="Every claim of the paper, judged on the numbers computed in this run, or not "
+                                 "evaluated with the reason.")
     body = [("Claims", [claims_table])] + [(s.title, list(s.blocks)) for s in sections]
     paths = {"md": out_dir / "report.md", "html": out_dir / "report.html", "json": out_dir / "results.json"}
     paths["md"].write_text(_markdown(title, preamble, body), encoding="utf-8")
@@ -93,8 +101,12 @@ def write_report(out_dir: Path, *, title: str, preamble: list[Paragraph | Table]
     return paths
 
 
+class _Verdict(str):
+    """A claim's verdict in a table cell (coloured in HTML)."""
+
+
 def _markdown(title: str, preamble, body) -> str:
-    lines = [f"# {title}", ""]
+    lines = [f"# {_md_text(title)}", ""]
     for block in preamble:
         lines += _md_block(block)
     for heading, blocks in body:
@@ -106,9 +118,9 @@ def _markdown(title: str, preamble, body) -> str:
 
 def _md_block(block) -> list[str]:
     if isinstance(block, Paragraph):
-        return [block.text, ""]
+        return [_md_text(block.text), ""]
     if isinstance(block, Table):
-        out = [f"*{block.caption}*", ""] if block.caption else []
+        out = [f"*{_md_text(block.caption)}*", ""] if block.caption else []
         out.append("| " + " | ".join(_md_cell(h) for h in block.headers) + " |")
         out.append("|" + "---|" * len(block.headers))
         for row in block.rows:
@@ -120,8 +132,14 @@ def _md_block(block) -> list[str]:
 
 
 def _md_cell(text: str) -> str:
-    """A table cell for Markdown: pipes escaped, line breaks as spaces."""
-    return " ".join(str(text).split()).replace("|", "\\|")
+    """A table cell for Markdown: pipes escaped, line breaks as spaces, HTML inert."""
+    return _md_text(" ".join(str(text).split())).replace("|", "\\|")
+
+
+def _md_text(text: str) -> str:
+    """Text for Markdown with its HTML inert: ``&``, ``<`` and ``>`` as entities (a title ``<script>`` stays text,
+    as in the HTML report)."""
+    return str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def _html(title: str, preamble, body, out_dir: Path) -> str:
@@ -153,9 +171,15 @@ def _html_block(block, out_dir: Path) -> str:
 
 
 def _html_cell(value) -> str:
+    if isinstance(value, _Verdict):
+        kind = {"holds": "holds", "does not hold": "fails"}.get(str(value), "skipped")
+        return f"<td class='{kind}'>{html.escape(value)}</td>"
     if isinstance(value, bool):
         return f"<td class='{'holds' if value else 'fails'}'>{'holds' if value else 'does not hold'}</td>"
-    return f"<td>{html.escape(format_value(value))}</td>"
+    text = format_value(value)
+    # Numbers are never broken mid-digit; long text wraps at any character.
+    wrap = " class='num'" if isinstance(value, (int, float)) else ""
+    return f"<td{wrap}>{html.escape(text)}</td>"
 
 
 def _inline(text: str) -> str:

@@ -9,13 +9,14 @@ as failed (with its error) rather than aborting the whole study.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import importlib
 import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from hinfdesign.errors import InvalidArgumentError
+from hinfdesign.errors import InvalidArgumentError, JointDesignError
 from hinfdesign.paper.controllers import JointController, paper_controller
 from hinfdesign.paper.servo import pd_design, servo_pid_design
 
@@ -26,19 +27,24 @@ from studies.study.report_model import Paragraph, SectionResult
 from studies.study.report_writer import write_report
 from studies.study.config import ControllerConfig, StudyConfig, StudyFileError, config_to_dict, line_of
 
-__all__ = ["StudyContext", "StudyRun", "run_study", "build_controller", "build_controllers", "split_timings",
-           "TIMING_KEYS"]
+__all__ = ["StudyContext", "StudyRun", "StudyFailedError", "run_study", "build_controller", "build_controllers",
+           "split_timings", "claims_headline", "TIMING_KEYS"]
+
+
+class StudyFailedError(JointDesignError):
+    """Some sections of a study failed; the report of the others is written (the message says where)."""
 
 
 
 @dataclass
 class StudyContext:
-    """What sections share: output folder, flags, a cache of computed objects, and the study's progress bar."""
+    """What sections share: the study, output folder, flags, the controllers and a cache of designs, the bar."""
 
     out_dir: Path
     quick: bool
     seed: int
     controllers: dict[str, JointController]
+    config: StudyConfig | None = None
     cache: dict = field(default_factory=dict)
     #: Whether sections may show their own bars (None: only on a terminal).
     progress: bool | None = False
@@ -49,9 +55,39 @@ class StudyContext:
         if self.bar is not None:
             self.bar.set_postfix_str(step, refresh=True)
 
+    def controller(self, name: str, inertia_est: float) -> JointController:
+        """The study's controller ``name`` designed for ``inertia_est`` (built once per estimate).
+
+        Parameters
+        ----------
+        name : str
+            A ``[[controllers]]`` name.
+        inertia_est : float
+            I_hat.
+
+        Returns
+        -------
+        JointController
+        """
+        if inertia_est == self.config.inertia.estimate and name in self.controllers:
+            return self.controllers[name]
+        key = ("controller", name, float(inertia_est))
+        if key not in self.cache:
+            spec = next(c for c in self.config.controllers if c.name == name)
+            self.cache[key] = build_controller(spec, inertia_est, plant=self.config.plant.expression)
+        return self.cache[key]
+
+    @property
+    def roles(self) -> dict[str, str]:
+        """Role -> the name of the controller holding it (:mod:`studies.study.claims`)."""
+        from studies.study.claims import role_names
+        return role_names(self.config)
+
 
 @dataclass(frozen=True)
 class StudyRun:
+    """A study that ran: its folder, sections (failed ones with their ``error``), plain results and time."""
+
     out_dir: Path
     sections: tuple[SectionResult, ...]
     results: dict
@@ -61,12 +97,26 @@ class StudyRun:
     def claims(self):
         return [c for s in self.sections for c in s.claims]
 
+    @property
+    def failed(self) -> tuple[SectionResult, ...]:
+        """The sections that failed."""
+        return tuple(s for s in self.sections if s.error)
+
     def __str__(self) -> str:
-        claims = self.claims
-        held = sum(c.holds for c in claims)
-        return (f"study written to {self.out_dir} in {self.seconds:.1f} s: {held} of {len(claims)} claims hold "
-                f"({', '.join(c.id for c in claims if not c.holds) or 'all'}"
-                f"{' do not' if held < len(claims) else ''})")
+        return f"study written to {self.out_dir} in {self.seconds:.1f} s: {claims_headline(self.claims)}"
+
+
+def claims_headline(claims) -> str:
+    """"H of N claims hold" with the ids that do not hold and those not evaluated."""
+    held = [c for c in claims if c.holds is True]
+    failed = [c.id for c in claims if c.holds is False]
+    skipped = [c.id for c in claims if c.holds is None]
+    parts = [f"{len(held)} of {len(claims)} claims hold"]
+    if failed:
+        parts.append(f"not holding: {', '.join(failed)}")
+    if skipped:
+        parts.append(f"not evaluated: {', '.join(skipped)}")
+    return "; ".join(parts)
 
 
 def _pid_poles(scale: float, zeta: float, *, with_integrator: bool):
@@ -164,14 +214,20 @@ def _study_keys(config: StudyConfig, section: str):
 
 def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
               progress: bool | None = None) -> StudyRun:
-    """Run every section the study names and write report.md, report.html and results.json.
+    """Check the study whole, run every section it names and write report.md, report.html and results.json.
+
+    Everything the sections will need (controllers at every estimate, sample rates against every controller,
+    sizes, motions against the geometry) is checked first (:mod:`studies.study.preflight`), so a study
+    that cannot finish is refused before the first section runs. A section that fails anyway is marked
+    failed in the report, its claims listed as not evaluated, and the other sections are reported; the
+    folder is written whole (:class:`studies.study.output.ReportFolder`).
 
     Parameters
     ----------
     config : StudyConfig
         The study.
     out_dir : str or Path
-        The report directory (created).
+        The report directory (replaced whole at the end; another run writing it is refused).
     quick : bool
         Recorded in the report (the ``[quick]`` overrides are applied when loading).
     progress : bool or None
@@ -181,31 +237,98 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
     -------
     StudyRun
         The sections, their claims and the written paths.
+
+    Raises
+    ------
+    StudyFileError
+        When the study cannot run (before any section runs).
+    StudyFailedError
+        When a section failed (after the report of the others is written).
     """
+    from studies.study.output import ReportFolder
+    from studies.study.preflight import check_study
+
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    bar = progress_bar(len(config.study.sections), description="study", enabled=progress)
-    bar.set_postfix_str("designing the controllers", refresh=True)
-    with _study_keys(config, "controllers"):
-        controllers = build_controllers(config)
-    context = StudyContext(out_dir=out_dir, quick=quick, seed=config.study.seed,
-                           controllers=controllers, progress=progress, bar=bar)
-    sections: list[SectionResult] = []
-    with ticking(bar):
-        for name in config.study.sections:
-            bar.set_description(name)
-            section_start = time.perf_counter()
-            module = importlib.import_module(f"studies.study.sections.{name}")
-            with _study_keys(config, name):
-                result = module.run(config, context)
-            sections.append(SectionResult(name=result.name, title=result.title, blocks=result.blocks,
-                                          claims=result.claims, data=result.data,
-                                          seconds=time.perf_counter() - section_start))
-            bar.update(1)
-    bar.close()
-    seconds = time.perf_counter() - start
-    results = {
+    with ReportFolder(out_dir) as folder:
+        bar = progress_bar(len(config.study.sections), description="study", enabled=progress, unit="sections",
+                           eta=False)
+        bar.set_postfix_str("designing the controllers", refresh=True)
+        with _study_keys(config, "controllers"):
+            controllers = build_controllers(config)
+        context = StudyContext(out_dir=folder.partial, quick=quick, seed=config.study.seed, controllers=controllers,
+                               config=config, progress=progress, bar=bar)
+        bar.set_postfix_str("checking the study", refresh=True)
+        try:
+            with _study_keys(config, "check"):
+                check_study(config, context)
+        except BaseException:
+            bar.close()
+            raise
+        sections: list[SectionResult] = []
+        with ticking(bar):
+            for name in config.study.sections:
+                bar.set_description(name)
+                sections.append(_run_section(name, config, context))
+                bar.update(1)
+        bar.close()
+        seconds = time.perf_counter() - start
+        results = _results(config, quick, sections)
+        results, timings = split_timings(to_jsonable(results))
+        timings["section_seconds"] = {s.name: s.seconds for s in sections}
+        timings["total_seconds"] = seconds
+        write_report(folder.partial, title=config.study.title, preamble=_preamble(config, context, quick),
+                     sections=_with_unevaluated(config, sections), results=results)
+        (folder.partial / "timings.json").write_text(dumps(timings) + "\n", encoding="utf-8")
+        folder.commit()
+    run = StudyRun(out_dir=out_dir, sections=tuple(_with_unevaluated(config, sections)), results=results,
+                   seconds=seconds)
+    if run.failed:
+        raise StudyFailedError("; ".join(f"section {s.name} failed: {s.error}" for s in run.failed)
+                               + f"; the report of the other sections is written to {out_dir}")
+    return run
+
+
+def _run_section(name: str, config: StudyConfig, context: StudyContext) -> SectionResult:
+    """Run one section; a failure becomes a section marked failed whose claims are not evaluated."""
+    from studies.study.claims import claims_for_section
+
+    started = time.perf_counter()
+    module = importlib.import_module(f"studies.study.sections.{name}")
+    try:
+        with _study_keys(config, name):
+            result = module.run(config, context)
+    except (JointDesignError, ArithmeticError, ValueError, RuntimeError, MemoryError, OSError,
+            LookupError, TypeError) as exc:
+        # Any failure of one section, internal ones included, is reported in the report and the CLI's
+        # one line; the other sections still run.
+        message = " ".join(str(exc).split()) or type(exc).__name__
+        claims = tuple(c.not_evaluated(f"section {name} failed: {message}") for c in claims_for_section(name))
+        return SectionResult(name=name, title=f"{getattr(module, 'TITLE', name)} (FAILED)",
+                             blocks=(Paragraph(f"**This section failed**: {message}"),), claims=claims,
+                             seconds=time.perf_counter() - started, error=message)
+    return dataclasses.replace(result, seconds=time.perf_counter() - started)
+
+
+def _with_unevaluated(config: StudyConfig, sections: list[SectionResult]) -> list[SectionResult]:
+    """The sections, and one more listing the paper's claims of sections the study does not run."""
+    from studies.study.claims import PAPER_CLAIMS
+
+    present = {c.id for s in sections for c in s.claims}
+    missing = tuple(spec.not_evaluated(f"section {spec.section} is not in study.sections")
+                    for spec in PAPER_CLAIMS.values() if spec.id not in present)
+    if not missing:
+        return list(sections)
+    note = SectionResult(name="not-run", title="Claims of sections this study does not run",
+                         blocks=(Paragraph("The study's `study.sections` leaves out "
+                                           + ", ".join(sorted({PAPER_CLAIMS[c.id].section for c in missing}))
+                                           + ": their claims are listed as not evaluated."),), claims=missing)
+    return [*sections, note]
+
+
+def _results(config: StudyConfig, quick: bool, sections: list[SectionResult]) -> dict:
+    full = _with_unevaluated(config, sections)
+    return {
         "title": config.study.title,
         "study_file": config.source,
         "study_text": config.source_text,
@@ -214,20 +337,18 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
         "seed": config.study.seed,
         "versions": _versions(),
         "solver": "Clarabel (via cvxpy) for convex programs",
-        "claims": [c.to_dict() for s in sections for c in s.claims],
+        "claims": [c.to_dict() for s in full for c in s.claims],
+        "failed_sections": {s.name: s.error for s in sections if s.error},
         "sections": {s.name: s.data for s in sections},
     }
-    results, timings = split_timings(to_jsonable(results))
-    timings["section_seconds"] = {s.name: s.seconds for s in sections}
-    timings["total_seconds"] = seconds
-    preamble = [Paragraph(
+
+
+def _preamble(config: StudyConfig, context: StudyContext, quick: bool) -> list[Paragraph]:
+    return [Paragraph(
         f"Study file `{config.source}`{' (quick settings)' if quick else ''}; seed {config.study.seed}; "
         + "; ".join(f"{k} {v}" for k, v in _versions().items()) + ". "
-        "Every claim below is evaluated from numbers computed in this run; none is asserted.")]
-    preamble += _readings()
-    write_report(out_dir, title=config.study.title, preamble=preamble, sections=sections, results=results)
-    (out_dir / "timings.json").write_text(dumps(timings) + "\n", encoding="utf-8")
-    return StudyRun(out_dir=out_dir, sections=tuple(sections), results=results, seconds=seconds)
+        "Every claim below is evaluated from numbers computed in this run; none is asserted."),
+        _readings(config, context)]
 
 
 #: Keys holding wall-clock times: kept out of results.json (which must be reproducible) and
@@ -273,12 +394,37 @@ def split_timings(data, path: str = "") -> tuple:
     return data, timings
 
 
-def _readings() -> list[Paragraph]:
-    return [Paragraph(
-        "Readings and defaults the paper does not give. Section 5's OCR lost the hats on I: the "
-        "'overestimated inertia' experiment is read both as I = 0.36 with I_hat = 0.71 (as written) and as "
-        "I_hat = 0.36 with I = 0.71 (as the order of the numbers suggests); the underestimated one is "
-        "I_hat = 0.2 with I = 0.71. Eqs. 13 and 16-17 are reconstructed in hinfdesign/paper/servo.py and Eq. 10 in "
-        "allocation/closed_forms.py. The joint geometry (psi = 90 deg, r = 0.05 m, k = 0.20 m), the PID poles "
-        "(a pair with zeta = 0.9 and a real pole, all of modulus 10 rad/s, chosen to give the paper's margins) "
-        "and the actuator model (force loop from 100 Hz at 20 N to 50 Hz at 510 N) are this toolkit's defaults.")]
+def _readings(config: StudyConfig, context: StudyContext) -> Paragraph:
+    """The readings of the paper this study rests on, with the study's own values."""
+    from studies.simulation.scenarios import study_scenario
+
+    g = config.geometry
+    text = ["Readings and defaults the paper does not give."]
+    scenarios = {n: study_scenario(n, config.inertia.estimate) for n in config.simulation.scenarios}
+    if "simulation" in config.study.sections:
+        over, swapped = scenarios.get("overestimated"), scenarios.get("overestimated-swapped")
+        if over is not None or swapped is not None:
+            text.append("Section 5's OCR lost the hats on I: its 'overestimated inertia' experiment is read "
+                        + " and ".join(phrase for s, phrase in (
+                            (over, f"as I = {over.inertia:.4g} with I_hat = {over.inertia_est:.4g} (as written)"
+                             if over else ""),
+                            (swapped, f"as I_hat = {swapped.inertia_est:.4g} with I = {swapped.inertia:.4g} (as the "
+                                      "order of the numbers suggests)" if swapped else "")) if s is not None)
+                        + ", scaled to this study's estimate.")
+        if "underestimated" in scenarios:
+            under = scenarios["underestimated"]
+            text.append(f"The underestimated one is I_hat = {under.inertia_est:.4g} with I = {under.inertia:.4g}.")
+    text.append("Eqs. 13 and 16-17 are reconstructed in hinfdesign/paper/servo.py and Eq. 10 in "
+                "allocation/closed_forms.py.")
+    default = type(config.geometry)()
+    origin = "this toolkit's defaults" if g == default else "set by the study"
+    text.append(f"The joint geometry (psi = {g.psi_deg:g} deg, r = {g.crank_m:g} m, k = {g.min_length_m:g} m) "
+                f"is {origin}.")
+    servo = next((c for c in config.controllers if c.role == "servo"), None)
+    if servo is not None and servo.kind == "pid":
+        text.append(f"The servo PID {servo.name} places a pair with zeta = {servo.zeta:g} and a real pole, all of "
+                    f"modulus {servo.pole_scale_rad_s:g} rad/s.")
+    if config.simulation.actuator == "hydraulic":
+        text.append("The hydraulic actuator model (studies/simulation/actuators.py: a force loop whose bandwidth "
+                    "falls with the force, and a saturation) is this toolkit's, not set by a study.")
+    return Paragraph(" ".join(text))

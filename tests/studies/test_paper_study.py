@@ -163,9 +163,11 @@ nominal = 0.71
 [[controllers]]
 name = "hinf"
 kind = "analytic"
+role = "h-infinity"
 [[controllers]]
 name = "pid"
 kind = "pid"
+role = "servo"
 [[controllers]]
 name = "lead20"
 kind = "analytic"

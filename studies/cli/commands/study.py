@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, output_directory
+from studies.cli.arguments import add_json_flag
 from studies.cli.help import examples
 
 __all__ = ["register", "text"]
@@ -47,14 +47,19 @@ def _run_file(args) -> dict:
 
 def _execute(path, args, source: str | None = None) -> dict:
     from studies.study.config import load_study
-    from studies.study.runner import run_study
+    from studies.study.output import check_target
+
+    # The file and the folder first: the numerical stack is imported only for a study that can run.
     config = load_study(path, quick=args.quick, source=source)
-    output_directory("--out", args.out)
+    check_target(args.out)
+    from studies.study.runner import run_study
+
     study = run_study(config, args.out, quick=args.quick, progress=False if args.no_progress else None)
     return {"out": str(study.out_dir), "report_html": str(study.out_dir / "report.html"),
             "report_md": str(study.out_dir / "report.md"), "results_json": str(study.out_dir / "results.json"),
             "seconds": study.seconds,
-            "claims": [{"id": c.id, "holds": c.holds, "reason": c.reason} for c in study.claims]}
+            "claims": [{"id": c.id, "holds": c.holds, "verdict": c.verdict, "reason": c.reason}
+                       for c in study.claims]}
 
 
 def text(payload: dict, args) -> str:
@@ -62,9 +67,15 @@ def text(payload: dict, args) -> str:
     from studies.cli import text as fmt
 
     claims = payload["claims"]
-    held = sum(bool(c["holds"]) for c in claims)
-    lines = [f"{held} of {len(claims)} claims hold ({fmt.number(payload['seconds'], 3)} s)",
-             *fmt.table([[c["id"], "holds" if c["holds"] else "does NOT hold",
+    held = sum(c["holds"] is True for c in claims)
+    failed = sum(c["holds"] is False for c in claims)
+    skipped = len(claims) - held - failed
+    counts = ", ".join(part for part in (f"{failed} do not" if failed else "",
+                                         f"{skipped} not evaluated" if skipped else "") if part)
+    lines = [f"{held} of {len(claims)} claims hold{f' ({counts})' if counts else ''} "
+             f"({fmt.number(payload['seconds'], 3)} s)",
+             *fmt.table([[c["id"], {"holds": "holds", "does not hold": "does NOT hold"}.get(c["verdict"],
+                                                                                              c["verdict"]),
                           fmt.clip(c["reason"])[:100] + ("..." if len(c["reason"]) > 100 else "")] for c in claims],
                         ["claim", "verdict", "why (in numbers; full text in the report)"]),
              *fmt.fields([("report", payload["report_html"]), ("markdown", payload["report_md"]),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from allocation import allocate
@@ -9,10 +11,13 @@ from allocation.closed_forms import (blended_forces, min_inf_norm_forces, min_tw
                                      two_norm_with_preload)
 
 from studies.study.figures import new_figure, save_figure
+from studies.study.claims import PAPER_CLAIMS
 from studies.study.report_model import Claim, Paragraph, SectionResult, Table
 from studies.study.sections.kinematics import geometry_from_config
 
-__all__ = ["run"]
+__all__ = ["run", "TITLE"]
+
+TITLE = "Force allocation (Section 3)"
 
 # Closed forms are a few flops: round-off relative to the force scale.
 _ROUND_OFF = 1e-12
@@ -53,18 +58,14 @@ def run(config, context) -> SectionResult:
 
     limited = _limited_allocation(jac, capacity_formula, settings.force_limit_N)
     claims = [
-        Claim(id="two_norm_no_internal_force", source="Section 3.1, Eq. 8",
-              statement="The minimum 2-norm forces produce no internal (non-working) force: the resultant is "
-                        "orthogonal to the nullspace of J^T, so it all goes into joint torque.",
+        PAPER_CLAIMS["two_norm_no_internal_force"].judged(
               measured={"max_internal_force_over_max_force": internal_two,
                         "same_for_inf_norm": internal_inf, "max_torque_error_rel": torque_errors["two-norm"]},
               holds=internal_two <= _ROUND_OFF and torque_errors["two-norm"] <= _ROUND_OFF,
               reason=f"|n^T f| / max|f| <= {internal_two:.2g} for Eq. 8 (against {internal_inf:.2g} for Eq. 9) "
                      f"over {gamma.size} angles"),
         _inf_norm_claim(equal, inf_not_larger, capacity_formula, capacity_two, limited, torque_errors),
-        Claim(id="preload_nullspace", source="Section 3.3, Eq. 10",
-              statement="The preload direction n is a unit vector in the nullspace of J^T: adding F_pl n to the "
-                        "2-norm forces changes no torque.",
+        PAPER_CLAIMS["preload_nullspace"].judged(
               measured={"max_abs_Jt_n_over_norm_J": nullspace, "max_unit_length_error": unit,
                         "max_torque_error_with_preload_rel": torque_errors["preload"]},
               holds=nullspace <= _ROUND_OFF and unit <= _ROUND_OFF and torque_errors["preload"] <= _ROUND_OFF,
@@ -129,7 +130,7 @@ def run(config, context) -> SectionResult:
             "torque_errors_rel": torque_errors, "capacity_inf_norm_min_Nm": float(capacity_formula.min()),
             "capacity_inf_norm_max_Nm": float(capacity_formula.max())}
     data["limited"] = {k: v for k, v in limited.items() if k != "achieved"}
-    return SectionResult(name="allocation", title="Force allocation (Section 3)", blocks=(text, table, figure),
+    return SectionResult(name="allocation", title=TITLE, blocks=(text, table, figure),
                          claims=tuple(claims), data=data)
 
 
@@ -139,7 +140,7 @@ def _limited_allocation(jac, capacity, fmax):
     result = allocate(jac, demand, batch=True, norm="inf", fmin=-fmax, fmax=fmax)
     achieved = np.asarray(result.torque, dtype=float).reshape(capacity.shape)
     # The Clarabel reference on every 10th angle certifies the fast answer independently.
-    sub = slice(None, None, 10)
+    sub = slice(None, None, max(10, math.ceil(capacity.size / 100)))  # at most 100 reference solves
     reference = allocate(jac[sub], demand[sub], batch=True, norm="inf", fmin=-fmax, fmax=fmax, method="cvxpy")
     reference_torque = np.asarray(reference.torque, dtype=float).reshape(capacity[sub].shape)
     return {"achieved": achieved, "method": str(np.atleast_1d(result.method)[0]),
@@ -173,7 +174,4 @@ def _inf_norm_claim(equal, inf_not_larger, capacity_formula, capacity_two, limit
     reason += (f"; with a demand of 1.2x that capacity the limited allocator ({limited['method']}) saturates "
                f"at it to {limited['max_capacity_rel_error']:.2g} relative, the Clarabel LP reference to "
                f"{limited['max_reference_rel_error']:.2g}")
-    return Claim(id="inf_norm_equal_forces", source="Section 3.2, Eq. 9",
-                 statement="The minimum inf-norm forces are equal in magnitude and minimise the largest force; "
-                           "equivalently they maximise the output torque given actuator limits.",
-                 measured=measured, holds=holds, reason=reason)
+    return PAPER_CLAIMS["inf_norm_equal_forces"].judged(measured=measured, holds=holds, reason=reason)

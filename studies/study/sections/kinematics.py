@@ -9,9 +9,12 @@ import numpy as np
 from allocation.kinematics import JointGeometry
 
 from studies.study.figures import new_figure, save_figure
-from studies.study.report_model import Claim, Paragraph, SectionResult
+from studies.study.claims import PAPER_CLAIMS
+from studies.study.report_model import Paragraph, SectionResult
 
-__all__ = ["run", "geometry_from_config"]
+__all__ = ["run", "geometry_from_config", "TITLE"]
+
+TITLE = "Kinematics (Section 3)"
 
 # Round trip gamma -> (rho1, rho2) -> gamma with the sensor rule: arccos near its
 # ends loses half the digits, so 1e-6 rad is a round-off bound, not a fit.
@@ -55,10 +58,7 @@ def run(config, context) -> SectionResult:
     fd = np.stack([(r1p - r1m) / (2 * h), (r2p - r2m) / (2 * h)], axis=-1)
     jac_err = float(np.max(np.abs(fd - jac[inner])) / np.max(np.abs(jac)))
     holds = round_trip <= _ROUND_TRIP_TOL_RAD and jac_err <= _JACOBIAN_RTOL
-    claim = Claim(
-        id="kinematics", source="Section 3, Eqs. 1-7",
-        statement="Eqs. 1-2 give the actuator lengths, Eq. 3 (rho1 > rho2) or Eq. 4 (otherwise) recovers the "
-                  "joint angle, and Eq. 7 is the Jacobian rho_dot = J gamma_dot.",
+    claim = PAPER_CLAIMS["kinematics"].judged(
         measured={"max_round_trip_error_rad": round_trip, "max_jacobian_rel_error_vs_finite_difference": jac_err,
                   "angle_range_rad": [lo, hi]},
         holds=holds,
@@ -103,6 +103,6 @@ def run(config, context) -> SectionResult:
                          {"gamma_rad": gamma, "rho1_m": rho1, "rho2_m": rho2, "j1_m": jac[:, 0], "j2_m": jac[:, 1]})
     text = Paragraph(f"Geometry: {geometry.describe()}. Valid angle range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg "
                      "(where the sensor-redundancy rule inverts Eqs. 1-2; derived in allocation/kinematics.py).")
-    return SectionResult(name="kinematics", title="Kinematics (Section 3)", blocks=(text, figure), claims=(claim,),
+    return SectionResult(name="kinematics", title=TITLE, blocks=(text, figure), claims=(claim,),
                          data={"angle_range_rad": [lo, hi], "round_trip_error_rad": round_trip,
                                "jacobian_rel_error": jac_err})

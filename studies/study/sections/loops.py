@@ -9,9 +9,12 @@ import numpy as np
 from hinfdesign.analysis import analyze_loop, loop_response
 
 from studies.study.figures import new_figure, save_figure
+from studies.study.claims import PAPER_CLAIMS, missing_roles
 from studies.study.report_model import Claim, Paragraph, SectionResult, Table
 
-__all__ = ["run", "PID_GAIN_MARGIN_DB", "PID_PHASE_MARGIN_DEG"]
+__all__ = ["run", "TITLE", "PID_GAIN_MARGIN_DB", "PID_PHASE_MARGIN_DEG"]
+
+TITLE = "Loop analysis (Section 4)"
 
 #: Section 4.1: "The gain margin obtained with this PID controller is about -18dB ... The phase margin is 70 deg".
 PID_GAIN_MARGIN_DB = -18.0
@@ -68,14 +71,14 @@ def run(config, context) -> SectionResult:
                        {"omega_rad_s": omega,
                         **{f"abs_L_{n}": np.abs(r.loop) for n, r in responses.items()},
                         **{f"arg_L_deg_{n}": phases[n] for n in responses}})
-    claims = _claims(analyses, responses, omega, config)
+    claims = _claims(analyses, responses, omega, context.roles)
     extra, data = (), {n: a.to_dict() for n, a in analyses.items()}
     if config.plant.expression:
         extra, data["study_plant"] = _study_plant(config.plant.expression, controllers)
     text = Paragraph("Margins are exact: gain margins from the imaginary-axis crossings of the characteristic "
                      "polynomial, phase margins at the exact crossovers, peaks certified by a Hamiltonian test "
                      "(hinfdesign/analysis.py, hinfdesign/norms.py).")
-    return SectionResult(name="loops", title="Loop analysis (Section 4)", blocks=(text, table, fig4, bode, *extra),
+    return SectionResult(name="loops", title=TITLE, blocks=(text, table, fig4, bode, *extra),
                          claims=claims, data=data)
 
 
@@ -104,61 +107,80 @@ def _phase_deg(loop: np.ndarray) -> np.ndarray:
     return phase - 360.0 * math.floor((phase[crossover] + 360.0) / 360.0)
 
 
-def _claims(analyses, responses, omega, config) -> tuple[Claim, ...]:
+def _claims(analyses, responses, omega, roles: dict[str, str]) -> tuple[Claim, ...]:
+    """The claims of Section 4 on the controllers holding their roles (:mod:`studies.study.claims`)."""
+    judges = {"pid_margins": _pid_margins, "hinf_margins": _hinf_margins, "figure4_ordering": _figure4_ordering,
+              "hinf_robust_to_inertia": _robust_to_inertia}
     claims = []
-    pid, hinf = analyses.get("pid"), analyses.get("hinf")
-    if pid is not None:
-        ok = (abs(pid.gain_margin_lower_db - PID_GAIN_MARGIN_DB) <= _ABOUT_DB
-              and abs(pid.phase_margin_deg - PID_PHASE_MARGIN_DEG) <= _ABOUT_DEG and pid.gain_margin == math.inf)
-        claims.append(Claim(
-            id="pid_margins", source="Section 4.1",
-            statement="The PID's gain margin is about -18 dB (instability when the gain is decreased) and its "
-                      "phase margin 70 deg.",
-            measured={"gain_margin_lower_db": pid.gain_margin_lower_db, "gain_margin_upper_db": pid.gain_margin_db,
-                      "phase_margin_deg": pid.phase_margin_deg},
-            holds=ok, reason=f"lower gain margin {pid.gain_margin_lower_db:.2f} dB (no upper limit), phase margin "
-                             f"{pid.phase_margin_deg:.2f} deg, from the poles chosen in hinfdesign/paper/servo.py"))
-    if hinf is not None:
-        ok = _HINF_PM_RANGE[0] < hinf.phase_margin_deg <= _HINF_PM_RANGE[1] and hinf.gain_margin == math.inf \
-            and hinf.gain_margin_lower == 0.0
-        # Eq. 22 on the inertia it was designed for (I = I_hat) crosses over at omega_a with a phase margin of
-        # exactly atan(4/3) (Sec. 4.2); a true inertia other than the estimate moves both.
-        exact = math.isclose(hinf.phase_margin_deg, math.degrees(math.atan(4.0 / 3.0)), rel_tol=1e-9)
-        where = (f"= atan(4/3) at crossover omega_a = {hinf.crossover_rad_s:.4g} rad/s (Eq. 22 with I = I_hat)"
-                 if exact else f"at crossover {hinf.crossover_rad_s:.4g} rad/s (I = {hinf.inertia:g} against "
-                               f"I_hat = {hinf.inertia_est:g}: not Eq. 22's atan(4/3) at omega_a)")
-        claims.append(Claim(
-            id="hinf_margins", source="Section 4.2",
-            statement="The H-infinity (lead) loop has a phase margin a little more than 50 deg and an infinite "
-                      "gain margin.",
-            measured={"phase_margin_deg": hinf.phase_margin_deg, "gain_margin_upper_db": hinf.gain_margin_db,
-                      "gain_margin_lower_db": hinf.gain_margin_lower_db, "crossover_rad_s": hinf.crossover_rad_s},
-            holds=ok, reason=f"phase margin {hinf.phase_margin_deg:.3f} deg {where}; stable for every gain factor in "
-                             f"({hinf.gain_margin_lower:g}, {hinf.gain_margin:g})"))
-    if {"hinf", "pid", "pd"} <= responses.keys() and hinf is not None:
-        band = omega <= hinf.crossover_rad_s
-        mags = {n: np.abs(responses[n].sensitivity[band]) for n in ("hinf", "pid", "pd")}
-        largest = bool(np.all(mags["hinf"] > np.maximum(mags["pid"], mags["pd"])))
-        ratio_pd = float(np.min(mags["hinf"] / mags["pd"]))
-        ratio_pid = float(np.min(mags["hinf"] / mags["pid"]))
-        claims.append(Claim(
-            id="figure4_ordering", source="Figure 4, Section 4.2",
-            statement="The H-infinity-optimal controller yields the largest sensitivity magnitude of the three "
-                      "designs (its bandwidth is limited to omega_a = 15 rad/s).",
-            measured={"min_ratio_hinf_over_pd": ratio_pd, "min_ratio_hinf_over_pid": ratio_pid,
-                      "band_rad_s": [float(omega[band][0]), float(omega[band][-1])]},
-            holds=largest, reason=f"below the H-infinity crossover |S_hinf| is at least {ratio_pd:.3g}x |S_pd| and "
-                                  f"{ratio_pid:.3g}x |S_pid|"))
-    if hinf is not None and pid is not None:
-        (h_lo, h_hi), = hinf.stable_inertia_ratios or ((math.nan, math.nan),)
-        p_hi = max(hi for _, hi in pid.stable_inertia_ratios) if pid.stable_inertia_ratios else 0.0
-        ok = h_lo == 0.0 and h_hi == math.inf and p_hi < math.inf
-        claims.append(Claim(
-            id="hinf_robust_to_inertia", source="Section 4.2",
-            statement="The H-infinity design is more robust to variations in the joint's inertia than the PID, "
-                      "because it has an infinite gain margin.",
-            measured={"hinf_stable_ratios": [list(iv) for iv in hinf.stable_inertia_ratios],
-                      "pid_stable_ratios": [list(iv) for iv in pid.stable_inertia_ratios]},
-            holds=ok, reason=f"exact stable sets of I/I_hat: H-infinity ({h_lo:g}, {h_hi:g}), PID (0, {p_hi:.4g}); "
-                             f"the PID loses stability once I exceeds {p_hi:.3g} I_hat"))
+    for claim_id, judge in judges.items():
+        spec = PAPER_CLAIMS[claim_id]
+        lacking = missing_roles(spec, roles)
+        claims.append(spec.not_evaluated(lacking) if lacking else
+                      judge(spec, {r: roles[r] for r in spec.roles}, analyses, responses, omega))
     return tuple(claims)
+
+
+def _pid_margins(spec, names, analyses, responses, omega) -> Claim:
+    name = names["servo"]
+    pid = analyses[name]
+    ok = (abs(pid.gain_margin_lower_db - PID_GAIN_MARGIN_DB) <= _ABOUT_DB
+          and abs(pid.phase_margin_deg - PID_PHASE_MARGIN_DEG) <= _ABOUT_DEG and pid.gain_margin == math.inf)
+    return spec.judged(
+        measured={"controller": name, "gain_margin_lower_db": pid.gain_margin_lower_db,
+                  "gain_margin_upper_db": pid.gain_margin_db, "phase_margin_deg": pid.phase_margin_deg},
+        holds=ok, reason=f"{name}: lower gain margin {pid.gain_margin_lower_db:.2f} dB (upper "
+                         f"{pid.gain_margin_db:.3g} dB), phase margin {pid.phase_margin_deg:.2f} deg")
+
+
+def _hinf_margins(spec, names, analyses, responses, omega) -> Claim:
+    name = names["h-infinity"]
+    hinf = analyses[name]
+    ok = _HINF_PM_RANGE[0] < hinf.phase_margin_deg <= _HINF_PM_RANGE[1] and hinf.gain_margin == math.inf \
+        and hinf.gain_margin_lower == 0.0
+    # Eq. 22 on the inertia it was designed for (I = I_hat) crosses over at omega_a with a phase margin of
+    # exactly atan(4/3) (Sec. 4.2); a true inertia other than the estimate moves both.
+    exact = math.isclose(hinf.phase_margin_deg, math.degrees(math.atan(4.0 / 3.0)), rel_tol=1e-9)
+    where = (f"= atan(4/3) at crossover {hinf.crossover_rad_s:.4g} rad/s (Eq. 22 with I = I_hat)"
+             if exact else f"at crossover {hinf.crossover_rad_s:.4g} rad/s (I = {hinf.inertia:g} against "
+                           f"I_hat = {hinf.inertia_est:g})")
+    return spec.judged(
+        measured={"controller": name, "phase_margin_deg": hinf.phase_margin_deg,
+                  "gain_margin_upper_db": hinf.gain_margin_db, "gain_margin_lower_db": hinf.gain_margin_lower_db,
+                  "crossover_rad_s": hinf.crossover_rad_s},
+        holds=ok, reason=f"{name}: phase margin {hinf.phase_margin_deg:.3f} deg {where}; stable for every gain "
+                         f"factor in ({hinf.gain_margin_lower:g}, {hinf.gain_margin:g})")
+
+
+def _figure4_ordering(spec, names, analyses, responses, omega) -> Claim:
+    hinf_name, pid_name, pd_name = names["h-infinity"], names["servo"], names["baseline"]
+    band = omega <= analyses[hinf_name].crossover_rad_s
+    if not np.any(band):
+        return spec.not_evaluated(f"{hinf_name}'s crossover {analyses[hinf_name].crossover_rad_s:.4g} rad/s is "
+                                  f"below the plotted band from {omega[0]:g} rad/s")
+    mags = {n: np.abs(responses[n].sensitivity[band]) for n in (hinf_name, pid_name, pd_name)}
+    largest = bool(np.all(mags[hinf_name] > np.maximum(mags[pid_name], mags[pd_name])))
+    ratio_pd = float(np.min(mags[hinf_name] / mags[pd_name]))
+    ratio_pid = float(np.min(mags[hinf_name] / mags[pid_name]))
+    return spec.judged(
+        measured={"controllers": [hinf_name, pid_name, pd_name], "min_ratio_over_baseline": ratio_pd,
+                  "min_ratio_over_servo": ratio_pid, "band_rad_s": [float(omega[band][0]), float(omega[band][-1])]},
+        holds=largest, reason=f"below {hinf_name}'s crossover |S| of {hinf_name} is at least {ratio_pd:.3g}x that "
+                              f"of {pd_name} and {ratio_pid:.3g}x that of {pid_name}")
+
+
+def _robust_to_inertia(spec, names, analyses, responses, omega) -> Claim:
+    hinf_name, pid_name = names["h-infinity"], names["servo"]
+    hinf, pid = analyses[hinf_name], analyses[pid_name]
+    intervals = hinf.stable_inertia_ratios
+    h_lo, h_hi = (intervals[0][0], intervals[-1][1]) if intervals else (math.nan, math.nan)
+    p_hi = max(hi for _, hi in pid.stable_inertia_ratios) if pid.stable_inertia_ratios else 0.0
+    ok = len(intervals) == 1 and h_lo == 0.0 and h_hi == math.inf and p_hi < math.inf
+    return spec.judged(
+        measured={"controllers": [hinf_name, pid_name],
+                  "h_infinity_stable_ratios": [list(iv) for iv in hinf.stable_inertia_ratios],
+                  "servo_stable_ratios": [list(iv) for iv in pid.stable_inertia_ratios]},
+        holds=ok, reason=f"exact stable sets of I/I_hat: {hinf_name} "
+                         + ("; ".join(f"({lo:g}, {hi:g})" for lo, hi in intervals) or "none")
+                         + f", {pid_name} up to {p_hi:.4g}"
+                         + (f"; {pid_name} loses stability once I exceeds {p_hi:.3g} I_hat" if p_hi < math.inf
+                            else ""))

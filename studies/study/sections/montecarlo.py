@@ -10,8 +10,11 @@ from studies.study.figures import new_figure, save_figure
 from studies.montecarlo.campaign import Uncertainty, monte_carlo
 from studies.study.report_model import Paragraph, SectionResult, Table
 from studies.study.config import study_trajectory
+from studies.study.sections.kinematics import geometry_from_config
 
-__all__ = ["run"]
+__all__ = ["run", "TITLE"]
+
+TITLE = "Monte Carlo"
 
 
 def run(config, context) -> SectionResult:
@@ -23,10 +26,12 @@ def run(config, context) -> SectionResult:
     trajectory = study_trajectory(config)
     uncertainty = Uncertainty(ratio_min=settings.ratio_min, ratio_max=settings.ratio_max)
     executor = make_executor(settings.executor)
-    result = monte_carlo(("hinf", "pid"), samples=settings.samples, trajectory=trajectory,
-                         duration=trajectory.default_duration, uncertainty=uncertainty,
-                         inertia_est=config.inertia.estimate, seed=context.seed, executor=executor,
-                         progress=context.progress)
+    names = settings.controllers or tuple(c.name for c in config.controllers)
+    result = monte_carlo({n: context.controller(n, config.inertia.estimate) for n in names},
+                         samples=settings.samples, trajectory=trajectory, duration=trajectory.default_duration,
+                         uncertainty=uncertainty, inertia_est=config.inertia.estimate, seed=context.seed,
+                         executor=executor, progress=context.progress, rate_hz=config.simulation.rate_hz,
+                         geometry=geometry_from_config(config))
     summary = result.summary()
     fig, axes = new_figure(1, 2, width=12.0, height=4.2)
     columns = {"inertia": result.parameters["inertia"]}
@@ -56,6 +61,8 @@ def run(config, context) -> SectionResult:
                           f"bandwidth +-{100 * uncertainty.bandwidth_spread:g} %, Coulomb friction up to "
                           f"{uncertainty.coulomb_max:g} N m, viscous up to {uncertainty.viscous_max:g} N m s/rad, "
                           f"length noise up to {1e6 * uncertainty.noise_max:g} um")
-    text = Paragraph(f"Executor: {result.executor}. The same seed gives the same samples and metrics.")
-    return SectionResult(name="montecarlo", title="Monte Carlo", blocks=(text, table, figure),
+    text = Paragraph(f"Controllers {', '.join(names)} on {result.samples} random joints, the study's motion "
+                     f"({trajectory.default_duration:g} s) at {config.simulation.rate_hz:g} Hz. Executor: "
+                     f"{result.executor}. The same seed gives the same samples and metrics.")
+    return SectionResult(name="montecarlo", title=TITLE, blocks=(text, table, figure),
                          data={"summary": summary, "samples": result.samples, "seed": result.seed})

@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from studies.simulation.actuators import HydraulicActuator, IdealActuator
+from studies.simulation.allocators import Allocator
 from studies.study.figures import new_figure, save_figure
 from studies.sweeps.linear import default_ratios, linear_sweep, require_sweep_fits
 from studies.sweeps.nonlinear import simulated_sweep
 from studies.study.report_model import Paragraph, SectionResult, Table
 from studies.study.config import study_trajectory
+from studies.study.sections.kinematics import geometry_from_config
 
-__all__ = ["run"]
+__all__ = ["run", "TITLE"]
+
+TITLE = "Robustness over the inertia ratio"
 
 
 def run(config, context) -> SectionResult:
@@ -26,10 +31,14 @@ def run(config, context) -> SectionResult:
     sweeps = {name: linear_sweep(c, ratios, omega=omega) for name, c in context.controllers.items()}
     sim_ratios = default_ratios(settings.simulate_points, max(settings.ratio_min, 0.05), min(settings.ratio_max, 20.0))
     trajectory = study_trajectory(config)
+    actuator = HydraulicActuator() if config.simulation.actuator == "hydraulic" else IdealActuator()
     simulated = {}
     for name, c in context.controllers.items():
         context.note(f"simulated sweep: {name}")
-        simulated[name] = simulated_sweep(c, sim_ratios, trajectory, duration=trajectory.default_duration)
+        simulated[name] = simulated_sweep(c, sim_ratios, trajectory, duration=trajectory.default_duration,
+                                          rate_hz=config.simulation.rate_hz, actuator=actuator,
+                                          allocator=Allocator(config.simulation.allocation),
+                                          geometry=geometry_from_config(config))
     agreement = {name: bool(np.array_equal(s.stable, s.stable_by_eigenvalues)) for name, s in sweeps.items()}
 
     fig, axes = new_figure(2, 2, width=12.0, height=8.0)
@@ -46,7 +55,8 @@ def run(config, context) -> SectionResult:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     axes[0, 0].set_title("Linear sweep (unstable ratios left blank)")
-    axes[1, 1].set_title("Nonlinear joint, hydraulic actuators, experiment-like motion")
+    axes[1, 1].set_title(f"Nonlinear joint, {config.simulation.actuator} actuators, the study's motion, "
+                         f"{config.simulation.rate_hz:g} Hz", fontsize=9)
     columns = {"ratio": ratios}
     for name, sweep in sweeps.items():
         columns.update({f"stable_{name}": sweep.stable, f"phase_margin_deg_{name}": sweep.phase_margin_deg,
@@ -72,5 +82,5 @@ def run(config, context) -> SectionResult:
     data = {name: {"stable_inertia_ratios": [list(iv) for iv in s.stable_inertia_ratios],
                    "exact_matches_eigenvalues": agreement[name],
                    "simulated": simulated[name].to_dict()} for name, s in sweeps.items()}
-    return SectionResult(name="sweep", title="Robustness over the inertia ratio", blocks=(text, table, figure),
+    return SectionResult(name="sweep", title=TITLE, blocks=(text, table, figure),
                          data=data)

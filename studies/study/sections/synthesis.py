@@ -20,9 +20,12 @@ from hinfdesign.synthesis.problem import paper_problem
 from hinfdesign.numerics.norms import frequency_response
 
 from studies.study.figures import new_figure, save_figure
+from studies.study.claims import PAPER_CLAIMS
 from studies.study.report_model import Claim, Paragraph, SectionResult, Table
 
-__all__ = ["run"]
+__all__ = ["run", "TITLE"]
+
+TITLE = "Numerical H-infinity synthesis (Section 4.2)"
 
 #: The claim's tolerances: Youla within 1e-6 of gamma*, its reduced controller within 1e-3 of Eq. 22.
 GAMMA_RTOL = 1e-6
@@ -79,10 +82,15 @@ def run(config, context) -> SectionResult:
                 rows.append(("riccati (control.hinfsyn)", f"epsilon = rho = {eps:g}", f"failed: {exc}", "", "", "",
                              ""))
     best = min(youla, key=lambda r: r.gamma)
-    claim = _claim(best, gamma_star, omega_a, inertia, b)
+    if math.isclose(settings.b_ratio, 3.0, rel_tol=1e-12):
+        claim = _claim(best, gamma_star, omega_a, inertia, b)
+    else:
+        claim = PAPER_CLAIMS["synthesis_matches_lead"].not_evaluated(
+            f"synthesis.b_ratio = {settings.b_ratio:g}: Eqs. 21-22 hold for b = 3 omega_a only (the table gives "
+            f"the certified gamma for b = {b:g})")
     table = Table(headers=("method", "setting", "gamma/gamma* - 1 (certified)", "order", "reduced order",
                            "closed loop stable", "seconds"), rows=tuple(rows),
-                  caption=f"Convergence on the paper's problem (omega_a = {omega_a:g}, b = {b:g}, "
+                  caption=f"Convergence on the problem of Eqs. 19-20 (omega_a = {omega_a:g}, b = {b:g}, "
                           f"I_hat = {inertia:g}); gamma* = {gamma_star:.6g}")
     figure = _figure(context, sizes, youla, lmi, riccati, gamma_star)
     text = Paragraph("Every gamma is the weighted-sensitivity norm of the returned controller on the exact, "
@@ -90,7 +98,7 @@ def run(config, context) -> SectionResult:
                      "solver; the solver's own gamma is never reported as achieved.")
     # Rows without their last column (seconds): results.json must not depend on the machine's speed.
     data = {"gamma_star": gamma_star, "rows": [list(r[:-1]) for r in rows], "best_youla": best.to_dict()}
-    return SectionResult(name="synthesis", title="Numerical H-infinity synthesis (Section 4.2)",
+    return SectionResult(name="synthesis", title=TITLE,
                          blocks=(text, table, figure), claims=(claim,), data=data)
 
 
@@ -108,10 +116,7 @@ def _claim(best, gamma_star, omega_a, inertia, b) -> Claim:
     lead = frequency_response(lead_controller(omega_a, inertia), omega)[:, 0, 0]
     mismatch = float(np.max(np.abs(reduced - lead) / np.abs(lead)))
     holds = best.closed_loop_stable and abs(excess) <= GAMMA_RTOL and mismatch <= CONTROLLER_RTOL
-    return Claim(
-        id="synthesis_matches_lead", source="Section 4.2, Eqs. 19-22",
-        statement="The H-infinity optimal weighted sensitivity for W of Eq. 20 (b = 3 omega_a) is Eq. 21, attained "
-                  "by the lead controller of Eq. 22 with gamma* = 3/omega_a^2.",
+    return PAPER_CLAIMS["synthesis_matches_lead"].judged(
         measured={"gamma_star": gamma_star, "youla_gamma": best.gamma, "relative_excess": excess,
                   "youla_order": best.order, "reduced_order": best.reduced.order,
                   "reduced_vs_eq22_max_rel_error": mismatch, "b": b},
