@@ -4,6 +4,8 @@
   force loop's lag, the sample hold and the velocity filter;
 - :mod:`~hinfdesign.specs.interval_margin`: robust stability and the exact peaks of |S| and |T| over the
   whole interval;
+- :mod:`~hinfdesign.specs.tracking`: the linear tracking error along a sampled reference over a set of
+  inertias, and the minimax acceleration feedforward;
 - :mod:`~hinfdesign.specs.anchors`: the best PID of Eqs. (12)-(17) and lead of Eq. (22) under a margin bound,
   by worst RMS tracking error along a sampled reference.
 """
@@ -23,6 +25,15 @@ _EXPORTS = {
     "robust_stability": "hinfdesign.specs.interval_margin",
     "interval_envelope": "hinfdesign.specs.interval_margin",
     "interval_margin": "hinfdesign.specs.interval_margin",
+    "interval_sensitivity_peak": "hinfdesign.specs.interval_margin",
+    "TrackingErrors": "hinfdesign.specs.tracking",
+    "check_reference": "hinfdesign.specs.tracking",
+    "default_inertias": "hinfdesign.specs.tracking",
+    "tracking_errors": "hinfdesign.specs.tracking",
+    "AnchorDesign": "hinfdesign.specs.anchors",
+    "best_lead": "hinfdesign.specs.anchors",
+    "best_pid": "hinfdesign.specs.anchors",
+    "pid_anchor_feedback": "hinfdesign.specs.anchors",
 }
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -369,7 +369,7 @@ class DesignModel:
         i_ff = float(feedforward_inertia)
         if not math.isfinite(i_ff) or i_ff < 0:
             raise InvalidArgumentError("feedforward_inertia", feedforward_inertia, "a finite number >= 0")
-        e0, e1, chi = self._tracking_parts(feedback, inertia)
+        e0, e1, chi = self.tracking_polynomials(feedback, inertia=inertia)
         return control.tf(trim(np.polysub(e0, i_ff * e1)), chi)
 
     def tracking_parts(self, feedback, *, inertia: float
@@ -387,10 +387,25 @@ class DesignModel:
         -------
         tuple of control.TransferFunction
         """
-        e0, e1, chi = self._tracking_parts(feedback, require_positive("inertia", inertia))
+        e0, e1, chi = self.tracking_polynomials(feedback, inertia=inertia)
         return control.tf(e0, chi), control.tf(e1, chi)
 
-    def _tracking_parts(self, feedback, inertia: float):
+    def tracking_polynomials(self, feedback, *, inertia: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The polynomials of :meth:`tracking_parts`: E_0 = e_0/chi and E_1 = e_1/chi (module docstring).
+
+        Parameters
+        ----------
+        feedback : control.TransferFunction or control.StateSpace or RealisedController
+            The controller C.
+        inertia : float
+            The true inertia I.
+
+        Returns
+        -------
+        e0, e1, chi : numpy.ndarray
+            chi = I s^2 q b + m a, the closed-loop characteristic polynomial at I.
+        """
+        inertia = require_positive("inertia", inertia)
         real = feedback if isinstance(feedback, RealisedController) else self.realise(feedback)
         m, q = self.actuator_polynomials()
         w = real.filter_factor

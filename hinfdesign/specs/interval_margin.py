@@ -76,11 +76,11 @@ from hinfdesign.specs.design_model import DesignModel
 from hinfdesign.validation import require_finite_array
 
 __all__ = ["IntervalPeak", "IntervalEnvelope", "IntervalMargin", "robust_stability", "interval_envelope",
-           "interval_margin"]
+           "interval_sensitivity_peak", "interval_margin"]
 
 _GRID_POINTS = 1000
-# The candidates (grid maxima and polynomial roots) refined by a scalar search, the largest first.
-_REFINED = 6
+# The grid's local maxima refined by a scalar search, the largest first.
+_REFINED = 3
 _GRID_DECADES = 4.0
 # Roots with |Im| below this (relative) count as real, on the scaled copy.
 _REAL_ROOT_TOL = 1e-6
@@ -111,6 +111,9 @@ class IntervalPeak:
 
     def __str__(self) -> str:
         return f"{self.value:.6g} at {self.frequency:.5g} rad/s, I = {self.inertia:.5g}"
+
+
+_UNSTABLE = IntervalPeak(value=math.inf, frequency=math.nan, inertia=math.nan, certificate=math.inf)
 
 
 @dataclass(frozen=True, eq=False)
@@ -270,6 +273,32 @@ def interval_envelope(model: DesignModel, feedback, omega) -> IntervalEnvelope:
                             complementary=t_val, complementary_inertia=model.inertia_est / t_gain)
 
 
+def interval_sensitivity_peak(model: DesignModel, feedback, *, grid_points: int = _GRID_POINTS,
+                              certify: bool = True) -> IntervalPeak:
+    """The peak of |S| over the model's inertia interval alone (:func:`interval_margin` without T).
+
+    Parameters
+    ----------
+    model : DesignModel
+        The design model and its interval.
+    feedback : control.TransferFunction or control.StateSpace
+        The controller C.
+    grid_points : int, optional
+        Size of the logarithmic grid that joins the polynomial candidates.
+    certify : bool, optional
+        Compute the Hamiltonian certificate (nan when False).
+
+    Returns
+    -------
+    IntervalPeak
+        Infinite when the interval is not robustly stable.
+    """
+    n, d = model.loop_polynomials(feedback)
+    if not robust_stability(n, d, model.gain_range)[0]:
+        return _UNSTABLE
+    return _interval_peak(model, n, d, "S", grid_points, certify)
+
+
 def interval_margin(model: DesignModel, feedback, *, grid_points: int = _GRID_POINTS,
                     certify: bool = True) -> IntervalMargin:
     """Robust stability and the exact peaks of |S| and |T| over the model's inertia interval.
@@ -293,41 +322,44 @@ def interval_margin(model: DesignModel, feedback, *, grid_points: int = _GRID_PO
     """
     n, d = model.loop_polynomials(feedback)
     stable, intervals = robust_stability(n, d, model.gain_range)
-    if not stable:
-        unstable = IntervalPeak(value=math.inf, frequency=math.nan, inertia=math.nan, certificate=math.inf)
-        return IntervalMargin(robustly_stable=False, stable_gain_intervals=intervals, gain_range=model.gain_range,
-                              sensitivity=unstable, complementary=unstable)
+    peaks = [_interval_peak(model, n, d, which, grid_points, certify) if stable else _UNSTABLE for which in "ST"]
+    return IntervalMargin(robustly_stable=stable, stable_gain_intervals=intervals, gain_range=model.gain_range,
+                          sensitivity=peaks[0], complementary=peaks[1])
+
+
+def _interval_peak(model: DesignModel, n, d, which: str, grid_points: int, certify: bool) -> IntervalPeak:
     worst = _Worst(n, d, model.gain_range)
     scale = frequency_scale(n, d)
     grid = np.geomspace(scale * 10 ** -_GRID_DECADES, scale * 10 ** _GRID_DECADES, int(grid_points))
-    peaks = {}
-    for which, evaluate in (("S", worst.sensitivity), ("T", worst.complementary)):
-        value, w, g = _peak(evaluate, grid, worst.candidates(which))
-        peaks[which] = IntervalPeak(value=value, frequency=w, inertia=model.inertia_est / g,
-                                    certificate=_certificate(n, d, which, (g, *model.gain_range)) if certify
-                                    else math.nan)
-    return IntervalMargin(robustly_stable=True, stable_gain_intervals=intervals, gain_range=model.gain_range,
-                          sensitivity=peaks["S"], complementary=peaks["T"])
+    value, w, g = _peak(worst.sensitivity if which == "S" else worst.complementary, grid, worst.candidates(which))
+    return IntervalPeak(value=value, frequency=w, inertia=model.inertia_est / g,
+                        certificate=_certificate(n, d, which, (g, *model.gain_range)) if certify else math.nan)
 
 
 def _peak(evaluate, grid: np.ndarray, candidates: np.ndarray) -> tuple[float, float, float]:
-    """The maximum of Phi over the grid's local maxima and the candidates, the largest refined (module docstring)."""
+    """The maximum of Phi over the candidates and the grid's largest local maxima, those refined (module docstring).
+
+    The polynomial candidates are stationary points to root-finding accuracy, so Phi is evaluated there
+    directly (an error d in w changes Phi by O(d^2)); the grid's local maxima are refined by Brent's method
+    between their neighbours.
+    """
     values = evaluate(grid)[0]
-    interior = np.flatnonzero((values[1:-1] >= values[:-2]) & (values[1:-1] >= values[2:])) + 1
-    step = math.log(grid[1] / grid[0])
-    points = np.concatenate([grid[interior], candidates[(candidates > grid[0]) & (candidates < grid[-1])]])
     best = int(np.argmax(values))
     best_value, best_w = float(values[best]), float(grid[best])
-    if points.size:
-        at_points = evaluate(points)[0]
-        for w in points[np.argsort(-at_points)][:_REFINED]:
-            result = scipy.optimize.minimize_scalar(lambda x: -evaluate(np.array([math.exp(x)]))[0][0],
-                                                    bounds=(math.log(w) - step, math.log(w) + step),
-                                                    method="bounded", options={"xatol": 1e-11})
-            value, w_opt = max((-float(result.fun), float(math.exp(result.x))),
-                               (float(evaluate(np.array([w]))[0][0]), float(w)))
-            if value > best_value:
-                best_value, best_w = value, w_opt
+    inside = candidates[(candidates > grid[0]) & (candidates < grid[-1])]
+    if inside.size:
+        at_candidates = evaluate(inside)[0]
+        k = int(np.argmax(at_candidates))
+        if at_candidates[k] > best_value:
+            best_value, best_w = float(at_candidates[k]), float(inside[k])
+    interior = np.flatnonzero((values[1:-1] >= values[:-2]) & (values[1:-1] >= values[2:])) + 1
+    log_grid = np.log(grid)
+    for i in interior[np.argsort(-values[interior])][:_REFINED]:
+        result = scipy.optimize.minimize_scalar(lambda x: -evaluate(np.array([math.exp(x)]))[0][0],
+                                                bounds=(log_grid[i - 1], log_grid[i + 1]), method="bounded",
+                                                options={"xatol": 1e-11})
+        if -result.fun > best_value:
+            best_value, best_w = float(-result.fun), float(math.exp(result.x))
     return best_value, best_w, float(evaluate(np.array([best_w]))[1][0])
 
 

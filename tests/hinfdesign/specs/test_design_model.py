@@ -16,7 +16,7 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.specs.design_model import DesignModel
 
-from tests.hinfdesign.specs.pid_family import servo_pid
+from tests.hinfdesign.specs.helpers import servo_pid
 
 MODEL = DesignModel(0.2, 1.5)
 OMEGA = np.geomspace(0.1, 2000.0, 400)

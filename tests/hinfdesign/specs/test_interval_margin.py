@@ -19,23 +19,13 @@ from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.specs.design_model import DesignModel
 from hinfdesign.specs.interval_margin import interval_envelope, interval_margin
 
-from tests.hinfdesign.specs.pid_family import servo_pid
+from tests.hinfdesign.specs.helpers import brute_force_peaks, servo_pid
 
 MODEL = DesignModel(0.2, 1.5)
 # A brute-force grid is a lower bound of the exact peak; it may exceed it by rounding only.
 ROUNDING_RTOL = 1e-9
 # 120 inertias (ends included) x a log grid of 3000 points + a fine grid near the peak: within 1e-4 of it.
 SWEEP_RTOL = 1e-4
-
-
-def brute_force_peaks(model, feedback, inertias, omega):
-    peak_s = peak_t = 0.0
-    for inertia in inertias:
-        loop = model.loop(feedback, inertia)
-        s = np.abs(control.frequency_response(control.feedback(1, loop), omega).complex).ravel()
-        t = np.abs(control.frequency_response(control.feedback(loop, 1), omega).complex).ravel()
-        peak_s, peak_t = max(peak_s, s.max()), max(peak_t, t.max())
-    return peak_s, peak_t
 
 
 @pytest.mark.parametrize("controller", ["pid22", "pid30", "lead20"])
@@ -72,7 +62,10 @@ def test_envelope_is_the_maximum_over_a_dense_inertia_set_at_each_frequency():
 
 
 def test_exact_delay_changes_the_peak_by_less_than_the_pade_bound():
-    """Replacing R_2(j w) by e^{-j w T/2} in L moves max |S| by under 1e-5 (design_model docstring: error < 5e-6 |L|)."""
+    """Replacing R_2(j w) by e^{-j w T/2} in L moves max |S| by under 1e-5.
+
+    design_model's docstring bounds the Pade error by 5e-6 below the 100 Hz filter's corner.
+    """
     feedback = servo_pid(22.0, MODEL.inertia_est).controller
     no_hold = DesignModel(0.2, 1.5, rate_hz=None)
     omega = np.geomspace(10.0, 2000.0, 40000)
@@ -84,7 +77,10 @@ def test_exact_delay_changes_the_peak_by_less_than_the_pade_bound():
 
 @pytest.mark.parametrize("inertia_est, stable", [(0.2, True), (0.15, False)])
 def test_bare_pid_robust_stability_is_routh_and_the_exact_inertia_intervals(inertia_est, stable):
-    """Servo PID, zeta = 0.9: stable iff I/I_hat < (1 + 2 zeta)^2 = 7.84 (servo.py, Routh); 1.5/0.2 = 7.5, 1.5/0.15 = 10."""
+    """Servo PID, zeta = 0.9: stable iff I/I_hat < (1 + 2 zeta)^2 = 7.84 (servo.py, Routh).
+
+    1.5/0.2 = 7.5 is inside, 1.5/0.15 = 10 is not.
+    """
     bare = DesignModel.bare((0.2, 1.5), inertia_est=inertia_est)
     feedback = servo_pid(10.0, inertia_est).controller
     margin = interval_margin(bare, feedback)
