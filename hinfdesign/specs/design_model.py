@@ -9,12 +9,12 @@ keeps all three, linearised:
    experimentally determined to be between 50Hz for large amplitudes (up to 510N)
    and 100Hz for small amplitudes (20N)"; the default is the worst case, 50 Hz. The
    simulator's lag has this bandwidth at 510 N and a higher one below; a fixed lag is
-   its linearisation at the amplitude where the loop has least phase.
+   its linearisation at one amplitude, and the slowest lag is the worst case for the margin.
 2. **The sample hold** at the rate 1/T. A sampler followed by a zero-order hold is
    (1 - e^{-sT})/(sT) = e^{-sT/2} sinc(w T/2) on the axis: a delay of T/2 and a
-   magnitude within 1.6 percent of one below a tenth of the rate. The delay is kept,
-   the magnitude and the Tustin warping of the controller (under 3 percent below the
-   velocity filter's corner) are not. The delay is replaced by its [m/m] Pade
+   magnitude within 1.6 percent of one below a tenth of the rate. The delay is kept;
+   the magnitude and the Tustin warping of the controller (tan(w T/2)/(w T/2) - 1, 3.4
+   percent at a tenth of the rate) are not. The delay is replaced by its [m/m] Pade
    approximant R_m (``pade_order`` m, default 2), all-pass on the imaginary axis
    (its numerator is its denominator at -s), so only the phase is in error. The
    remainder of the [m/m] approximant of e^{-x} is (Baker and Graves-Morris,
@@ -29,7 +29,8 @@ keeps all three, linearised:
    that times |L| |S|^2, far below the figures' last digit. The sampled loop itself is
    not analysed: the margin of the continuous loop with the half-sample delay is the
    usual design-stage model of a loop sampled 20 or more times faster than its
-   crossover (Astrom and Wittenmark, *Computer-Controlled Systems*, 1997, Sec. 7.4), and
+   crossover (Astrom and Wittenmark, *Computer-Controlled Systems*, 3rd ed., 1997, on
+   approximating continuous-time controllers), and
    keeping it continuous keeps the loop rational in s and affine in the gain g below.
 3. **The velocity filter**: a controller improper by one (the ideal PID of Eqs. 16-17)
    is realised as the simulator does (``studies.simulation.discretize``): split

@@ -127,3 +127,19 @@ def test_issue_quoted_figures_qualitatively():
     lead = [interval_margin(MODEL, lead_controller(w, MODEL.inertia_est), certify=False).peak_sensitivity
             for w in (19.0, 22.0)]
     assert lead[0] < 2.0 < lead[1]
+
+
+def test_half_sample_delay_model_matches_the_sampled_loop():
+    """The exactly sampled loop (zero-order-hold plant, Tustin controller as the simulator runs it) has nearly
+    the continuous model's peak |S|: the T/2 delay carries the hold's phase, the rest (hold magnitude, Tustin
+    warping; design_model docstring) is below 1 percent at the peak's 209 rad/s, w T/2 = 0.1."""
+    feedback = servo_pid(22.0, MODEL.inertia_est).controller
+    margin = interval_margin(MODEL, feedback, certify=False)
+    no_hold = DesignModel(0.2, 1.5, rate_hz=None)
+    controller = control.c2d(MODEL.realise(feedback).feedback, 1e-3, "tustin")
+    omega = np.linspace(1.0, 0.999 * math.pi / 1e-3, 20000)
+    sampled = 0.0
+    for inertia in (0.2, 0.25, 0.3, 0.5, 1.0, 1.5):
+        loop = control.c2d(no_hold.plant(inertia), 1e-3, "zoh") * controller
+        sampled = max(sampled, np.max(1.0 / np.abs(control.frequency_response(loop, omega).complex.ravel() + 1.0)))
+    assert sampled == pytest.approx(margin.peak_sensitivity, rel=0.01)
