@@ -52,9 +52,10 @@ stationary point of a piece (N' D - N D' = 0 for the piece N/D of Phi^2), at a s
 (Re(n conj d) + g_end |n|^2 = 0 for S, Re(n conj d) + |d|^2/g_end = 0 for T), or at the
 ends (|S| -> 1 and |T| -> 0 as w -> inf for a strictly proper loop; |S| -> 0 as w -> 0
 for a loop with a double integrator). Those candidates are the positive real roots of
-real polynomials, found on a frequency-scaled copy; they are joined by the local
-maxima of Phi on a dense logarithmic grid, every candidate is refined by a bounded
-scalar search on Phi itself, and the largest value is the peak. The Hamiltonian
+real polynomials, found on a frequency-scaled copy, and Phi is evaluated at each; they
+are joined by the largest local maxima of Phi on a dense logarithmic grid, refined by a
+bounded scalar search on Phi itself (a safeguard should root finding lose a candidate),
+and the largest value is the peak. The Hamiltonian
 H-infinity norm (:func:`hinfdesign.numerics.norms.hinf_norm`, independent of all this)
 of S_g and T_g at the worst g and at both end points must not exceed it: each is a
 lower bound of the true peak, so agreement certifies the value from below.
@@ -70,6 +71,7 @@ import numpy as np
 import scipy.optimize
 
 from hinfdesign.analysis import stable_gain_intervals
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.numerics.polynomials import frequency_scale, real_imag_parts, scale_polynomial, trim
 from hinfdesign.specs.design_model import DesignModel
@@ -266,6 +268,8 @@ def interval_envelope(model: DesignModel, feedback, omega) -> IntervalEnvelope:
         If ``omega`` is not a finite one-dimensional array.
     """
     omega = require_finite_array("omega", omega, ndim=(1,))
+    if not np.all(omega > 0):
+        raise InvalidArgumentError("omega", omega, "frequencies > 0 (the loop has a double pole at 0)")
     worst = _Worst(*model.loop_polynomials(feedback), model.gain_range)
     s_val, s_gain = worst.sensitivity(omega)
     t_val, t_gain = worst.complementary(omega)

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from hinfdesign.analysis import sensitivity_functions, stable_inertia_intervals
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.specs.design_model import DesignModel
@@ -143,3 +144,8 @@ def test_half_sample_delay_model_matches_the_sampled_loop():
         loop = control.c2d(no_hold.plant(inertia), 1e-3, "zoh") * controller
         sampled = max(sampled, np.max(1.0 / np.abs(control.frequency_response(loop, omega).complex.ravel() + 1.0)))
     assert sampled == pytest.approx(margin.peak_sensitivity, rel=0.01)
+
+
+def test_envelope_refuses_frequencies_at_or_below_zero():
+    with pytest.raises(InvalidArgumentError, match="omega"):
+        interval_envelope(MODEL, lead_controller(), [0.0, 1.0])
