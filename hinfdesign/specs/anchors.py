@@ -55,7 +55,7 @@ from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.paper.controllers import JointController
 from hinfdesign.paper.servo import servo_pid_design
 from hinfdesign.specs.design_model import DesignModel
-from hinfdesign.specs.interval_margin import IntervalMargin, interval_margin, interval_sensitivity_peak
+from hinfdesign.specs.interval_margin import IntervalMargin, margin_over_interval, sensitivity_peak_over_interval
 from hinfdesign.specs.tracking import TrackingErrors, check_reference, default_inertias, tracking_errors
 from hinfdesign.validation import require_in_range, require_positive
 
@@ -176,7 +176,7 @@ class _Search:
 
     def excess(self, feedback) -> float:
         """peak |S| over the interval minus S_max (inf when not robustly stable)."""
-        return interval_sensitivity_peak(self.model, feedback, certify=False).value - self.s_max
+        return sensitivity_peak_over_interval(self.model, feedback, certify=False).value - self.s_max
 
     def tracking(self, feedback) -> TrackingErrors:
         self.evaluations += 1
@@ -236,7 +236,7 @@ def _setup(model, t, r, inertias, max_sensitivity):
 
 
 def _finish(structure, parameters, feedback, model, search, tracking, s_max) -> AnchorDesign:
-    margin = interval_margin(model, feedback, certify=True)
+    margin = margin_over_interval(model, feedback, certify=True)
     return AnchorDesign(structure=structure, parameters=parameters, feedforward_inertia=tracking.feedforward_inertia,
                         feedback=feedback, margin=margin, max_sensitivity=s_max, tracking=tracking,
                         evaluations=search.evaluations)

@@ -78,7 +78,7 @@ from hinfdesign.specs.design_model import DesignModel
 from hinfdesign.validation import require_finite_array
 
 __all__ = ["IntervalPeak", "IntervalEnvelope", "IntervalMargin", "robust_stability", "interval_envelope",
-           "interval_sensitivity_peak", "interval_margin"]
+           "sensitivity_peak_over_interval", "margin_over_interval"]
 
 _GRID_POINTS = 1000
 # The grid's local maxima refined by a scalar search, the largest first.
@@ -277,9 +277,9 @@ def interval_envelope(model: DesignModel, feedback, omega) -> IntervalEnvelope:
                             complementary=t_val, complementary_inertia=model.inertia_est / t_gain)
 
 
-def interval_sensitivity_peak(model: DesignModel, feedback, *, grid_points: int = _GRID_POINTS,
+def sensitivity_peak_over_interval(model: DesignModel, feedback, *, grid_points: int = _GRID_POINTS,
                               certify: bool = True) -> IntervalPeak:
-    """The peak of |S| over the model's inertia interval alone (:func:`interval_margin` without T).
+    """The peak of |S| over the model's inertia interval alone (:func:`margin_over_interval` without T).
 
     Parameters
     ----------
@@ -303,7 +303,7 @@ def interval_sensitivity_peak(model: DesignModel, feedback, *, grid_points: int 
     return _interval_peak(model, n, d, "S", grid_points, certify)
 
 
-def interval_margin(model: DesignModel, feedback, *, grid_points: int = _GRID_POINTS,
+def margin_over_interval(model: DesignModel, feedback, *, grid_points: int = _GRID_POINTS,
                     certify: bool = True) -> IntervalMargin:
     """Robust stability and the exact peaks of |S| and |T| over the model's inertia interval.
 

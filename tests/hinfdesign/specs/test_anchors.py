@@ -17,7 +17,7 @@ from hinfdesign.errors import InfeasibleDesignError, InvalidArgumentError
 from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.specs.anchors import best_lead, best_pid, pid_anchor_feedback
 from hinfdesign.specs.design_model import DesignModel
-from hinfdesign.specs.interval_margin import interval_margin
+from hinfdesign.specs.interval_margin import margin_over_interval
 from hinfdesign.specs.tracking import tracking_errors
 
 from tests.hinfdesign.specs.helpers import brute_force_peaks, quintic_move, servo_pid
@@ -60,7 +60,7 @@ def test_best_lead_sits_on_the_margin_bound(lead):
     certified_by_sweep(lead)
     assert lead.feedforward_inertia == MODEL.inertia_est  # the paper's feedforward (Section 5)
     assert np.allclose(lead.tracking.rms, direct_rms(lead), rtol=1e-7)
-    above = interval_margin(MODEL, lead_controller(omega_a * 1.001, MODEL.inertia_est), certify=False)
+    above = margin_over_interval(MODEL, lead_controller(omega_a * 1.001, MODEL.inertia_est), certify=False)
     assert above.peak_sensitivity > 2.0
     below = tracking_errors(MODEL, lead_controller(omega_a * 0.97, MODEL.inertia_est), T, R, inertias=INERTIAS,
                             feedforward_inertia=MODEL.inertia_est)
@@ -72,7 +72,7 @@ def test_best_pid_at_the_paper_damping(pid):
     assert 21.0 < scale < 23.0  # issue 18: peak |S| 1.97 at 22 rad/s on its model (this one: 2.002)
     certified_by_sweep(pid)
     assert np.allclose(pid.tracking.rms, direct_rms(pid), rtol=1e-7)
-    above = interval_margin(MODEL, pid_anchor_feedback(scale * 1.001, 0.9, MODEL.inertia_est), certify=False)
+    above = margin_over_interval(MODEL, pid_anchor_feedback(scale * 1.001, 0.9, MODEL.inertia_est), certify=False)
     assert above.peak_sensitivity > 2.0
     for i_ff in (0.98 * pid.feedforward_inertia, 1.02 * pid.feedforward_inertia, MODEL.inertia_est):
         other = tracking_errors(MODEL, pid.feedback, T, R, inertias=INERTIAS, feedforward_inertia=i_ff)

@@ -18,7 +18,7 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.specs.design_model import DesignModel
-from hinfdesign.specs.interval_margin import interval_envelope, interval_margin
+from hinfdesign.specs.interval_margin import interval_envelope, margin_over_interval
 
 from tests.hinfdesign.specs.helpers import brute_force_peaks, servo_pid
 
@@ -33,7 +33,7 @@ SWEEP_RTOL = 1e-4
 def test_peaks_match_a_dense_inertia_frequency_sweep(controller):
     feedback = (servo_pid(float(controller[3:]), MODEL.inertia_est).controller if controller.startswith("pid")
                 else lead_controller(20.0, MODEL.inertia_est))
-    margin = interval_margin(MODEL, feedback)
+    margin = margin_over_interval(MODEL, feedback)
     assert margin.robustly_stable
     inertias = np.concatenate([np.linspace(0.2, 1.5, 100), np.geomspace(0.2, 1.5, 20)])
     omega = np.concatenate([np.geomspace(0.1, 1e4, 3000),
@@ -73,7 +73,7 @@ def test_exact_delay_changes_the_peak_by_less_than_the_pade_bound():
     loop = control.frequency_response(no_hold.loop(feedback), omega).complex.ravel() * np.exp(-0.5e-3j * omega)
     g_min, g_max = no_hold.gain_range
     worst = np.max([np.max(1.0 / np.abs(1.0 + g * loop)) for g in np.linspace(g_min, g_max, 200)])
-    assert worst == pytest.approx(interval_margin(MODEL, feedback).peak_sensitivity, rel=1e-5)
+    assert worst == pytest.approx(margin_over_interval(MODEL, feedback).peak_sensitivity, rel=1e-5)
 
 
 @pytest.mark.parametrize("inertia_est, stable", [(0.2, True), (0.15, False)])
@@ -84,7 +84,7 @@ def test_bare_pid_robust_stability_is_routh_and_the_exact_inertia_intervals(iner
     """
     bare = DesignModel.bare((0.2, 1.5), inertia_est=inertia_est)
     feedback = servo_pid(10.0, inertia_est).controller
-    margin = interval_margin(bare, feedback)
+    margin = margin_over_interval(bare, feedback)
     assert margin.robustly_stable is stable
     exact = stable_inertia_intervals(feedback)
     assert any(lo < 0.2 and 1.5 < hi for lo, hi in exact) is stable
@@ -101,7 +101,7 @@ def test_bare_peaks_match_the_exact_analysis_at_dense_inertias():
     """On 1/(I s^2) the peak over the interval is the largest certified ||S_I|| of hinfdesign.analysis."""
     bare = DesignModel.bare((0.2, 1.5))
     feedback = servo_pid(10.0, bare.inertia_est).controller
-    margin = interval_margin(bare, feedback)
+    margin = margin_over_interval(bare, feedback)
     sweep = max(hinf_norm(sensitivity_functions(feedback, i)[0]).value for i in np.linspace(0.2, 1.5, 40))
     assert sweep <= margin.peak_sensitivity * (1 + 1e-7)
     assert sweep >= margin.peak_sensitivity * (1 - 1e-3)  # 40 inertias: the peak's inertia lies between samples
@@ -110,7 +110,7 @@ def test_bare_peaks_match_the_exact_analysis_at_dense_inertias():
 def test_lead_on_the_bare_model_is_stable_for_every_interval():
     """Eq. (22): the closed loop is Hurwitz for every rho > 0 (Routh, analytic.py item 5)."""
     bare = DesignModel.bare((1e-3, 1e3), inertia_est=1.0)
-    margin = interval_margin(bare, lead_controller(15.0, 1.0))
+    margin = margin_over_interval(bare, lead_controller(15.0, 1.0))
     assert margin.robustly_stable and margin.stable_gain_intervals == ((0.0, math.inf),)
 
 
@@ -122,10 +122,10 @@ def test_issue_quoted_figures_qualitatively():
     2.002 and 2.719 (the delay's Pade order moves them by < 1e-5, test above), so the figures are checked to
     the issue's precision: within 5 percent at 22 rad/s, well above 2 at 30, and the lead crossing 2 in [19, 22].
     """
-    at22 = interval_margin(MODEL, servo_pid(22.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
-    at30 = interval_margin(MODEL, servo_pid(30.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
+    at22 = margin_over_interval(MODEL, servo_pid(22.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
+    at30 = margin_over_interval(MODEL, servo_pid(30.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
     assert at22 == pytest.approx(1.97, rel=0.05) and at30 > 2.5
-    lead = [interval_margin(MODEL, lead_controller(w, MODEL.inertia_est), certify=False).peak_sensitivity
+    lead = [margin_over_interval(MODEL, lead_controller(w, MODEL.inertia_est), certify=False).peak_sensitivity
             for w in (19.0, 22.0)]
     assert lead[0] < 2.0 < lead[1]
 
@@ -135,7 +135,7 @@ def test_half_sample_delay_model_matches_the_sampled_loop():
     the continuous model's peak |S|: the T/2 delay carries the hold's phase, the rest (hold magnitude, Tustin
     warping; design_model docstring) is below 1 percent at the peak's 209 rad/s, w T/2 = 0.1."""
     feedback = servo_pid(22.0, MODEL.inertia_est).controller
-    margin = interval_margin(MODEL, feedback, certify=False)
+    margin = margin_over_interval(MODEL, feedback, certify=False)
     no_hold = DesignModel(0.2, 1.5, rate_hz=None)
     controller = control.c2d(MODEL.realise(feedback).feedback, 1e-3, "tustin")
     omega = np.linspace(1.0, 0.999 * math.pi / 1e-3, 20000)
