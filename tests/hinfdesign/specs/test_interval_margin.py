@@ -14,12 +14,13 @@ import numpy as np
 import pytest
 
 from hinfdesign.analysis import sensitivity_functions, stable_inertia_intervals
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.paper.analytic import lead_controller
 from hinfdesign.specs.design_model import DesignModel
-from hinfdesign.specs.interval_margin import interval_envelope, interval_margin
+from hinfdesign.specs.interval_margin import interval_envelope, margin_over_interval
 
-from tests.hinfdesign.specs.pid_family import servo_pid
+from tests.hinfdesign.specs.helpers import brute_force_peaks, servo_pid
 
 MODEL = DesignModel(0.2, 1.5)
 # A brute-force grid is a lower bound of the exact peak; it may exceed it by rounding only.
@@ -28,21 +29,11 @@ ROUNDING_RTOL = 1e-9
 SWEEP_RTOL = 1e-4
 
 
-def brute_force_peaks(model, feedback, inertias, omega):
-    peak_s = peak_t = 0.0
-    for inertia in inertias:
-        loop = model.loop(feedback, inertia)
-        s = np.abs(control.frequency_response(control.feedback(1, loop), omega).complex).ravel()
-        t = np.abs(control.frequency_response(control.feedback(loop, 1), omega).complex).ravel()
-        peak_s, peak_t = max(peak_s, s.max()), max(peak_t, t.max())
-    return peak_s, peak_t
-
-
 @pytest.mark.parametrize("controller", ["pid22", "pid30", "lead20"])
 def test_peaks_match_a_dense_inertia_frequency_sweep(controller):
     feedback = (servo_pid(float(controller[3:]), MODEL.inertia_est).controller if controller.startswith("pid")
                 else lead_controller(20.0, MODEL.inertia_est))
-    margin = interval_margin(MODEL, feedback)
+    margin = margin_over_interval(MODEL, feedback)
     assert margin.robustly_stable
     inertias = np.concatenate([np.linspace(0.2, 1.5, 100), np.geomspace(0.2, 1.5, 20)])
     omega = np.concatenate([np.geomspace(0.1, 1e4, 3000),
@@ -72,22 +63,28 @@ def test_envelope_is_the_maximum_over_a_dense_inertia_set_at_each_frequency():
 
 
 def test_exact_delay_changes_the_peak_by_less_than_the_pade_bound():
-    """Replacing R_2(j w) by e^{-j w T/2} in L moves max |S| by under 1e-5 (design_model docstring: error < 5e-6 |L|)."""
+    """Replacing R_2(j w) by e^{-j w T/2} in L moves max |S| by under 1e-5.
+
+    design_model's docstring bounds the Pade error by 5e-6 below the 100 Hz filter's corner.
+    """
     feedback = servo_pid(22.0, MODEL.inertia_est).controller
     no_hold = DesignModel(0.2, 1.5, rate_hz=None)
     omega = np.geomspace(10.0, 2000.0, 40000)
     loop = control.frequency_response(no_hold.loop(feedback), omega).complex.ravel() * np.exp(-0.5e-3j * omega)
     g_min, g_max = no_hold.gain_range
     worst = np.max([np.max(1.0 / np.abs(1.0 + g * loop)) for g in np.linspace(g_min, g_max, 200)])
-    assert worst == pytest.approx(interval_margin(MODEL, feedback).peak_sensitivity, rel=1e-5)
+    assert worst == pytest.approx(margin_over_interval(MODEL, feedback).peak_sensitivity, rel=1e-5)
 
 
 @pytest.mark.parametrize("inertia_est, stable", [(0.2, True), (0.15, False)])
 def test_bare_pid_robust_stability_is_routh_and_the_exact_inertia_intervals(inertia_est, stable):
-    """Servo PID, zeta = 0.9: stable iff I/I_hat < (1 + 2 zeta)^2 = 7.84 (servo.py, Routh); 1.5/0.2 = 7.5, 1.5/0.15 = 10."""
+    """Servo PID, zeta = 0.9: stable iff I/I_hat < (1 + 2 zeta)^2 = 7.84 (servo.py, Routh).
+
+    1.5/0.2 = 7.5 is inside, 1.5/0.15 = 10 is not.
+    """
     bare = DesignModel.bare((0.2, 1.5), inertia_est=inertia_est)
     feedback = servo_pid(10.0, inertia_est).controller
-    margin = interval_margin(bare, feedback)
+    margin = margin_over_interval(bare, feedback)
     assert margin.robustly_stable is stable
     exact = stable_inertia_intervals(feedback)
     assert any(lo < 0.2 and 1.5 < hi for lo, hi in exact) is stable
@@ -104,7 +101,7 @@ def test_bare_peaks_match_the_exact_analysis_at_dense_inertias():
     """On 1/(I s^2) the peak over the interval is the largest certified ||S_I|| of hinfdesign.analysis."""
     bare = DesignModel.bare((0.2, 1.5))
     feedback = servo_pid(10.0, bare.inertia_est).controller
-    margin = interval_margin(bare, feedback)
+    margin = margin_over_interval(bare, feedback)
     sweep = max(hinf_norm(sensitivity_functions(feedback, i)[0]).value for i in np.linspace(0.2, 1.5, 40))
     assert sweep <= margin.peak_sensitivity * (1 + 1e-7)
     assert sweep >= margin.peak_sensitivity * (1 - 1e-3)  # 40 inertias: the peak's inertia lies between samples
@@ -113,7 +110,7 @@ def test_bare_peaks_match_the_exact_analysis_at_dense_inertias():
 def test_lead_on_the_bare_model_is_stable_for_every_interval():
     """Eq. (22): the closed loop is Hurwitz for every rho > 0 (Routh, analytic.py item 5)."""
     bare = DesignModel.bare((1e-3, 1e3), inertia_est=1.0)
-    margin = interval_margin(bare, lead_controller(15.0, 1.0))
+    margin = margin_over_interval(bare, lead_controller(15.0, 1.0))
     assert margin.robustly_stable and margin.stable_gain_intervals == ((0.0, math.inf),)
 
 
@@ -125,9 +122,30 @@ def test_issue_quoted_figures_qualitatively():
     2.002 and 2.719 (the delay's Pade order moves them by < 1e-5, test above), so the figures are checked to
     the issue's precision: within 5 percent at 22 rad/s, well above 2 at 30, and the lead crossing 2 in [19, 22].
     """
-    at22 = interval_margin(MODEL, servo_pid(22.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
-    at30 = interval_margin(MODEL, servo_pid(30.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
+    at22 = margin_over_interval(MODEL, servo_pid(22.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
+    at30 = margin_over_interval(MODEL, servo_pid(30.0, MODEL.inertia_est).controller, certify=False).peak_sensitivity
     assert at22 == pytest.approx(1.97, rel=0.05) and at30 > 2.5
-    lead = [interval_margin(MODEL, lead_controller(w, MODEL.inertia_est), certify=False).peak_sensitivity
+    lead = [margin_over_interval(MODEL, lead_controller(w, MODEL.inertia_est), certify=False).peak_sensitivity
             for w in (19.0, 22.0)]
     assert lead[0] < 2.0 < lead[1]
+
+
+def test_half_sample_delay_model_matches_the_sampled_loop():
+    """The exactly sampled loop (zero-order-hold plant, Tustin controller as the simulator runs it) has nearly
+    the continuous model's peak |S|: the T/2 delay carries the hold's phase, the rest (hold magnitude, Tustin
+    warping; design_model docstring) is below 1 percent at the peak's 209 rad/s, w T/2 = 0.1."""
+    feedback = servo_pid(22.0, MODEL.inertia_est).controller
+    margin = margin_over_interval(MODEL, feedback, certify=False)
+    no_hold = DesignModel(0.2, 1.5, rate_hz=None)
+    controller = control.c2d(MODEL.realise(feedback).feedback, 1e-3, "tustin")
+    omega = np.linspace(1.0, 0.999 * math.pi / 1e-3, 20000)
+    sampled = 0.0
+    for inertia in (0.2, 0.25, 0.3, 0.5, 1.0, 1.5):
+        loop = control.c2d(no_hold.plant(inertia), 1e-3, "zoh") * controller
+        sampled = max(sampled, np.max(1.0 / np.abs(control.frequency_response(loop, omega).complex.ravel() + 1.0)))
+    assert sampled == pytest.approx(margin.peak_sensitivity, rel=0.01)
+
+
+def test_envelope_refuses_frequencies_at_or_below_zero():
+    with pytest.raises(InvalidArgumentError, match="omega"):
+        interval_envelope(MODEL, lead_controller(), [0.0, 1.0])
