@@ -11,6 +11,8 @@ Wings (sub-packages), imports running downwards only:
 - :mod:`hinfdesign.synthesis`: mixed-sensitivity problems, Youla / LMI / Riccati synthesis, certification,
   and :func:`synthesize`, the one dispatch on a method name;
 - :mod:`hinfdesign.robust`: analysis and design over a range of inertias;
+- :mod:`hinfdesign.specs`: the task's design model (force lag, hold, velocity filter over an inertia
+  interval), its exact margin over the interval, tracking along a reference, and the tuned PID and lead anchors;
 - ``hinfdesign._convex``: one Clarabel call for every convex program; :mod:`hinfdesign.solver_status`: the one
   table that judges every solver status (Clarabel, cvxpy, DAQP).
 
