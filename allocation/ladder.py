@@ -13,7 +13,9 @@
    only on request.
 
 Every path solves the problem in the unit-sized, power-of-two scaled units of
-:mod:`allocation.scaling`, so that the solvers' tolerances mean the same for a
+:mod:`allocation.scaling` (a batch of the paper's two-actuator joint with a
+common box is validated in one pass and solved in its own units where that is
+bit-for-bit the same, :mod:`allocation.two_actuator_batch`), so that the solvers' tolerances mean the same for a
 Jacobian in metres, in millimetres or at 1e200; a sample DAQP fails on (an
 iteration limit on badly conditioned data) is answered by the Clarabel
 reference, and ``method`` then ends in ``"+clarabel"``.
@@ -32,6 +34,7 @@ from hinfdesign.validation import require_choice
 from allocation import closed_forms
 from allocation.problem import AllocationProblem, AllocationResult, build_problem
 from allocation.scaling import row_max_abs, sample_torque, scale_problem
+from allocation.two_actuator_batch import allocate_two_actuator_batch
 
 __all__ = ["allocate", "METHODS", "SATURATION_TOL", "closed_form_applies"]
 
@@ -94,6 +97,11 @@ def allocate(J, tau, *, batch=None, norm="2", fmin=None, fmax=None, preload=None
         A numerical solver failed; carries its status.
     """
     method = require_choice("method", method, METHODS)
+    bulk = allocate_two_actuator_batch(J, tau, batch=batch, norm=norm, fmin=fmin, fmax=fmax, method=method,
+                                       others=(preload, weights, priority, previous, rate_limit, dt),
+                                       saturation_tol=SATURATION_TOL, active_tol=ACTIVE_TOL)
+    if bulk is not None:
+        return bulk
     problem = build_problem(J, tau, batch=batch, norm=norm, fmin=fmin, fmax=fmax, preload=preload, weights=weights,
                             priority=priority, previous=previous, rate_limit=rate_limit, dt=dt)
     return solve_problem(problem, method=method)

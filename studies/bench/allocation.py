@@ -101,6 +101,8 @@ def run(*, batch: int = 1_000_000, small: int = 200, repeats: int = 3, seed: int
     ref_rate = per_s["cvxpy re-solve m=2"]
     return {"timings": timings,
             "allocations_per_s": per_s,
+            # the public allocate (validation + solver + verdicts) over the solver alone, timed side by side
+            "public_over_solver_m2": per_s["nullspace m=2 (solver)"] / per_s["allocate m=2 (validation+solver)"],
             "speedup_vs_cvxpy": {name: rate / ref_rate for name, rate in per_s.items()},
             "us_per_allocation": {name: 1e6 / rate for name, rate in per_s.items()},
             "worst_relative_disagreement_with_clarabel": disagreement,
