@@ -139,8 +139,9 @@ class SavedDesign:
                                design=self)
 
     def __str__(self) -> str:
-        order = self.record["controller"]["order"]
-        return f"design {self.name}: order {order}, certified gamma {self.gamma:.6g} ({self.record['method']})"
+        order = self.controller.nstates
+        method = self.record.get("method") or "method not recorded"
+        return f"design {self.name}: order {order}, certified gamma {self.gamma:.6g} ({method})"
 
 
 def certified_gamma(problem, controller) -> float:
