@@ -100,9 +100,13 @@ class _Constant:
     """Where ``NaN`` or ``Infinity`` stood, in the second parse that finds its key."""
 
 
-def _constant_key(text: str) -> str:
-    """The key path ("controller.A[0][1]") of the first ``NaN``/``Infinity`` in ``text``."""
-    obj = json.loads(text, parse_constant=lambda _: _Constant())
+def _constant_key(text: str) -> str | None:
+    """The key path ("controller.A[0][1]") of the first ``NaN``/``Infinity`` in ``text``; None when the text
+    fails to parse for another reason further on (malformed, too deep)."""
+    try:
+        obj = json.loads(text, parse_constant=lambda _: _Constant())
+    except (ValueError, RecursionError):
+        return None
     queue = collections.deque([(obj, "")])
     while queue:
         item, where = queue.popleft()
@@ -112,7 +116,7 @@ def _constant_key(text: str) -> str:
             queue.extend((v, f"{where}.{k}" if where else str(k)) for k, v in item.items())
         elif isinstance(item, list):
             queue.extend((v, f"{where}[{i}]") for i, v in enumerate(item))
-    return "the top level"
+    return None
 
 
 def _unique_keys(pairs: list) -> dict:
@@ -158,8 +162,10 @@ def loads_strict(text: str, *, name: str, value: object) -> Any:
         obj = json.loads(text, parse_constant=_refuse_constant, object_pairs_hook=_unique_keys)
     except _Refused as exc:
         if str(exc) in ("NaN", "Infinity", "-Infinity"):
-            raise InvalidArgumentError(name, value, f"strict JSON, without {exc} (at the key {_constant_key(text)!r}; "
-                                                    f"write a finite number)") from None
+            key = _constant_key(text)
+            where = "" if key is None else f"at the key {key!r}; "
+            raise InvalidArgumentError(name, value, f"strict JSON, without {exc} ({where}write a finite number)") \
+                from None
         raise InvalidArgumentError(name, value, str(exc)) from None
     except json.JSONDecodeError as exc:
         raise InvalidArgumentError(name, value, f"JSON ({exc.msg} at line {exc.lineno} column {exc.colno})") \

@@ -130,6 +130,8 @@ EDITS = {
     "repeated key": (_text('"gamma":', '"gamma": 1e-9, "gamma":'), ("'gamma' appears twice",)),
     "nested 100k deep": (lambda record: "[" * 100_000 + "]" * 100_000, ("nested",)),
     "nested 40 deep in options": (_set("options", json.loads("[" * 40 + "]" * 40)), ("nested",)),
+    "NaN before 100k-deep nesting": (lambda record: "[NaN, " + "[" * 100_000, ("without NaN",)),
+    "NaN before a syntax error": (lambda record: '{"gamma": NaN, }', ("without NaN",)),
     "truncated": (lambda record: json.dumps(record)[:-20], ("JSON",)),
     "empty": (lambda record: "", ("JSON",)),
 }
