@@ -107,3 +107,12 @@ def test_a_byte_order_mark_gives_the_forces_of_the_plain_file(tmp_path, capsys):
               capsys).json()
     assert bom["samples"] == plain["samples"] == 4
     assert bom["peak_force"] == plain["peak_force"]
+
+
+def test_a_trajectory_whose_allocation_would_not_fit_is_refused_with_both_numbers(tmp_path, capsys, monkeypatch):
+    """The CSV fits its read cap, but its 4 rows x 600 bytes exceed a budget of 1 KiB: refused before allocating."""
+    monkeypatch.setattr(studies.resources, "available_memory", lambda: 2048)
+    monkeypatch.setattr("studies.csv_columns.csv_cap_bytes", lambda: 10**6)
+    answer = run(["allocate", "--angles", _write(tmp_path, PLAIN)], capsys)
+    assert_refused(answer, "--angles")
+    assert "4 allocations" in answer.err and "GB" in answer.err

@@ -14,6 +14,9 @@ from studies.cli.help import examples
 __all__ = ["register", "run", "text"]
 
 _NORM = {"two-norm": "2", "inf-norm": "inf", "one-norm": "1", "qp": "2", "lp": "inf"}
+#: Bytes one trajectory sample holds while it is allocated: its Jacobian, forces, torques, verdicts, lengths and
+#: their temporaries come to under 300 (tracemalloc, the preload path); twice that as the estimate.
+_BYTES_PER_SAMPLE = 600
 
 
 def register(subparsers) -> None:
@@ -105,7 +108,11 @@ def _run(args) -> dict:
 def _read_csv(path):
     from studies.csv_columns import read_numeric_columns
 
+    from studies.resources import require_resources
+
     table = read_numeric_columns(path, ("angle", "torque"), name="--angles")
+    samples = table["angle"].size
+    require_resources("--angles", path, memory_bytes=samples * _BYTES_PER_SAMPLE, what=f"{samples} allocations")
     return table["angle"], table["torque"]
 
 
