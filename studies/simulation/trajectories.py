@@ -252,6 +252,11 @@ class TabulatedTrajectory(_Trajectory):
         return f"tabulated trajectory ({self.time.size} rows, {self.time[-1]:g} s) from {self.source or 'memory'}"
 
 
+#: Bytes a tabulated trajectory holds per row while its spline is built: the rows, the spline's coefficients and
+#: the solver's temporaries come to about 160 (tracemalloc); twice that as the estimate.
+_SPLINE_BYTES_PER_ROW = 320
+
+
 def load_csv_trajectory(path) -> TabulatedTrajectory:
     """Read a CSV file with header columns ``time`` (s) and ``angle`` (rad) (:mod:`studies.csv_columns`).
 
@@ -271,8 +276,11 @@ def load_csv_trajectory(path) -> TabulatedTrajectory:
         header or values are not as above.
     """
     from studies.csv_columns import read_numeric_columns
+    from studies.resources import require_resources
 
     table = read_numeric_columns(path, ("time", "angle"), name="csv")
+    rows = table["time"].size
+    require_resources("csv", str(path), memory_bytes=rows * _SPLINE_BYTES_PER_ROW, what=f"a spline through {rows} rows")
     return TabulatedTrajectory(time=table["time"], angle=table["angle"], source=str(path))
 
 

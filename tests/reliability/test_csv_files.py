@@ -116,3 +116,13 @@ def test_a_trajectory_whose_allocation_would_not_fit_is_refused_with_both_number
     answer = run(["allocate", "--angles", _write(tmp_path, PLAIN)], capsys)
     assert_refused(answer, "--angles")
     assert "4 allocations" in answer.err and "GB" in answer.err
+
+
+def test_a_trajectory_whose_spline_would_not_fit_is_refused_with_both_numbers(tmp_path, capsys, monkeypatch):
+    """4 rows x 320 bytes of spline exceed a budget of 1 KiB: refused by --csv before the spline is built."""
+    monkeypatch.setattr(studies.resources, "available_memory", lambda: 2048)
+    monkeypatch.setattr("studies.csv_columns.csv_cap_bytes", lambda: 10**6)
+    content = "time,angle\n0,0\n0.1,0.1\n0.2,0.15\n0.3,0.2\n"
+    answer = run(["simulate", "--trajectory", "csv", "--csv", _write(tmp_path, content), "--duration", "0.01"], capsys)
+    assert_refused(answer, "--csv")
+    assert "spline through 4 rows" in answer.err
