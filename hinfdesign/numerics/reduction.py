@@ -40,8 +40,8 @@ from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.polynomials import geometric_mean_magnitude
 from hinfdesign.validation import require_choice, require_positive
 
-__all__ = ["ReducedSystem", "reduce_controller", "balanced_realization", "stable_unstable_split", "split_modes",
-           "REDUCTION_METHODS"]
+__all__ = ["ReducedSystem", "reduce_controller", "reductions", "balanced_realization", "stable_unstable_split",
+           "split_modes", "REDUCTION_METHODS"]
 
 #: How the discarded balanced states are removed: truncated or residualised (module docstring).
 REDUCTION_METHODS = ("truncate", "residualize")
@@ -257,6 +257,47 @@ def reduce_controller(system, *, rtol: float = 1e-6, atol: float = 0.0, order: i
     reduced = control.ss(a_out, b_out, c_out, dr)
     return ReducedSystem(system=reduced, order=k + m, original_order=a.shape[0], error_bound=bound,
                          hankel_singular_values=hsv)
+
+
+def reductions(system, orders, *, method: str = "truncate", input_weight=None) -> list[ReducedSystem]:
+    """:func:`reduce_controller` at each of ``orders`` (orders of the stable part), balancing once.
+
+    The stable part is balanced once (to its minimal order); truncation keeps its first r
+    balanced states and residualisation sets the others to their steady state, exactly as
+    :func:`reduce_controller` does at each order.
+
+    Parameters
+    ----------
+    system : control.StateSpace or control.TransferFunction
+    orders : iterable of int
+    method : {"truncate", "residualize"}
+    input_weight : optional
+        As in :func:`reduce_controller`.
+
+    Returns
+    -------
+    list of ReducedSystem
+        One per order, in the order given.
+    """
+    method = require_choice("method", method, REDUCTION_METHODS)
+    a, b, c, d = _ss_matrices(system)
+    weight = None if input_weight is None else _ss_matrices(input_weight)
+    (as_, bs, cs, ds), (au, bu, cu) = stable_unstable_split(a, b, c, d)
+    (ab, bb, cb, db), hsv, _ = _balanced_truncation(as_, bs, cs, ds, as_.shape[0], 1.0, 0.0, weight=weight)
+    out = []
+    for order in orders:
+        order = min(int(order), ab.shape[0])
+        if method == "residualize" and order < ab.shape[0]:
+            ar, br, cr, dr = _residualize(ab, bb, cb, db, order)
+        else:
+            ar, br, cr, dr = ab[:order, :order], bb[:order], cb[:, :order], db
+        k, m = ar.shape[0], au.shape[0]
+        a_out = scipy.linalg.block_diag(ar, au) if k + m else np.zeros((0, 0))
+        bound = math.nan if weight is not None else float(2.0 * np.sum(hsv[order:]))
+        out.append(ReducedSystem(system=control.ss(a_out, np.vstack([br, bu]), np.hstack([cr, cu]), dr),
+                                 order=k + m, original_order=a.shape[0], error_bound=bound,
+                                 hankel_singular_values=hsv))
+    return out
 
 
 def balanced_realization(system) -> control.StateSpace:

@@ -95,6 +95,11 @@ def _modal_start(controller, omega0: float):
 
 
 def _state_space(modal: _Modal, x: np.ndarray) -> control.StateSpace:
+    return control.ss(*_matrices(modal, x))
+
+
+def _matrices(modal: _Modal, x: np.ndarray) -> tuple:
+    """(A, B, C, D) of the modal parametrisation at ``x`` (module docstring)."""
     blocks_a, blocks_b, blocks_c = [], [], []
     w0, i = modal.omega0, 0
     for _ in range(modal.real_poles):
@@ -115,8 +120,8 @@ def _state_space(modal: _Modal, x: np.ndarray) -> control.StateSpace:
         blocks_c.append(x[i:i + nu].reshape(1, nu))
     i += nu
     if not blocks_a:
-        return control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[x[i]]])
-    return control.ss(scipy.linalg.block_diag(*blocks_a), np.vstack(blocks_b), np.hstack(blocks_c), [[x[i]]])
+        return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[x[i]]])
+    return scipy.linalg.block_diag(*blocks_a), np.vstack(blocks_b), np.hstack(blocks_c), np.array([[x[i]]])
 
 
 def clip_poles(controller, max_pole: float, omega0: float) -> control.StateSpace | None:
@@ -166,17 +171,17 @@ class GridObjective:
         plant = control.ss(problem.plant)
         self.plant = tuple(np.asarray(m, dtype=float) for m in (plant.A, plant.B, plant.C, plant.D))
 
-    def stable(self, k: control.StateSpace) -> bool:
-        """Whether the loop is stable and every pole of ``k`` within ``max_pole``."""
+    def stable(self, k) -> bool:
+        """Whether the loop is stable and every pole of ``k`` (StateSpace or (A, B, C, D)) within ``max_pole``."""
         ag, bg, cg, dg = self.plant
-        ak, bk, ck, dk = (np.asarray(m, dtype=float) for m in (k.A, k.B, k.C, k.D))
+        ak, bk, ck, dk = _as_matrices(k)
         if self.max_pole is not None and ak.size and np.max(np.abs(np.linalg.eigvals(ak))) > self.max_pole:
             return False
         e = 1.0 / (1.0 + float(dg[0, 0] * dk[0, 0]))
         a = np.block([[ag - e * bg @ dk @ cg, e * bg @ ck], [-e * bk @ cg, ak - e * bk @ dg @ ck]])
         return bool(a.size == 0 or np.max(np.linalg.eigvals(a).real) < 0.0)
 
-    def __call__(self, k: control.StateSpace) -> float:
+    def __call__(self, k) -> float:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             if not self.stable(k):
@@ -189,8 +194,14 @@ class GridObjective:
         return value if math.isfinite(value) else math.inf
 
 
-def _response(k: control.StateSpace, omega: np.ndarray) -> np.ndarray:
-    a, b, c, d = (np.asarray(m, dtype=float) for m in (k.A, k.B, k.C, k.D))
+def _as_matrices(k) -> tuple:
+    if isinstance(k, tuple):
+        return k
+    return tuple(np.asarray(m, dtype=float) for m in (k.A, k.B, k.C, k.D))
+
+
+def _response(k, omega: np.ndarray) -> np.ndarray:
+    a, b, c, d = _as_matrices(k)
     if not a.size:
         return np.full(omega.size, d[0, 0], dtype=complex)
     lam, vecs = np.linalg.eig(a)
@@ -199,7 +210,7 @@ def _response(k: control.StateSpace, omega: np.ndarray) -> np.ndarray:
     return d[0, 0] + np.sum((left * right)[None, :] / (1j * omega[:, None] - lam[None, :]), axis=1)
 
 
-def refine_fixed_order(objective: GridObjective, controller) -> control.StateSpace | None:
+def refine_fixed_order(objective: GridObjective, controller, *, good_enough: float = 0.0) -> control.StateSpace | None:
     """Descend J at the order of ``controller`` from it (module docstring).
 
     Parameters
@@ -208,6 +219,8 @@ def refine_fixed_order(objective: GridObjective, controller) -> control.StateSpa
         The grid objective (its problem, frequencies and pole bound).
     controller : control.StateSpace
         The start, stabilising.
+    good_enough : float
+        No restart once J is at most this.
 
     Returns
     -------
@@ -228,7 +241,7 @@ def refine_fixed_order(objective: GridObjective, controller) -> control.StateSpa
     def of_parameters(theta):
         if not np.all(np.isfinite(theta)) or np.max(np.abs(theta[logs]), initial=0.0) > 700.0:
             return math.inf
-        return objective(_state_space(modal, theta * scale))
+        return objective(_matrices(modal, theta * scale))
 
     theta0 = x0 / scale
     j0 = of_parameters(theta0)
@@ -245,7 +258,7 @@ def refine_fixed_order(objective: GridObjective, controller) -> control.StateSpa
             break
         improvement = 1.0 - float(found.fun) / value
         theta, value = found.x, float(found.fun)
-        if improvement < _RESTART_RTOL:
+        if improvement < _RESTART_RTOL or value <= good_enough:
             break
     if not value < j0:
         return None

@@ -57,7 +57,8 @@ import numpy as np
 
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.numerics.polynomials import tf_coefficients
-from hinfdesign.numerics.reduction import ReducedSystem, reduce_controller, split_modes, stable_unstable_split
+from hinfdesign.numerics.reduction import (ReducedSystem, reduce_controller, reductions, split_modes,
+                                           stable_unstable_split)
 from hinfdesign.synthesis.fixed_order import SLOW_FRACTION, GridObjective, clip_poles, refine_fixed_order
 from hinfdesign.synthesis.result import Certificate, certify
 from hinfdesign.synthesis.sampled import certify_sampled, controller_band, fastest_pole, within_band
@@ -204,34 +205,42 @@ def _non_stable_order(system) -> int:
     return int(stable_unstable_split(a, system.B, system.C, system.D)[1][0].shape[0]) if a.size else 0
 
 
-def _candidates(problem, controller, order: int, weight):
-    """The reductions of ``controller`` to ``order`` states by each method of the module docstring.
+class _Candidates:
+    """The reductions of the module docstring at any order, each start balanced once.
 
     From the controller itself and, when it has any, with its slow modes kept whole
     (:func:`_slow_split`); each also without its parasitic modes. A start whose kept
-    modes alone exceed ``order`` gives nothing.
+    modes alone exceed the order gives nothing at that order.
     """
-    kept, rest = _slow_split(problem, controller)
-    starts = [("", None, controller)] + ([] if kept is None else [(" slow kept", kept, rest)])
-    fast = _PARASITIC_FRACTION * problem.omega0
-    starts += [(label + " without parasitics", k, within_band(r, fast)) for label, k, r in starts
-               if fastest_pole(r) > fast]
-    variants = [("truncate", "truncate", None), ("residualize", "residualize", None)]
-    if weight is not None:
-        variants.append(("weighted", "truncate", weight))
-    for label, kept, start in starts:
-        fixed = _non_stable_order(start) + (0 if kept is None else int(kept.nstates))
-        if order < fixed:
-            continue
-        for how, method, input_weight in variants:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)
-                try:
-                    reduced = reduce_controller(start, rtol=1.0, order=order - fixed, method=method,
-                                                input_weight=input_weight).system
-                except (ArithmeticError, np.linalg.LinAlgError, ValueError):
-                    continue
-            yield how + label, reduced if kept is None else control.parallel(kept, reduced)
+
+    def __init__(self, problem, controller, weight, max_order: int):
+        kept, rest = _slow_split(problem, controller)
+        starts = [("", None, controller)] + ([] if kept is None else [(" slow kept", kept, rest)])
+        fast = _PARASITIC_FRACTION * problem.omega0
+        starts += [(label + " without parasitics", k, within_band(r, fast)) for label, k, r in starts
+                   if fastest_pole(r) > fast]
+        variants = [("truncate", "truncate", None), ("residualize", "residualize", None)]
+        if weight is not None:
+            variants.append(("weighted", "truncate", weight))
+        self.table = []  # (how, kept, fixed order, {order: reduced system})
+        for label, kept, start in starts:
+            fixed = _non_stable_order(start) + (0 if kept is None else int(kept.nstates))
+            orders = list(range(0, max(max_order - fixed, -1) + 1))
+            for how, method, input_weight in variants:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)
+                    try:
+                        reduced = reductions(start, orders, method=method, input_weight=input_weight)
+                    except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+                        continue
+                self.table.append((how + label, kept, fixed, {r: red.system for r, red in zip(orders, reduced)}))
+
+    def at(self, order: int):
+        """(how, controller) of every reduction to ``order`` states."""
+        for how, kept, fixed, systems in self.table:
+            system = systems.get(order - fixed)
+            if system is not None:
+                yield how, system if kept is None else control.parallel(kept, system)
 
 
 def _certified(problem, controller):
@@ -288,12 +297,13 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
     minimal = reduce_controller(controller, rtol=1.0, order=int(controller.nstates)).order
     weight = _closed_loop_weight(problem, controller)
     search = _Search(problem, objective, target)
+    candidates = _Candidates(problem, controller, weight, min(cap, minimal))
     refined_orders = set()
     for order in range(unstable, min(cap, minimal) + 1):
         if order == full_order and in_band:
             break  # the full controller itself, certified already
         screened = []
-        for how, candidate in _candidates(problem, controller, order, weight):
+        for how, candidate in candidates.at(order):
             if max_pole is not None and fastest_pole(candidate) > max_pole:
                 clipped = clip_poles(candidate, max_pole, problem.omega0)
                 if clipped is not None:
@@ -308,7 +318,8 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
         refine = value <= target * (1.0 + _REFINE_REACH) or max_pole is not None
         if found is None and refine and candidate.nstates not in refined_orders:
             refined_orders.add(int(candidate.nstates))
-            refined = refine_fixed_order(objective, candidate)
+            # restarts stop half-way into the tolerance: the search wants the order, not the last digit
+            refined = refine_fixed_order(objective, candidate, good_enough=full_gamma * (1.0 + 0.5 * gamma_tol))
             found = None if refined is None else search.consider("refined", refined, objective(refined))
         if found is not None:
             return LowestOrder(controller=found[1], certificate=found[0], order=int(found[1].nstates),

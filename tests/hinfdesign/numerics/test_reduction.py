@@ -71,3 +71,17 @@ def test_reduction_method_is_checked():
     from hinfdesign.errors import InvalidArgumentError
     with pytest.raises(InvalidArgumentError, match="method"):
         reduce_controller(control.tf([1.0], [1.0, 1.0]), method="chop")
+
+
+@pytest.mark.parametrize("method", ["truncate", "residualize"])
+def test_balancing_once_gives_every_order_as_reduce_controller_does(method):
+    # reductions() balances once and slices; each order must be reduce_controller's (same Glover bound too).
+    from hinfdesign.numerics.reduction import reductions
+    system = control.ss(control.tf([1.0, 4.0, 3.0, 1.0], np.polymul([1.0, 2.0], [1.0, 5.0, 10.0, 3.0])))
+    omega = np.geomspace(1e-2, 1e2, 9)
+    for order, reduced in zip((0, 1, 2, 3), reductions(system, (0, 1, 2, 3), method=method)):
+        single = reduce_controller(system, order=order, method=method)
+        assert reduced.order == single.order == order
+        np.testing.assert_allclose(frequency_response(reduced.system, omega), frequency_response(single.system, omega),
+                                   rtol=1e-8, atol=1e-12)
+        assert hinf_norm(system - reduced.system).value <= reduced.error_bound * (1 + 1e-9) + 1e-12
