@@ -60,15 +60,16 @@ from hinfdesign.numerics.polynomials import tf_coefficients
 from hinfdesign.numerics.reduction import (ReducedSystem, reduce_controller, reductions, split_modes,
                                            stable_unstable_split)
 from hinfdesign.synthesis.fixed_order import SLOW_FRACTION, GridObjective, clip_poles, refine_fixed_order
-from hinfdesign.synthesis.result import Certificate, certify
+from hinfdesign.synthesis.result import DEFAULT_REDUCTION_RTOL, Certificate, certify
 from hinfdesign.synthesis.sampled import certify_sampled, controller_band, fastest_pole, within_band
 from hinfdesign.validation import require_positive
 
 __all__ = ["DEFAULT_GAMMA_TOL", "OrderCandidate", "LowestOrder", "lowest_order_controller", "lowest_order",
            "at_rate", "generalized_plant_order"]
 
-#: Relative tolerance on the certified gamma of the returned controller (module docstring).
-DEFAULT_GAMMA_TOL = 1e-3
+#: Relative tolerance on the certified gamma of the returned controller (module docstring); every method's
+#: ``reduction_rtol`` default.
+DEFAULT_GAMMA_TOL = DEFAULT_REDUCTION_RTOL
 # A screened candidate within this relative distance of the target is refined at fixed order.
 _REFINE_REACH = 0.1
 # The screening grid: this many points over this many decades either side of the problem's scale.

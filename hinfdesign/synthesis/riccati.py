@@ -39,7 +39,7 @@ from hinfdesign.synthesis.assumptions import require_hinf_assumptions
 from hinfdesign.synthesis.generalized_plant import StateSpaceMatrices, generalized_plant, undo_loop_shift
 from hinfdesign.synthesis.parasitic import PARASITIC_CUTOFF, residualize_fast_modes
 from hinfdesign.synthesis.problem import MixedSensitivityProblem
-from hinfdesign.synthesis.result import SynthesisResult, finish_result
+from hinfdesign.synthesis.result import DEFAULT_REDUCTION_RTOL, SynthesisResult, finish_result
 from hinfdesign.validation import require_positive
 
 __all__ = ["riccati_synthesis", "riccati_controller", "RiccatiDesign", "DEFAULT_EPSILON", "DEFAULT_RHO"]
@@ -145,7 +145,7 @@ def riccati_controller(problem: MixedSensitivityProblem, *, epsilon: float = DEF
 
 
 def riccati_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON, rho: float | None = None,
-                      timeout: float = 30.0, reduction_rtol: float = 1e-4) -> SynthesisResult:
+                      timeout: float = 30.0, reduction_rtol: float = DEFAULT_REDUCTION_RTOL) -> SynthesisResult:
     """control.hinfsyn on the regularised problem (module docstring), certified on the exact one.
 
     Parameters

@@ -72,7 +72,7 @@ from hinfdesign.errors import InvalidArgumentError, SolverError
 from hinfdesign.solver_status import ACCEPTED, NOTED, verdict
 from hinfdesign.numerics.laguerre import LaguerreBasis, laguerre_basis
 from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
-from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
+from hinfdesign.synthesis.result import DEFAULT_REDUCTION_RTOL, SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_choice
 from hinfdesign.synthesis.youla.kyp import solve_kyp
 from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
@@ -336,7 +336,7 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
 def youla_synthesis(problem: MixedSensitivityProblem, *, formulation: str = "socp",
                     basis_size: int | None = None, basis_pole: float | None = None,
                     coprime_pole: float | None = None, grid_points: int = 200, max_cuts: int = _MAX_CUTS,
-                    backoff: float = 0.0, reduction_rtol: float = 1e-4, warm_start="auto",
+                    backoff: float = 0.0, reduction_rtol: float = DEFAULT_REDUCTION_RTOL, warm_start="auto",
                     max_level: int = DEFAULT_MAX_LEVEL) -> SynthesisResult:
     """Minimise ||[W1 S; W2 C S; W3 T]||_inf over Q in a finite basis (module docstring).
 
