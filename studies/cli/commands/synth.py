@@ -242,4 +242,7 @@ def _controller(record: dict) -> str:
     from studies.cli import text as fmt
 
     tf = fmt.transfer_function(record["num"], record["den"])
-    return tf if tf.startswith("order") else f"order {record['order']}: {tf}"
+    # a long transfer function is summarised by its degree, which trimmed coefficients can make lower than
+    # the realisation's order: name the realisation's (the certified one)
+    return f"order {record['order']}, coefficients in --json" if tf.startswith("order") else \
+        f"order {record['order']}: {tf}"
