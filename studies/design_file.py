@@ -80,15 +80,22 @@ def design_record(result, *, name: str = "design", expressions: dict | None = No
 
 def save_design(result, path, *, name: str | None = None, expressions: dict | None = None) -> Path:
     """Write the design file of ``result`` to ``path`` (strict JSON); return the path."""
-    from studies.jsonio import dumps
-
     path = Path(path)
     record = design_record(result, name=name or path.stem, expressions=expressions)
+    return _write_record(path, record)
+
+
+def _write_record(path: Path, record: dict) -> Path:
+    """Write ``record`` as strict JSON to ``path`` whole (:func:`studies.files.atomic_output`), creating its folder."""
+    from studies.files import atomic_output
+    from studies.jsonio import dumps
+
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(dumps(record) + "\n")
     except OSError as exc:
         raise InvalidArgumentError("--save", str(path), f"a writable file path ({exc.strerror})") from None
+    with atomic_output(path, name="--save") as partial:
+        partial.write_text(dumps(record) + "\n")
     return path
 
 
@@ -102,7 +109,7 @@ def save_controller(path, problem, controller, *, method: str, name: str | None 
     import control
 
     from hinfdesign.synthesis.result import certify, controller_to_dict
-    from studies.jsonio import dumps, to_jsonable
+    from studies.jsonio import to_jsonable
 
     path = Path(path)
     system = controller if isinstance(controller, control.StateSpace) else control.ss(controller)
@@ -115,12 +122,7 @@ def save_controller(path, problem, controller, *, method: str, name: str | None 
         "gamma_lower_source": "none", "gamma_full_order": cert.gamma, "order_full": int(system.nstates),
         "certificate": cert.to_dict(), "controller": controller_to_dict(system), "options": options or {},
         "notes": [], "versions": package_versions()})
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(dumps(record) + "\n")
-    except OSError as exc:
-        raise InvalidArgumentError("--save", str(path), f"a writable file path ({exc.strerror})") from None
-    return path
+    return _write_record(path, record)
 
 
 @dataclass(frozen=True)

@@ -10,17 +10,25 @@ file no larger than the cap, the file is opened without blocking
 checked again on the open descriptor, and at most ``cap_bytes + 1`` bytes are
 read, so a file that grows while it is read is refused as well. The cap is
 stated in the message.
+
+Every file a command writes goes through :func:`atomic_output`: it is written
+under a temporary name in its own folder and renamed over the target only once
+complete (``os.replace`` is atomic on POSIX within one file system), so an
+interrupted run leaves the old file whole or no file, never half of one.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import stat
+import tempfile
 from pathlib import Path
 
 from hinfdesign.errors import InvalidArgumentError
 
-__all__ = ["SMALL_FILE_MAX_BYTES", "checked_path", "read_bounded_bytes", "read_bounded_text", "format_bytes"]
+__all__ = ["SMALL_FILE_MAX_BYTES", "checked_path", "read_bounded_bytes", "read_bounded_text", "format_bytes",
+           "atomic_output"]
 
 #: Cap of a design file or a study file: far above any file the toolkit writes (an order-100 controller's
 #: design file is about 0.3 MB) and small enough to parse at once.
@@ -161,3 +169,43 @@ def read_bounded_text(path: object, *, cap_bytes: int, what: str, name: str = "p
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InvalidArgumentError(name, str(path), f"UTF-8 text ({what}; invalid byte at {exc.start})") from None
+
+
+@contextlib.contextmanager
+def atomic_output(path: object, *, name: str):
+    """Yield a temporary path beside ``path``; on a clean exit rename it over ``path``, else remove it.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write; its folder must exist.
+    name : str
+        The flag or argument that gave the path, for the error message.
+
+    Raises
+    ------
+    InvalidArgumentError
+        When the temporary file cannot be created or renamed (the message names ``name`` and the reason).
+    """
+    target = checked_path(path, name=name)
+    try:
+        handle, temporary = tempfile.mkstemp(dir=target.parent if str(target.parent) else ".",
+                                             prefix=f".{target.name}.", suffix=".partial")
+        os.close(handle)
+    except OSError as exc:
+        raise InvalidArgumentError(name, str(path), f"a file in a writable directory ({exc.strerror})") from None
+    try:
+        yield Path(temporary)
+        os.chmod(temporary, 0o666 & ~_umask())
+        os.replace(temporary, target)
+    except OSError as exc:
+        raise InvalidArgumentError(name, str(path), f"a writable file ({exc.strerror})") from None
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(temporary)
+
+
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current

@@ -117,7 +117,9 @@ def _read_csv(path):
 
 
 def _write_csv(path, gamma, tau, payload):
-    with open(path, "w", newline="") as fh:
+    from studies.files import atomic_output
+
+    with atomic_output(path, name="--out") as partial, open(partial, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["angle", "torque", "f1", "f2", "torque_achieved", "saturated"])
         for k in range(len(gamma)):

@@ -93,11 +93,10 @@ def run(args) -> dict:
                "largest_shift": max((s.relative for s in shifts), default=0.0),
                "discrete": discrete.to_dict()}
     if args.out is not None:
-        try:
-            with open(args.out, "w") as handle:
-                handle.write(content)
-        except OSError as exc:
-            raise InvalidArgumentError("--out", args.out, f"a writable file ({exc.strerror})") from None
+        from studies.files import atomic_output
+
+        with atomic_output(args.out, name="--out") as partial:
+            partial.write_text(content)
         payload["out"] = args.out
     else:
         payload["content"] = content
