@@ -40,8 +40,8 @@ def register(subparsers) -> None:
                     "with the Tustin controller at --rate, actuator saturation (--u-max), measurement noise and "
                     "an input disturbance; a step reference gives rise time, settling time, overshoot and peak "
                     "control. The paper's controllers, designs for the joint and --joint run the nonlinear joint "
-                    "(two hydraulic actuators with force loops, allocation, sensors, friction). The verdict is "
-                    "the sampled loop's closed-loop poles'. --out DIR writes the time series (CSV) and a plot.",
+                    "(two hydraulic actuators with force loops, allocation, sensors, friction). The verdict comes from "
+                    "the sampled loop's closed-loop poles. --out DIR writes the time series (CSV) and a plot.",
         epilog=examples("jointdesign simulate --controller-file design.json --out run/",
                         'jointdesign simulate --controller-file design.json --plant "1/(s*(s+2.5))" --u-max 20',
                         "jointdesign simulate --controller pid --scenario overestimated",
