@@ -287,39 +287,50 @@ def simulate_plant(plant, controller, trajectory, *, duration: float, rate_hz: f
 
 
 def _time_loop(loop: SampledLoop, ref, meas, disturbance, limit):
-    """The per-sample recursion of the module docstring over a batch of runs; a diverged run is frozen."""
+    """The per-sample recursion of the module docstring over a batch of runs, on the joint state x = (xp, xc).
+
+    A diverged run is frozen at zero state and its samples from then on are NaN.
+    """
     ap, bp, cp, dp = loop.plant
     ac, bc, cc, dc = loop.controller
+    npl, nc = ap.shape[0], ac.shape[0]
     steps, runs = meas.shape
-    apt, bpr, cpc, act, bcr, ccc = ap.T, bp[:, 0], cp[0], ac.T, bc[:, 0], cc[0]
     dpv, dcv = float(dp[0, 0]), float(dc[0, 0])
     delta = 1.0 + dpv * dcv
-    xp, xc = np.zeros((runs, ap.shape[0])), np.zeros((runs, ac.shape[0]))
-    y, u, e = (np.full((runs, steps), np.nan) for _ in range(3))
+    free_y = np.concatenate([cp[0], dpv * cc[0]])        # y with the error's share left out, less Dp d
+    from_u = np.concatenate([np.zeros(npl), cc[0]])      # u = from_u x + Dc e
+    to_y = np.concatenate([cp[0], np.zeros(nc)])         # y = to_y x + Dp (u + d)
+    transition = np.block([[ap, np.zeros((npl, nc))], [np.zeros((nc, npl)), ac]]).T
+    by_error = np.concatenate([np.zeros(npl), bc[:, 0]])
+    by_input = np.concatenate([bp[:, 0], np.zeros(nc)])
+    x = np.zeros((runs, npl + nc))
+    y, u, e = (np.empty((runs, steps)) for _ in range(3))
     sat = np.zeros(runs)
     div = np.full(runs, math.inf)
     threshold = DIVERGENCE_FACTOR * (1.0 + float(np.max(np.abs(ref))))
     alive = np.ones(runs, dtype=bool)
+    dpd = dpv * disturbance
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(steps):
-            free = xp @ cpc + dpv * (xc @ ccc + disturbance)          # y without the error's share
-            e_k = (ref[k] - meas[k] - free) / delta                   # the algebraic loop, solved
-            u_cmd = xc @ ccc + dcv * e_k
+            e_k = (ref[k] - meas[k] - x @ free_y - dpd) / delta   # the algebraic loop, solved
+            u_cmd = x @ from_u + dcv * e_k
             u_k = np.clip(u_cmd, -limit, limit)
-            clipped = u_k != u_cmd
-            y_k = xp @ cpc + dpv * (u_k + disturbance)
-            if dpv and clipped.any():
-                e_k = np.where(clipped, ref[k] - meas[k] - y_k, e_k)
-            sat += clipped
-            y[:, k], u[:, k], e[:, k] = np.where(alive, y_k, np.nan), np.where(alive, u_k, np.nan), \
-                np.where(alive, e_k, np.nan)
-            bad = alive & ~(np.abs(y_k) <= threshold)
-            if bad.any():
+            y_k = x @ to_y + dpv * (u_k + disturbance)
+            if limit < math.inf:
+                clipped = u_k != u_cmd
+                sat += clipped
+                if dpv and clipped.any():  # the held saturated u is what the sample measures
+                    e_k = np.where(clipped, ref[k] - meas[k] - y_k, e_k)
+            y[:, k], u[:, k], e[:, k] = y_k, u_k, e_k
+            if not np.max(np.abs(y_k)) <= threshold:
+                bad = alive & ~(np.abs(y_k) <= threshold)
                 div[bad] = k / loop.rate_hz
                 alive &= ~bad
+                x[~alive] = 0.0
                 if not alive.any():
                     break
-                xp, xc = np.where(alive[:, None], xp, 0.0), np.where(alive[:, None], xc, 0.0)
-            xc = xc @ act + e_k[:, None] * bcr
-            xp = xp @ apt + (u_k + disturbance)[:, None] * bpr
+            x = x @ transition + e_k[:, None] * by_error + (u_k + disturbance)[:, None] * by_input
+    frozen = np.arange(steps)[None, :] >= np.round(div * loop.rate_hz)[:, None]
+    for signal in (y, u, e):
+        signal[frozen] = np.nan
     return y, u, e, sat, div
