@@ -99,6 +99,24 @@ def _balanced(a, b, c):
     return a * scale[None, :] / scale[:, None], b / scale[:, None], c * scale[None, :]
 
 
+def _closed_loop(plant, controller):
+    """(A, B, C, D) from (r, d, n) to (y, u) of the discrete plant and controller (module docstring)."""
+    ap, bp, cp, dp = plant
+    ac, bc, cc, dc = controller
+    npl, nc = ap.shape[0], ac.shape[0]
+    delta = 1.0 + float(dp[0, 0] * dc[0, 0])
+    ex = -np.hstack([cp, dp[0, 0] * cc]) / delta          # e = ex x + ew (r, d, n)
+    ew = np.array([[1.0, -dp[0, 0], -1.0]]) / delta
+    ux = np.hstack([np.zeros((1, npl)), cc]) + dc[0, 0] * ex  # u = ux x + uw w
+    uw = dc[0, 0] * ew
+    uw_d = uw + np.array([[0.0, 1.0, 0.0]])                  # the plant's input u + d
+    a = np.block([[ap, np.zeros((npl, nc))], [np.zeros((nc, npl)), ac]]) + np.vstack([bp @ ux, bc @ ex])
+    b = np.vstack([bp @ uw_d, bc @ ew])
+    c = np.vstack([np.hstack([cp, np.zeros((1, nc))]) + dp @ ux, ux])
+    d = np.vstack([dp @ uw_d, uw])
+    return a, b, c, d
+
+
 @dataclass(frozen=True, eq=False)
 class SampledLoop:
     """The discretised plant and controller at ``rate_hz`` and the linear loop's poles (module docstring).
@@ -128,20 +146,7 @@ class SampledLoop:
 
     def closed_loop(self):
         """(A, B, C, D) of the linear loop from (r, d, n) to (y, u) (module docstring)."""
-        ap, bp, cp, dp = self.plant
-        ac, bc, cc, dc = self.controller
-        npl, nc = ap.shape[0], ac.shape[0]
-        delta = 1.0 + float(dp[0, 0] * dc[0, 0])
-        ex = -np.hstack([cp, dp[0, 0] * cc]) / delta          # e = ex x + ew (r, d, n)
-        ew = np.array([[1.0, -dp[0, 0], -1.0]]) / delta
-        ux = np.hstack([np.zeros((1, npl)), cc]) + dc[0, 0] * ex  # u = ux x + uw w
-        uw = dc[0, 0] * ew
-        uw_d = uw + np.array([[0.0, 1.0, 0.0]])                  # the plant's input u + d
-        a = np.block([[ap, np.zeros((npl, nc))], [np.zeros((nc, npl)), ac]]) + np.vstack([bp @ ux, bc @ ex])
-        b = np.vstack([bp @ uw_d, bc @ ew])
-        c = np.vstack([np.hstack([cp, np.zeros((1, nc))]) + dp @ ux, ux])
-        d = np.vstack([dp @ uw_d, uw])
-        return a, b, c, d
+        return _closed_loop(self.plant, self.controller)
 
     def steady_state(self, inputs) -> np.ndarray:
         """(y, u) at rest under constant (r, d, n): C (I - A)^-1 B w + D w; requires a stable loop."""
@@ -184,10 +189,9 @@ def sampled_loop(plant, controller, *, rate_hz: float = 1000.0) -> SampledLoop:
     if abs(1.0 + float(d[0, 0] * kd[0, 0])) <= 1e-12 * max(1.0, abs(float(d[0, 0] * kd[0, 0]))):
         raise InvalidArgumentError("controller", f"D = {float(kd[0, 0]):.6g} with the plant's D = {float(d[0, 0]):.6g}",
                                    "a well-posed sampled loop (1 + Dp Dc != 0)")
-    loop = SampledLoop(rate_hz=rate_hz, plant=(a, b, c, d), controller=(ka, kb, kc, kd), poles=np.zeros(0))
-    acl = loop.closed_loop()[0]
-    object.__setattr__(loop, "poles", np.linalg.eigvals(acl) if acl.size else np.zeros(0))
-    return loop
+    acl = _closed_loop((a, b, c, d), (ka, kb, kc, kd))[0]
+    return SampledLoop(rate_hz=rate_hz, plant=(a, b, c, d), controller=(ka, kb, kc, kd),
+                       poles=np.linalg.eigvals(acl) if acl.size else np.zeros(0))
 
 
 @dataclass(frozen=True, eq=False)

@@ -56,10 +56,11 @@ def register(subparsers) -> None:
     parser.add_argument("--u-max", type=positive_float, default=None, metavar="U",
                         help="plant loop: saturation |u| <= U of the control signal (default none)")
     parser.add_argument("--inertia", type=positive_float, default=None, metavar="I",
-                        help="joint: true inertia in kg m^2 (default: the scenario's, else 0.71)")
+                        help="joint: true inertia in kg m^2 (default: the scenario's, else a joint design's I_hat, "
+                             "else 0.71)")
     parser.add_argument("--inertia-est", type=positive_float, default=None, metavar="I_HAT",
                         help="joint: inertia estimate the controller is designed for (default: the scenario's, "
-                             "else 0.71)")
+                             "else a joint design's, else 0.71)")
     parser.add_argument("--scenario", default=None, metavar="NAME",
                         help="joint: a Section 5 scenario: nominal, overestimated, overestimated-swapped, "
                              "underestimated")
@@ -136,9 +137,9 @@ def _run_joint(args, design) -> dict:
     if args.trajectory is None:
         args.trajectory = "experiment"
     scenario = get_scenario(args.scenario) if args.scenario is not None else None
-    inertia = args.inertia if args.inertia is not None else scenario.inertia if scenario else _DEFAULT_INERTIA
-    inertia_est = (args.inertia_est if args.inertia_est is not None else
-                   scenario.inertia_est if scenario else _DEFAULT_INERTIA)
+    own = design.inertia_est if design is not None and design.inertia_est is not None else _DEFAULT_INERTIA
+    inertia = args.inertia if args.inertia is not None else scenario.inertia if scenario else own
+    inertia_est = args.inertia_est if args.inertia_est is not None else scenario.inertia_est if scenario else own
     if design is not None and design.inertia_est is None:
         warnings.warn(f"design {design.name} was designed for G = {_plant_text(design.plant)}, run here on the "
                       f"joint 1/(I s^2) with I = {inertia:g} (--joint)", UserWarning, stacklevel=2)

@@ -109,6 +109,8 @@ def test_design_save_then_analyze(capsys, tmp_path):
     assert out["plant"]["den"] == [0.5, 0.0, 0.0]
     assert json.loads(path.read_text())["gamma"] == pytest.approx(3 / 15**2, rel=1e-7)   # gamma* of Eq. 21
     assert out["phase_margin_deg"] == pytest.approx(math.degrees(math.atan(4 / 3)), rel=1e-9)   # Sec. 4
+    run = _json(capsys, "simulate", "--controller-file", str(path), "--duration", "0.5", "--actuator", "ideal")
+    assert run["plant"] == "joint" and run["inertia"] == 0.5 and run["inertia_est"] == 0.5  # its own joint
 
 
 @pytest.mark.parametrize("argv, flag", [
