@@ -9,7 +9,8 @@ controller's own I_hat, the exact worst case over the range with the inertia
 where it occurs (:mod:`hinfdesign.robust.robustness`), the exact set of stable
 inertia ratios, and, unless ``--no-simulate``, the RMS tracking error of the
 simulated joint (:mod:`studies.sweeps.nonlinear`, experiment-like trajectory)
-at a few inertias across the range.
+at a few inertias across the range. :func:`save_robust_design` keeps the design as a design file
+(:func:`studies.design_file.save_controller`), certified on the paper's problem at its own I_hat.
 """
 
 from __future__ import annotations

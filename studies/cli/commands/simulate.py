@@ -223,12 +223,12 @@ def _run_plant(args, design) -> dict:
     from studies.simulation.plant_loop import sampled_loop, simulate_plant
     from studies.simulation.step_metrics import loop_step_metrics, sampled_step_metrics
 
-    _refuse(args, _JOINT_ONLY + ("coulomb", "viscous"), "with the joint (--joint)")
-    if args.actuator != "hydraulic" or args.allocation != "two-norm" or args.preload or args.rate_limit \
-            or args.velocity_filter is not None:
-        raise InvalidArgumentError("--actuator", args.actuator, "left at its default on a SISO plant (actuator, "
-                                   "allocation, preload, rate limit and velocity filter are the joint's; "
-                                   "saturate with --u-max)")
+    _refuse(args, _JOINT_ONLY + ("coulomb", "viscous", "preload", "rate_limit", "velocity_filter"),
+            "with the joint (--joint; on a plant, saturate with --u-max)")
+    for flag, value, default in (("--actuator", args.actuator, "hydraulic"), ("--allocation", args.allocation,
+                                                                              "two-norm")):
+        if value != default:
+            raise InvalidArgumentError(flag, value, f"left at {default!r} on a SISO plant (the joint's)")
     plant = parse_tf(args.plant, name="--plant") if args.plant is not None else design.plant
     if design is not None:
         controller, name, designed_for = design.controller, f"design {design.name}", design.plant
