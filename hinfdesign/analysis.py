@@ -30,7 +30,7 @@ from hinfdesign.paper.controllers import JointController
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.numerics.polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts,
                                              scale_polynomial, scaled, tf_coefficients, trim)
-from hinfdesign.validation import require_finite_array, require_positive
+from hinfdesign.validation import require_finite_array, require_instance, require_positive
 
 __all__ = [
     "LoopAnalysis",
@@ -198,7 +198,7 @@ def closed_loop_polynomial(controller, inertia: float) -> tuple[np.ndarray, np.n
     return trim(np.polyadd(p, num_c)), p, num_c
 
 
-def stable_inertia_intervals(feedback, inertia_unit: float = 1.0) -> tuple[tuple[float, float], ...]:
+def stable_inertia_intervals(feedback, *, inertia_unit: float = 1.0) -> tuple[tuple[float, float], ...]:
     """Exact intervals of I / ``inertia_unit`` in (0, inf) for which the loop C/(I s^2) is stable.
 
     With I = rho I_u (I_u = ``inertia_unit``) the characteristic polynomial is
@@ -236,7 +236,7 @@ def stable_inertia_ratios(controller: JointController) -> tuple[tuple[float, flo
     tuple of (float, float)
         :func:`stable_inertia_intervals` in units of I_hat.
     """
-    return stable_inertia_intervals(controller, controller.inertia_est)
+    return stable_inertia_intervals(controller, inertia_unit=controller.inertia_est)
 
 
 def phase_margin(num_l, den_l) -> tuple[float, float]:
@@ -372,6 +372,7 @@ def analyze_loop(controller: JointController, *, inertia: float | None = None) -
         the peaks of |S| and |T| certified by :func:`hinfdesign.numerics.norms.hinf_norm`,
         the closed-loop poles and the exact stable set of inertia ratios.
     """
+    require_instance("controller", controller, JointController, "a JointController (paper_controller(...))")
     inertia = controller.inertia_est if inertia is None else require_positive("inertia", inertia)
     _, p, q = closed_loop_polynomial(controller, inertia)
     return LoopAnalysis(controller=controller.name, inertia=inertia, inertia_est=controller.inertia_est,

@@ -21,7 +21,22 @@ __all__ = [
     "require_finite_array",
     "require_choice",
     "require_continuous_time",
+    "require_order",
+    "require_count",
+    "require_instance",
+    "MAX_SYSTEM_ORDER",
+    "MAX_CONTROLLER_ORDER",
 ]
+
+#: Highest order of a plant or weight given as a transfer function. Synthesis and analysis work on polynomial
+#: coefficients, and a root of multiplicity m of a polynomial with double-precision coefficients is determined only
+#: to about eps^(1/m) (Wilkinson 1963, Ch. 2): at order 20, 16 % for a 20-fold root such as 1/(s + 1)^20, which no
+#: certificate can rest on.
+MAX_SYSTEM_ORDER = 20
+#: Highest order of a controller given as a state space (a design file's A, B, C, D): a full-order Youla design on
+#: a problem of plant and weights at MAX_SYSTEM_ORDER with the largest basis stays below it, and the certificate's
+#: Hamiltonian (twice the closed loop's order) is still a dense eigenvalue problem of a few hundred.
+MAX_CONTROLLER_ORDER = 200
 
 
 def require_finite(name: str, value: object) -> float:
@@ -32,7 +47,7 @@ def require_finite(name: str, value: object) -> float:
     name : str
         The argument's name, for the error message.
     value : object
-        The argument (bools are refused).
+        The argument (bools are refused; a 0-d numpy array is its number).
 
     Returns
     -------
@@ -43,7 +58,7 @@ def require_finite(name: str, value: object) -> float:
     InvalidArgumentError
         If ``value`` is not a finite real number.
     """
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+    if not _is_real(value):
         raise InvalidArgumentError(name, value, "a finite real number")
     out = float(value)
     if not math.isfinite(out):
@@ -173,6 +188,9 @@ def require_choice(name: str, value: object, choices: tuple[str, ...] | list[str
 
 
 def _is_real(value: object) -> bool:
+    """A real number (not a bool), also as a 0-d numpy array of integer or float dtype."""
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
     return not isinstance(value, bool) and isinstance(value, (Real, np.floating, np.integer))
 
 
@@ -199,3 +217,54 @@ def require_continuous_time(name: str, system: object) -> object:
     if dt not in (0, None) and dt is not False:
         raise InvalidArgumentError(name, f"a discrete-time system (dt={dt})", "a continuous-time system (dt = 0)")
     return system
+
+
+def require_order(name: str, order: object, maximum: int, *, what: str = "system") -> int:
+    """``order`` as an int, if it is an integer in [0, ``maximum``].
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    order : int
+        The order of the system the argument gives (its denominator degree or state count).
+    maximum : int
+        :data:`MAX_SYSTEM_ORDER` or :data:`MAX_CONTROLLER_ORDER`, stated in the message.
+    what : str, optional
+        What has the order ("plant", "controller"), for the message.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If the order is above ``maximum``; the value shown is the order.
+    """
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 0:
+        raise InvalidArgumentError(name, order, f"a {what} order (an integer >= 0)")
+    if order > maximum:
+        raise InvalidArgumentError(name, f"order {int(order)}", f"a {what} of order at most {maximum} "
+                                                                f"(the highest the numerics resolve)")
+    return int(order)
+
+
+def require_count(name: str, value: object, *, minimum: int = 1) -> int:
+    """``value`` as an int, if it is an integer (not a bool) >= ``minimum``.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For a bool, a float, any other type, or an integer below ``minimum``.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise InvalidArgumentError(name, value, f"an integer >= {minimum}")
+    return int(value)
+
+
+def require_instance(name: str, value: object, kind: type | tuple[type, ...], allowed: str) -> object:
+    """``value``, if it is an instance of ``kind``; else an error naming ``name`` with ``allowed``.
+
+    For the objects a public function takes (a problem, a controller), so that a wrong type is
+    refused by the argument's name instead of failing on a missing attribute later.
+    """
+    if not isinstance(value, kind):
+        raise InvalidArgumentError(name, value, f"{allowed} (got {type(value).__name__})")
+    return value
