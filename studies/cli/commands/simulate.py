@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import warnings
 
-from studies.cli.arguments import add_json_flag, finite_float, flags, output_directory, positive_float
+from studies.cli.arguments import add_json_flag, flags, output_directory, positive_float
 from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 from studies.cli.help import examples
 
@@ -219,6 +219,7 @@ def _run_plant(args, design) -> dict:
     from hinfdesign.numerics.polynomials import tf_coefficients
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.plant_loop import analyze_plant_loop
+    from hinfdesign.synthesis.sampled import fastest_pole
     from hinfdesign.synthesis.tf_expression import parse_tf
 
     from studies.simulation.plant_loop import sampled_loop, simulate_plant
@@ -258,7 +259,7 @@ def _run_plant(args, design) -> dict:
                "continuous_loop_stable": analysis.stable,
                "sampled_loop": {"rate_hz": loop.rate_hz, "stable": loop.stable,
                                 "spectral_radius": loop.spectral_radius,
-                                "controller_fastest_pole_rad_s": _fastest_pole(controller),
+                                "controller_fastest_pole_rad_s": fastest_pole(controller),
                                 "nyquist_rad_s": math.pi * loop.rate_hz},
                "u_max": args.u_max, "noise": args.noise, "disturbance": args.disturbance,
                "rms_error": float(result.rms_error()[0]),
@@ -292,15 +293,6 @@ def _same_plant(a, b) -> bool:
     (na, da), (nb, db) = tf_coefficients(a), tf_coefficients(b)
     return na.size == nb.size and da.size == db.size and \
         np.allclose(na / da[0], nb / db[0], rtol=1e-9, atol=0.0) and np.allclose(da / da[0], db / db[0], rtol=1e-9)
-
-
-def _fastest_pole(controller) -> float:
-    import numpy as np
-
-    from hinfdesign.numerics.polynomials import tf_coefficients
-
-    poles = np.roots(tf_coefficients(controller)[1])
-    return float(np.max(np.abs(poles))) if poles.size else 0.0
 
 
 def _finite_max(values):

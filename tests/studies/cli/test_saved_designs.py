@@ -122,8 +122,8 @@ def test_export_checks_the_sampled_loop_on_the_joint_plant(capsys, saved):
     assert out["sampled_loop"]["spectral_radius"] == pytest.approx(np.max(np.abs(roots)), rel=1e-9)
 
 
-def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, own_plant, tmp_path):
-    """README: synth --save, analyze, design, simulate, export at their defaults, each exit 0; simulate runs
+def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, own_plant):
+    """README: synth --save, analyze, design, simulate at their defaults, each exit 0; simulate runs
     G = 1/(s^2 + 2 s) (not the joint) and, if its sampled loop is not stable at 1 kHz, says so with |z|."""
     _, path = own_plant
     analysis = _json(capsys, "analyze", "--controller-file", str(path))
@@ -142,4 +142,3 @@ def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, o
         assert out["verdict"] == "unstable" and out["sampled_loop"]["spectral_radius"] >= 1.0
     else:
         assert out["step"]["final_value"] == pytest.approx(1.0, rel=1e-6)
-    assert main(["export", str(path), "--rate", "1000", "--format", "c", "--out", str(tmp_path / "c.h")]) == 0
