@@ -18,7 +18,7 @@ SIMULATION_FLAGS = {
 
 def add_simulation_arguments(parser, *, single: bool = True,
                              trajectories: tuple[str, ...] = ("step", "quintic", "sine", "experiment", "csv"),
-                             default_trajectory: str | None = "experiment") -> None:
+                             default_trajectory: str | None = "experiment", default_rate: float | None = 1000.0) -> None:
     """Options shared by simulate, sweep --simulate and montecarlo (``simulate`` adds the ramp of a plant loop)."""
     parser.add_argument("--trajectory", choices=trajectories, default=default_trajectory,
                         help="reference motion (default: the experiment-like motion on the joint, "
@@ -38,7 +38,9 @@ def add_simulation_arguments(parser, *, single: bool = True,
                         help="actuator force rate limit")
     parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
                         help="simulated time (default: the trajectory's)")
-    parser.add_argument("--rate", type=positive_float, default=1000.0, metavar="HZ", help="controller sample rate")
+    parser.add_argument("--rate", type=positive_float, default=default_rate, metavar="HZ",
+                        help="controller sample rate" + ("" if default_rate else " (default: a design file's rate, "
+                                                                              "else 1000)"))
     parser.add_argument("--velocity-filter", type=positive_float, default=None, metavar="HZ",
                         help="bandwidth of the filtered differentiator (default min(100, rate/10))")
     if single:

@@ -25,6 +25,7 @@ from studies.cli.help import examples
 __all__ = ["register", "run", "text"]
 
 _DEFAULT_INERTIA = 0.71
+_DEFAULT_RATE_HZ = 1000.0
 #: The default duration of a plant loop's step: this many settling times of the continuous loop ...
 _SETTLING_TIMES = 3.0
 #: ... within these bounds (s) and at most this many samples.
@@ -65,7 +66,7 @@ def register(subparsers) -> None:
                         help="joint: a Section 5 scenario: nominal, overestimated, overestimated-swapped, "
                              "underestimated")
     add_simulation_arguments(parser, trajectories=("step", "ramp", "quintic", "sine", "experiment", "csv"),
-                             default_trajectory=None)
+                             default_trajectory=None, default_rate=None)
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="write timeseries.csv and timeseries.png here")
     add_json_flag(parser)
@@ -83,6 +84,8 @@ def run(args) -> dict:
             from studies.design_file import load_design
 
             design = load_design(args.controller_file)
+        if args.rate is None:  # the rate the design was made for, else the simulator's 1 kHz
+            args.rate = float((design.record.get("rate_hz") if design is not None else None) or _DEFAULT_RATE_HZ)
         if args.joint and args.plant is not None:
             from hinfdesign.errors import InvalidArgumentError
 

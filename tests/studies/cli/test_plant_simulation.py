@@ -138,3 +138,14 @@ def test_csv_reference_is_the_tabulated_signal(capsys, lead_design, tmp_path):
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
     last = [float(v) for v in rows[-1].split(",")]
     assert out["duration_s"] == 30.0 and last[1] == 0.5 and last[2] == pytest.approx(0.5, rel=1e-6)
+
+
+def test_a_design_made_for_a_rate_runs_at_it(capsys, lead_design, tmp_path):
+    record = json.loads(lead_design.read_text())
+    record["rate_hz"] = 2000.0
+    path = tmp_path / "at2k.json"
+    path.write_text(json.dumps(record))
+    out = _json(capsys, "simulate", "--controller-file", str(path), "--duration", "0.5")
+    assert out["rate_hz"] == 2000.0 and out["samples"] == 1000
+    assert _json(capsys, "simulate", "--controller-file", str(path), "--duration", "0.5", "--rate", "500")[
+        "samples"] == 250
