@@ -99,6 +99,24 @@ def _balanced(a, b, c):
     return a * scale[None, :] / scale[:, None], b / scale[:, None], c * scale[None, :]
 
 
+def _closed_loop(plant, controller):
+    """(A, B, C, D) from (r, d, n) to (y, u) of the discrete plant and controller (module docstring)."""
+    ap, bp, cp, dp = plant
+    ac, bc, cc, dc = controller
+    npl, nc = ap.shape[0], ac.shape[0]
+    delta = 1.0 + float(dp[0, 0] * dc[0, 0])
+    ex = -np.hstack([cp, dp[0, 0] * cc]) / delta          # e = ex x + ew (r, d, n)
+    ew = np.array([[1.0, -dp[0, 0], -1.0]]) / delta
+    ux = np.hstack([np.zeros((1, npl)), cc]) + dc[0, 0] * ex  # u = ux x + uw w
+    uw = dc[0, 0] * ew
+    uw_d = uw + np.array([[0.0, 1.0, 0.0]])                  # the plant's input u + d
+    a = np.block([[ap, np.zeros((npl, nc))], [np.zeros((nc, npl)), ac]]) + np.vstack([bp @ ux, bc @ ex])
+    b = np.vstack([bp @ uw_d, bc @ ew])
+    c = np.vstack([np.hstack([cp, np.zeros((1, nc))]) + dp @ ux, ux])
+    d = np.vstack([dp @ uw_d, uw])
+    return a, b, c, d
+
+
 @dataclass(frozen=True, eq=False)
 class SampledLoop:
     """The discretised plant and controller at ``rate_hz`` and the linear loop's poles (module docstring).
@@ -128,20 +146,7 @@ class SampledLoop:
 
     def closed_loop(self):
         """(A, B, C, D) of the linear loop from (r, d, n) to (y, u) (module docstring)."""
-        ap, bp, cp, dp = self.plant
-        ac, bc, cc, dc = self.controller
-        npl, nc = ap.shape[0], ac.shape[0]
-        delta = 1.0 + float(dp[0, 0] * dc[0, 0])
-        ex = -np.hstack([cp, dp[0, 0] * cc]) / delta          # e = ex x + ew (r, d, n)
-        ew = np.array([[1.0, -dp[0, 0], -1.0]]) / delta
-        ux = np.hstack([np.zeros((1, npl)), cc]) + dc[0, 0] * ex  # u = ux x + uw w
-        uw = dc[0, 0] * ew
-        uw_d = uw + np.array([[0.0, 1.0, 0.0]])                  # the plant's input u + d
-        a = np.block([[ap, np.zeros((npl, nc))], [np.zeros((nc, npl)), ac]]) + np.vstack([bp @ ux, bc @ ex])
-        b = np.vstack([bp @ uw_d, bc @ ew])
-        c = np.vstack([np.hstack([cp, np.zeros((1, nc))]) + dp @ ux, ux])
-        d = np.vstack([dp @ uw_d, uw])
-        return a, b, c, d
+        return _closed_loop(self.plant, self.controller)
 
     def steady_state(self, inputs) -> np.ndarray:
         """(y, u) at rest under constant (r, d, n): C (I - A)^-1 B w + D w; requires a stable loop."""
@@ -184,10 +189,9 @@ def sampled_loop(plant, controller, *, rate_hz: float = 1000.0) -> SampledLoop:
     if abs(1.0 + float(d[0, 0] * kd[0, 0])) <= 1e-12 * max(1.0, abs(float(d[0, 0] * kd[0, 0]))):
         raise InvalidArgumentError("controller", f"D = {float(kd[0, 0]):.6g} with the plant's D = {float(d[0, 0]):.6g}",
                                    "a well-posed sampled loop (1 + Dp Dc != 0)")
-    loop = SampledLoop(rate_hz=rate_hz, plant=(a, b, c, d), controller=(ka, kb, kc, kd), poles=np.zeros(0))
-    acl = loop.closed_loop()[0]
-    object.__setattr__(loop, "poles", np.linalg.eigvals(acl) if acl.size else np.zeros(0))
-    return loop
+    acl = _closed_loop((a, b, c, d), (ka, kb, kc, kd))[0]
+    return SampledLoop(rate_hz=rate_hz, plant=(a, b, c, d), controller=(ka, kb, kc, kd),
+                       poles=np.linalg.eigvals(acl) if acl.size else np.zeros(0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -287,39 +291,50 @@ def simulate_plant(plant, controller, trajectory, *, duration: float, rate_hz: f
 
 
 def _time_loop(loop: SampledLoop, ref, meas, disturbance, limit):
-    """The per-sample recursion of the module docstring over a batch of runs; a diverged run is frozen."""
+    """The per-sample recursion of the module docstring over a batch of runs, on the joint state x = (xp, xc).
+
+    A diverged run is frozen at zero state and its samples from then on are NaN.
+    """
     ap, bp, cp, dp = loop.plant
     ac, bc, cc, dc = loop.controller
+    npl, nc = ap.shape[0], ac.shape[0]
     steps, runs = meas.shape
-    apt, bpr, cpc, act, bcr, ccc = ap.T, bp[:, 0], cp[0], ac.T, bc[:, 0], cc[0]
     dpv, dcv = float(dp[0, 0]), float(dc[0, 0])
     delta = 1.0 + dpv * dcv
-    xp, xc = np.zeros((runs, ap.shape[0])), np.zeros((runs, ac.shape[0]))
-    y, u, e = (np.full((runs, steps), np.nan) for _ in range(3))
+    free_y = np.concatenate([cp[0], dpv * cc[0]])        # y with the error's share left out, less Dp d
+    from_u = np.concatenate([np.zeros(npl), cc[0]])      # u = from_u x + Dc e
+    to_y = np.concatenate([cp[0], np.zeros(nc)])         # y = to_y x + Dp (u + d)
+    transition = np.block([[ap, np.zeros((npl, nc))], [np.zeros((nc, npl)), ac]]).T
+    by_error = np.concatenate([np.zeros(npl), bc[:, 0]])
+    by_input = np.concatenate([bp[:, 0], np.zeros(nc)])
+    x = np.zeros((runs, npl + nc))
+    y, u, e = (np.empty((runs, steps)) for _ in range(3))
     sat = np.zeros(runs)
     div = np.full(runs, math.inf)
     threshold = DIVERGENCE_FACTOR * (1.0 + float(np.max(np.abs(ref))))
     alive = np.ones(runs, dtype=bool)
+    dpd = dpv * disturbance
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(steps):
-            free = xp @ cpc + dpv * (xc @ ccc + disturbance)          # y without the error's share
-            e_k = (ref[k] - meas[k] - free) / delta                   # the algebraic loop, solved
-            u_cmd = xc @ ccc + dcv * e_k
+            e_k = (ref[k] - meas[k] - x @ free_y - dpd) / delta   # the algebraic loop, solved
+            u_cmd = x @ from_u + dcv * e_k
             u_k = np.clip(u_cmd, -limit, limit)
-            clipped = u_k != u_cmd
-            y_k = xp @ cpc + dpv * (u_k + disturbance)
-            if dpv and clipped.any():
-                e_k = np.where(clipped, ref[k] - meas[k] - y_k, e_k)
-            sat += clipped
-            y[:, k], u[:, k], e[:, k] = np.where(alive, y_k, np.nan), np.where(alive, u_k, np.nan), \
-                np.where(alive, e_k, np.nan)
-            bad = alive & ~(np.abs(y_k) <= threshold)
-            if bad.any():
+            y_k = x @ to_y + dpv * (u_k + disturbance)
+            if limit < math.inf:
+                clipped = u_k != u_cmd
+                sat += clipped
+                if dpv and clipped.any():  # the held saturated u is what the sample measures
+                    e_k = np.where(clipped, ref[k] - meas[k] - y_k, e_k)
+            y[:, k], u[:, k], e[:, k] = y_k, u_k, e_k
+            if not np.max(np.abs(y_k)) <= threshold:
+                bad = alive & ~(np.abs(y_k) <= threshold)
                 div[bad] = k / loop.rate_hz
                 alive &= ~bad
+                x[~alive] = 0.0
                 if not alive.any():
                     break
-                xp, xc = np.where(alive[:, None], xp, 0.0), np.where(alive[:, None], xc, 0.0)
-            xc = xc @ act + e_k[:, None] * bcr
-            xp = xp @ apt + (u_k + disturbance)[:, None] * bpr
+            x = x @ transition + e_k[:, None] * by_error + (u_k + disturbance)[:, None] * by_input
+    frozen = np.arange(steps)[None, :] >= np.round(div * loop.rate_hz)[:, None]
+    for signal in (y, u, e):
+        signal[frozen] = np.nan
     return y, u, e, sat, div

@@ -18,13 +18,14 @@ from __future__ import annotations
 import math
 import warnings
 
-from studies.cli.arguments import add_json_flag, finite_float, flags, output_directory, positive_float
+from studies.cli.arguments import add_json_flag, flags, output_directory, positive_float
 from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text"]
 
 _DEFAULT_INERTIA = 0.71
+_DEFAULT_RATE_HZ = 1000.0
 #: The default duration of a plant loop's step: this many settling times of the continuous loop ...
 _SETTLING_TIMES = 3.0
 #: ... within these bounds (s) and at most this many samples.
@@ -40,8 +41,8 @@ def register(subparsers) -> None:
                     "with the Tustin controller at --rate, actuator saturation (--u-max), measurement noise and "
                     "an input disturbance; a step reference gives rise time, settling time, overshoot and peak "
                     "control. The paper's controllers, designs for the joint and --joint run the nonlinear joint "
-                    "(two hydraulic actuators with force loops, allocation, sensors, friction). The verdict is "
-                    "the sampled loop's closed-loop poles'. --out DIR writes the time series (CSV) and a plot.",
+                    "(two hydraulic actuators with force loops, allocation, sensors, friction). The verdict comes from "
+                    "the sampled loop's closed-loop poles. --out DIR writes the time series (CSV) and a plot.",
         epilog=examples("jointdesign simulate --controller-file design.json --out run/",
                         'jointdesign simulate --controller-file design.json --plant "1/(s*(s+2.5))" --u-max 20',
                         "jointdesign simulate --controller pid --scenario overestimated",
@@ -56,15 +57,16 @@ def register(subparsers) -> None:
     parser.add_argument("--u-max", type=positive_float, default=None, metavar="U",
                         help="plant loop: saturation |u| <= U of the control signal (default none)")
     parser.add_argument("--inertia", type=positive_float, default=None, metavar="I",
-                        help="joint: true inertia in kg m^2 (default: the scenario's, else 0.71)")
+                        help="joint: true inertia in kg m^2 (default: the scenario's, else a joint design's I_hat, "
+                             "else 0.71)")
     parser.add_argument("--inertia-est", type=positive_float, default=None, metavar="I_HAT",
                         help="joint: inertia estimate the controller is designed for (default: the scenario's, "
-                             "else 0.71)")
+                             "else a joint design's, else 0.71)")
     parser.add_argument("--scenario", default=None, metavar="NAME",
                         help="joint: a Section 5 scenario: nominal, overestimated, overestimated-swapped, "
                              "underestimated")
     add_simulation_arguments(parser, trajectories=("step", "ramp", "quintic", "sine", "experiment", "csv"),
-                             default_trajectory=None)
+                             default_trajectory=None, default_rate=None)
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="write timeseries.csv and timeseries.png here")
     add_json_flag(parser)
@@ -82,6 +84,8 @@ def run(args) -> dict:
             from studies.design_file import load_design
 
             design = load_design(args.controller_file)
+        if args.rate is None:  # the rate the design was made for, else the simulator's 1 kHz
+            args.rate = float((design.record.get("rate_hz") if design is not None else None) or _DEFAULT_RATE_HZ)
         if args.joint and args.plant is not None:
             from hinfdesign.errors import InvalidArgumentError
 
@@ -137,9 +141,9 @@ def _run_joint(args, design) -> dict:
     if args.trajectory is None:
         args.trajectory = "experiment"
     scenario = get_scenario(args.scenario) if args.scenario is not None else None
-    inertia = args.inertia if args.inertia is not None else scenario.inertia if scenario else _DEFAULT_INERTIA
-    inertia_est = (args.inertia_est if args.inertia_est is not None else
-                   scenario.inertia_est if scenario else _DEFAULT_INERTIA)
+    own = design.inertia_est if design is not None and design.inertia_est is not None else _DEFAULT_INERTIA
+    inertia = args.inertia if args.inertia is not None else scenario.inertia if scenario else own
+    inertia_est = args.inertia_est if args.inertia_est is not None else scenario.inertia_est if scenario else own
     if design is not None and design.inertia_est is None:
         warnings.warn(f"design {design.name} was designed for G = {_plant_text(design.plant)}, run here on the "
                       f"joint 1/(I s^2) with I = {inertia:g} (--joint)", UserWarning, stacklevel=2)
@@ -218,17 +222,18 @@ def _run_plant(args, design) -> dict:
     from hinfdesign.numerics.polynomials import tf_coefficients
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.plant_loop import analyze_plant_loop
+    from hinfdesign.synthesis.sampled import fastest_pole
     from hinfdesign.synthesis.tf_expression import parse_tf
 
     from studies.simulation.plant_loop import sampled_loop, simulate_plant
     from studies.simulation.step_metrics import loop_step_metrics, sampled_step_metrics
 
-    _refuse(args, _JOINT_ONLY + ("coulomb", "viscous"), "with the joint (--joint)")
-    if args.actuator != "hydraulic" or args.allocation != "two-norm" or args.preload or args.rate_limit \
-            or args.velocity_filter is not None:
-        raise InvalidArgumentError("--actuator", args.actuator, "left at its default on a SISO plant (actuator, "
-                                   "allocation, preload, rate limit and velocity filter are the joint's; "
-                                   "saturate with --u-max)")
+    _refuse(args, _JOINT_ONLY + ("coulomb", "viscous", "preload", "rate_limit", "velocity_filter"),
+            "with the joint (--joint; on a plant, saturate with --u-max)")
+    for flag, value, default in (("--actuator", args.actuator, "hydraulic"), ("--allocation", args.allocation,
+                                                                              "two-norm")):
+        if value != default:
+            raise InvalidArgumentError(flag, value, f"left at {default!r} on a SISO plant (the joint's)")
     plant = parse_tf(args.plant, name="--plant") if args.plant is not None else design.plant
     if design is not None:
         controller, name, designed_for = design.controller, f"design {design.name}", design.plant
@@ -257,7 +262,7 @@ def _run_plant(args, design) -> dict:
                "continuous_loop_stable": analysis.stable,
                "sampled_loop": {"rate_hz": loop.rate_hz, "stable": loop.stable,
                                 "spectral_radius": loop.spectral_radius,
-                                "controller_fastest_pole_rad_s": _fastest_pole(controller),
+                                "controller_fastest_pole_rad_s": fastest_pole(controller),
                                 "nyquist_rad_s": math.pi * loop.rate_hz},
                "u_max": args.u_max, "noise": args.noise, "disturbance": args.disturbance,
                "rms_error": float(result.rms_error()[0]),
@@ -291,15 +296,6 @@ def _same_plant(a, b) -> bool:
     (na, da), (nb, db) = tf_coefficients(a), tf_coefficients(b)
     return na.size == nb.size and da.size == db.size and \
         np.allclose(na / da[0], nb / db[0], rtol=1e-9, atol=0.0) and np.allclose(da / da[0], db / db[0], rtol=1e-9)
-
-
-def _fastest_pole(controller) -> float:
-    import numpy as np
-
-    from hinfdesign.numerics.polynomials import tf_coefficients
-
-    poles = np.roots(tf_coefficients(controller)[1])
-    return float(np.max(np.abs(poles))) if poles.size else 0.0
 
 
 def _finite_max(values):

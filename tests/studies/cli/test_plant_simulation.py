@@ -109,6 +109,8 @@ def test_design_save_then_analyze(capsys, tmp_path):
     assert out["plant"]["den"] == [0.5, 0.0, 0.0]
     assert json.loads(path.read_text())["gamma"] == pytest.approx(3 / 15**2, rel=1e-7)   # gamma* of Eq. 21
     assert out["phase_margin_deg"] == pytest.approx(math.degrees(math.atan(4 / 3)), rel=1e-9)   # Sec. 4
+    run = _json(capsys, "simulate", "--controller-file", str(path), "--duration", "0.5", "--actuator", "ideal")
+    assert run["plant"] == "joint" and run["inertia"] == 0.5 and run["inertia_est"] == 0.5  # its own joint
 
 
 @pytest.mark.parametrize("argv, flag", [
@@ -136,3 +138,14 @@ def test_csv_reference_is_the_tabulated_signal(capsys, lead_design, tmp_path):
     rows = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()
     last = [float(v) for v in rows[-1].split(",")]
     assert out["duration_s"] == 30.0 and last[1] == 0.5 and last[2] == pytest.approx(0.5, rel=1e-6)
+
+
+def test_a_design_made_for_a_rate_runs_at_it(capsys, lead_design, tmp_path):
+    record = json.loads(lead_design.read_text())
+    record["rate_hz"] = 2000.0
+    path = tmp_path / "at2k.json"
+    path.write_text(json.dumps(record))
+    out = _json(capsys, "simulate", "--controller-file", str(path), "--duration", "0.5")
+    assert out["rate_hz"] == 2000.0 and out["samples"] == 1000
+    assert _json(capsys, "simulate", "--controller-file", str(path), "--duration", "0.5", "--rate", "500")[
+        "samples"] == 250
