@@ -59,6 +59,9 @@ CONSISTENCY_RTOL = 1e-6
 EXTENDED_DIGITS = 40
 _MAX_ITERATIONS = 100
 _CHUNK = 256
+# Iterative-refinement steps of extended_resolvent: each gains -log10(eps cond) digits, so a condition number up
+# to 1e8 reaches EXTENDED_DIGITS in five; beyond, the full extended LU is used.
+_REFINEMENT_STEPS = 5
 # The seed grid: this many points per decade over the poles' range widened by _SEED_MARGIN_DECADES either way.
 _SEED_POINTS_PER_DECADE = 10
 _SEED_MARGIN_DECADES = 2.0
@@ -288,6 +291,46 @@ def hinf_norm(system, *, rtol: float = DEFAULT_RTOL, seed: GridPeak | None = Non
                            seed_value=start.gain, stable=True, consistent=False, arbitrated=True)
 
 
+def extended_resolvent(a: np.ndarray, b: np.ndarray) -> Callable:
+    """omega (mpmath number) -> x = (j omega I - A)^-1 b (b one column) as mpmath numbers, ``EXTENDED_DIGITS`` digits.
+
+    Iterative refinement (Wilkinson; Higham 2002, Ch. 12): the float64 LU solution is corrected by solves of
+    the residual b - (j omega I - A) x computed in extended precision, O(n^2) extended operations per step,
+    which converges to the extended-precision solution while eps times the condition number is below 1; when
+    the corrections stop shrinking, a full extended-precision LU solve (mpmath) is used instead.
+    """
+    import mpmath
+
+    n = a.shape[0]
+    with mpmath.workdps(EXTENDED_DIGITS):
+        a_mp = [[mpmath.mpf(float(v)) for v in row] for row in a]
+        b_mp = [mpmath.mpf(float(v)) for v in b[:, 0]]
+
+    def solve(omega):
+        with mpmath.workdps(EXTENDED_DIGITS):
+            w = float(omega)
+            lhs = 1j * w * np.eye(n) - a
+            x = [mpmath.mpc(complex(v)) for v in np.linalg.solve(lhs, b[:, 0].astype(complex))]
+            s = mpmath.mpc(0, omega)
+            tol = mpmath.mpf(10) ** (-EXTENDED_DIGITS + 2)
+            previous = mpmath.inf
+            for _ in range(_REFINEMENT_STEPS):
+                residual = [b_mp[i] - s * x[i] + mpmath.fsum(a_mp[i][j] * x[j] for j in range(n)) for i in range(n)]
+                dx = np.linalg.solve(lhs, np.array([complex(r) for r in residual]))
+                size = max(abs(v) for v in dx)
+                x = [x[i] + mpmath.mpc(complex(dx[i])) for i in range(n)]
+                scale = max(abs(v) for v in x) or 1
+                if size <= tol * scale:
+                    return x
+                if size >= previous / 2:
+                    break
+                previous = size
+            lhs_mp = s * mpmath.eye(n) - mpmath.matrix(a_mp)
+            exact = mpmath.lu_solve(lhs_mp, mpmath.matrix(b_mp))
+            return [exact[i] for i in range(n)]
+    return solve
+
+
 def _extended_realisation_gain(matrices) -> Callable:
     """omega -> sigma_max(C (j omega I - A)^-1 B + D) in ``EXTENDED_DIGITS``-digit arithmetic (column or row G)."""
     import mpmath
@@ -343,9 +386,10 @@ def extended_precision_peak(gain: Callable, candidates, *, float_gain: Callable 
                 at = search(w, extended)
                 value = extended(at)
             found = GridPeak(gain=value, frequency=at)
-            at_w = extended(w)
-            if at_w > found.gain:
-                found = GridPeak(gain=at_w, frequency=float(w))
+            if float_gain is None or float(float_gain(np.array([w]))[0]) > value:
+                at_w = extended(w)
+                if at_w > found.gain:
+                    found = GridPeak(gain=at_w, frequency=float(w))
         if found.gain > best.gain:
             best = found
     return best

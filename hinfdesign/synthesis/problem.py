@@ -286,21 +286,23 @@ def stacked_gain_extended(problem: MixedSensitivityProblem, controller):
 
     The formula of :func:`stacked_response`, every operation in
     :data:`~hinfdesign.numerics.norms.EXTENDED_DIGITS`-digit arithmetic (mpmath) on the exact float64
-    coefficients of G and W and the controller's state-space matrices (C(j w) = c (j w I - A)^-1 b + d by an
-    LU solve); omega = mpmath.inf gives the limit. For the certificate's arbitration
+    coefficients of G and W and the controller's state-space matrices (C(j w) = c (j w I - A)^-1 b + d,
+    :func:`~hinfdesign.numerics.norms.extended_resolvent`); omega = mpmath.inf gives the limit. For the certificate's arbitration
     (:mod:`hinfdesign.synthesis.result`).
     """
     import mpmath
 
-    from hinfdesign.numerics.norms import EXTENDED_DIGITS
+    from hinfdesign.numerics.norms import EXTENDED_DIGITS, extended_resolvent
 
     if isinstance(controller, control.TransferFunction):
         controller = control.ss(controller)
+    n = int(controller.nstates)
+    a, b, c, d = (np.atleast_2d(np.asarray(x, dtype=float)) for x in
+                  (controller.A, controller.B, controller.C, controller.D))
+    resolvent = extended_resolvent(a, b) if n else None
     with mpmath.workdps(EXTENDED_DIGITS):
-        n = int(controller.nstates)
-        d = mpmath.matrix(np.atleast_2d(np.asarray(controller.D, dtype=float)).tolist())
-        a, b, c = (mpmath.matrix(np.atleast_2d(np.asarray(x, dtype=float)).tolist()) if n else None
-                   for x in (controller.A, controller.B, controller.C))
+        c_mp = [mpmath.mpf(float(v)) for v in c[0]] if n else []
+        d_mp = mpmath.mpf(float(d[0, 0]))
         polys = {"g": tf_coefficients(problem.plant)}
         for name in ("w1", "w2", "w3"):
             if getattr(problem, name) is not None:
@@ -317,8 +319,10 @@ def stacked_gain_extended(problem: MixedSensitivityProblem, controller):
     def gain(omega):
         with mpmath.workdps(EXTENDED_DIGITS):
             s = mpmath.inf if omega == mpmath.inf else mpmath.mpc(0, omega)
-            k = d[0, 0] if (n == 0 or s == mpmath.inf) else \
-                (c * mpmath.lu_solve(s * mpmath.eye(n) - a, b))[0, 0] + d[0, 0]
+            if n == 0 or s == mpmath.inf:
+                k = d_mp
+            else:
+                k = mpmath.fsum(ci * xi for ci, xi in zip(c_mp, resolvent(omega))) + d_mp
             g = value("g", s)
             sens = 1 / (1 + g * k)
             maps = {"w1": sens, "w2": k * sens, "w3": g * k * sens}

@@ -41,15 +41,18 @@ Formulations, tried in turn:
    controller can run a copy of it; measuring its states leaves the optimum
    unchanged and keeps the copy out of the LMI's unknowns. Without it the
    optimal closed loop has near-uncontrollable, near-unobservable modes at the
-   W1 poles, and with |W1(0)| = 1e8 at a 1e-3 rad/s double pole Clarabel's
-   minimum stops at 4.8 times the optimum at every scale and realisation.
+   W1 poles (Sefton and Glover 1990), which an interior-point solver meets as
+   unbounded X, Y: its minimum then stops well above the optimum whenever
+   |W1(0)| is large (a near-integrator in W1).
 2. *Every stable weight balanced, nothing measured*, only while the best
    certified gamma differs from the smallest LMI minimum by more than
-   ``_FALLBACK_GAP`` relative: above it the reconstruction lost what the LMI
-   reached (an unstable plant with a W3 pole at 5000 rad/s and a W1 pole at
-   1e-3 rad/s), below it the LMI's minimum is inaccurate (the paper's problem
-   with W2 and W3 at epsilon = 1e-3: minimum 0.271, certified 0.253, against
-   0.2125 in this formulation).
+   ``_FALLBACK_GAP`` relative. The rule: the minimum is a lower bound of the
+   shifted problem and a certified gamma an upper bound of the exact one, so
+   a gap above it says the reconstruction lost what the LMI reached, and a
+   certified gamma below the minimum says the minimum itself is inaccurate;
+   either is a property of the realisation, which the second formulation
+   changes (companion forms of weights with widely spread poles have entries
+   spanning many decades; balanced ones do not).
 
 Frequency scales: the LMI's conditioning depends on the scale w_s of
 x = s/w_s much more than on the problem's omega0. The generalized plant is
@@ -71,9 +74,9 @@ omega0 (artefacts of a nearly singular I - X Y) are residualised
 (:mod:`hinfdesign.synthesis.parasitic`); the best one is returned with its
 certified gamma, never the solver's. If no candidate stabilises the exact
 loop, :class:`~hinfdesign.errors.SolverError` is raised with the LMI's status.
-On the paper's problem the singular D12 = 0 and the shifted double integrator
-leave only epsilon ~ 0.1 usable (:data:`DEFAULT_EPSILON`); the Youla method is
-the reference there.
+A problem with D12 = 0 (no W2) is a singular H-infinity problem whose optimum
+needs unbounded X, Y as epsilon -> 0, so epsilon is not taken small
+(:data:`DEFAULT_EPSILON`); the Youla method is the reference there.
 """
 
 from __future__ import annotations

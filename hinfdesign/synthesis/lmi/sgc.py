@@ -30,22 +30,20 @@ but any number of measurements (measured weight states are extra rows of C2,
    lambda_max(Y))) gives one more candidate;
    an accepted level lowers the upper end to the smaller of the level and its
    certified gamma, a failed one raises the lower end (``_BISECTION_STEPS``
-   solves at most). On S&P Example 2.11 (S/KS) the certified gamma ends
-   2.4e-5 above the reference.
+   solves at most). Each level's programs are compiled once (the level is a
+   cvxpy Parameter, DPP) and re-solved.
 
 Every candidate controller (explicit SGC formulas and fixed-Lyapunov LMI, for
 each coordinate system, and the bisection's) is returned; the caller certifies each on the exact
 problem and keeps the best.
 
-Why (measured on the paper's problem with W2 and W3, W1 = Eq. 20, W2 effort
-and W3 roll-off weights, omega0 = 202 rad/s, generalized plant of order 8):
-with A alone balanced, the companion realisations of W2 and W3 left C1
-entries from 2e-5 to 4e3 and Clarabel stopped with NumericalError at every
-epsilon (primal cost diverging). With the system matrix balanced, stage 1
-solves ("optimal", gamma = 0.2025 at epsilon = 0.01) but X, Y have
-eigenvalues from 1e-3 to 7e3 and stage 2 fails for every back-off; after one
-re-balancing (Sigma from 1 to 3e3) stage 1 reaches 0.2006 and stage 2 solves
-at a back-off of 5e-2.
+Why: the weights' companion realisations put entries spanning many decades
+into C1 (an effort weight at 1e-5, a roll-off weight at 1e3), and balancing A
+alone leaves them there, so the interior point diverges; balancing the whole
+system matrix brings B and C to the scale of A. The stage-1 X, Y then still
+spread over decades (their product's eigenvalues are the closed loop's
+Hankel-like singular values), which the conditioning solve cannot absorb;
+re-solving in coordinates where they are balanced equalises them.
 """
 
 from __future__ import annotations
@@ -62,19 +60,23 @@ from hinfdesign.synthesis.generalized_plant import GeneralizedPlant, StateSpaceM
 
 __all__ = ["SgcSolution", "solve_sgc", "system_balancing", "lyapunov_balancing"]
 
-# Strictness margin of the LMIs (normalised problem).
+# Strictness margin of the LMIs (normalised problem): ten times Clarabel's feasibility tolerance
+# (hinfdesign._convex.CLARABEL_TOLERANCE), so that a solution the solver calls feasible is strictly feasible.
 _MARGIN = 1e-8
-# Re-solves of stage 1 in coordinates where its X, Y are balanced: on the mixed case the first pass takes gamma
-# from 0.2025 to 0.2006 (epsilon = 0.01) and further passes change it by < 2e-4 relative, at ~0.15 s each.
+# Re-solves of stage 1 in coordinates where its X, Y are balanced: one pass brings the Sigma of a badly
+# scaled first solve to within the spread of the plant's own balancing; further passes start from an already
+# balanced pair, so they change little and cost a full solve each.
 _REBALANCE_PASSES = 1
-# Stage 2 failed at back-off 1e-2 and solved at 5e-2 on the mixed case.
+# A failed conditioning solve is retried at a back-off this many times larger, at most this many times: the
+# back-off bounds the gamma given away, so the retries stay below (1 + backoff) * 25 of the minimum.
 _BACKOFF_GROWTH = 5.0
 _BACKOFF_RETRIES = 2
-# An extra stage 2 at this fraction of the back-off gives one more candidate (explicit formulas): on one-block
-# problems with RHP zeros/poles the certified gamma follows the back-off (5.6e-3 above the optimum at 1e-2,
-# 5.7e-4 at 1e-3), while on the paper's problem 1e-3 certifies 0.18 above gamma* against 2e-2 at 1e-2.
+# An extra stage 2 at this fraction of the back-off gives one more candidate (explicit formulas): the certified
+# gamma of a well-conditioned reconstruction follows the back-off, that of an ill-conditioned one does not, and
+# only certification tells which, so both are offered.
 _FINE_BACKOFF_RATIO = 0.1
-# Level bisection (step 4): at most this many conditioning solves, down to this relative bracket.
+# Level bisection (step 4): at most this many conditioning solves, down to this relative bracket (a tenth of the
+# LMI's 1e-3 acceptance, well above Clarabel's tolerance).
 _BISECTION_STEPS = 8
 _BISECTION_RTOL = 1e-5
 

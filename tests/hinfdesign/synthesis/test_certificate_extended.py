@@ -30,21 +30,29 @@ GAMMA_STAR = (1.5 / 1.01) * (Z + P) / (P - Z)
 
 
 def _true_norm(controller) -> float:
-    """sup_w |W1 S(j w)| at 40 digits: dense grid, then a local maximisation around its largest points."""
+    """sup_w |W1 S(j w)| at 40 digits: dense grid, then a local maximisation around its largest points.
+
+    C(s) = D + sum_i (C r_i)(l_i B)/(s - lambda_i) from the eigendecomposition A = R diag(lambda) R^-1
+    computed by mpmath at 40 digits (l_i the rows of R^-1): exact partial fractions of the given realisation,
+    cheap to evaluate at many frequencies.
+    """
     with mpmath.workdps(40):
         a, b, c, d = (mpmath.matrix(np.atleast_2d(np.asarray(x, dtype=float)).tolist())
                       for x in (controller.A, controller.B, controller.C, controller.D))
         n = int(controller.nstates)
+        eigenvalues, right = mpmath.eig(a)
+        left = mpmath.inverse(right)
+        residues = [(c * right[:, i])[0, 0] * (left[i, :] * b)[0, 0] for i in range(n)]
         p = mpmath.mpf(P)
 
         def gain(log_w):
             s = mpmath.mpc(0, mpmath.exp(log_w))
-            k = (c * mpmath.lu_solve(s * mpmath.eye(n) - a, b))[0, 0] + d[0, 0] if n else d[0, 0]
+            k = d[0, 0] + mpmath.fsum(r / (s - lam) for r, lam in zip(residues, eigenvalues))
             g = (s - 1) / (s - p)
             w1 = (s / 2 + 1) / (s + mpmath.mpf(0.01))
             return abs(w1 / (1 + g * k))
 
-        grid = [mpmath.mpf(x) for x in np.linspace(math.log(1e-5), math.log(1e5), 400)]
+        grid = [mpmath.mpf(x) for x in np.linspace(math.log(1e-5), math.log(1e5), 2000)]
         values = [gain(x) for x in grid]
         best = max(values)
         for i in sorted(range(len(grid)), key=lambda j: -values[j])[:3]:
@@ -53,15 +61,15 @@ def _true_norm(controller) -> float:
                 x = mpmath.findroot(lambda t: mpmath.diff(gain, t), (lo + hi) / 2)
             except (ValueError, ZeroDivisionError):
                 continue
-            if lo <= x.real <= hi:
-                best = max(best, gain(x.real))
+            if lo <= mpmath.re(x) <= hi:
+                best = max(best, gain(mpmath.re(x)))
         return float(best)
 
 
-@pytest.mark.slow
 def test_reported_gamma_is_the_returned_controllers_true_norm():
+    # Youla on the problem's own basis (no Riccati or LMI start: the certificate is under test, not the starts)
     problem = mixed_sensitivity_problem(control.tf([1.0, -Z], [1.0, -P]), w1=control.tf([0.5, 1.0], [1.0, 0.01]))
-    result = synthesize(problem)
+    result = synthesize(problem, method="youla", warm_start="none")
     true_norm = _true_norm(result.controller)
     assert result.closed_loop_stable
     assert result.gamma == pytest.approx(true_norm, rel=1e-6)

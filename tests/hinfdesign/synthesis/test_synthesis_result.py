@@ -114,3 +114,20 @@ def test_importing_the_result_module_leaves_pickling_alone():
     import hinfdesign.synthesis.result as result_module
     importlib.reload(result_module)
     assert control.StateSpace not in copyreg.dispatch_table
+
+
+def test_a_result_names_its_method_and_repeats_from_its_options():
+    # The closed form of Eq. 22 on the paper's problem: gamma* = 3/omega_a^2 (hinfdesign.paper.analytic).
+    import pickle
+
+    from hinfdesign.synthesis.registry import METHODS, synthesize
+    from hinfdesign.solver_status import SYNTHESIS_STATUSES
+    problem = paper_problem(omega_a=15.0)
+    result = synthesize(problem, method="analytic")
+    assert result.method in METHODS and result.solver_status in SYNTHESIS_STATUSES
+    assert result.options == {} and result.outputs["b"] == pytest.approx(45.0)
+    again = synthesize(problem, method=result.method, **result.options)
+    assert again.gamma == pytest.approx(result.gamma, rel=1e-12) == pytest.approx(3.0 / 15.0**2, rel=FLAT_RTOL)
+    assert len(repr(result)) < 200 and len(repr(result.certificate)) < 200 and len(repr(problem)) < 200
+    copy = pickle.loads(pickle.dumps(result))
+    assert copy.gamma == result.gamma and np.array_equal(copy.controller.A, result.controller.A)

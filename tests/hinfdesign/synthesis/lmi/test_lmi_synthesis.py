@@ -14,8 +14,14 @@ def test_lmi_design_is_stable_and_never_below_the_bound():
     gamma_star = 3.0 / 15.0**2
     assert result.closed_loop_stable
     assert result.gamma >= gamma_star * (1 - 1e-12)
-    # measured on this problem: 2.0e-2 above gamma* (module docstring); fail if it degrades badly
+    # a D12 = 0 problem at epsilon = 0.1 (module docstring): within 10 % of gamma*
     assert result.gamma < 1.1 * gamma_star
+    # the options are exactly the keyword options of the call (the outputs are elsewhere)
+    from hinfdesign.synthesis.registry import METHODS
+    assert result.method in METHODS and result.variant == ""
+    assert result.options == {"epsilon": 0.1, "backoff": 0.01, "variable_bound": None, "reduction_rtol": 1e-4,
+                              "scales": None}
+    assert "solver_gamma_min" in result.outputs
 
 
 def test_generalized_plant_shifts_only_the_weight_poles():
