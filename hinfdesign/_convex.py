@@ -39,7 +39,11 @@ def small_matrix_threads():
 
 def single_threaded_blas(function):
     """Decorator: run ``function`` inside :func:`small_matrix_threads`, so that it is as fast called directly
-    as through :func:`hinfdesign.synthesize` (the limit sits where the small-matrix work is done)."""
+    as through :func:`hinfdesign.synthesize`.
+
+    For the public routines whose work is small dense algebra (each synthesis, the certificate), not for
+    the solves inside their loops: every entry costs the ~2 ms of threadpoolctl's library scan.
+    """
     @functools.wraps(function)
     def wrapper(*args, **kwargs):
         with small_matrix_threads():
@@ -47,7 +51,6 @@ def single_threaded_blas(function):
     return wrapper
 
 
-@single_threaded_blas
 def solve_with_clarabel(problem, *, what: str, max_iter: int = 400) -> str:
     """Solve the cvxpy ``problem`` with Clarabel at :data:`CLARABEL_TOLERANCE` and return its status.
 
@@ -92,7 +95,6 @@ class MaxNormSolution:
     status: str
 
 
-@single_threaded_blas
 def minimize_max_norm(p0, blocks, *, what: str, max_iter: int = 400,
                       tolerance: float = CLARABEL_TOLERANCE) -> MaxNormSolution:
     """min over z of max_k ||p0[k] + blocks[k] @ z||_2, straight to Clarabel's second-order cones.

@@ -260,7 +260,13 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
     gains = pointwise(omega)
     k = int(np.nanargmax(gains))
     seed = GridPeak(gain=float(gains[k]), frequency=float(omega[k]) / omega0)
-    extended = stacked_gain_extended(problem, controller)
+    built = []
+
+    def extended(omega):  # the extended-precision map, built (mpmath imported) only if an arbitration needs it
+        if not built:
+            built.append(stacked_gain_extended(problem, controller))
+        return built[0](omega)
+
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -521,7 +527,6 @@ def _performance_preserving_reduction(problem, controller, cert: Certificate, rt
     return best if best is not None else (_unreduced(controller), cert)
 
 
-@single_threaded_blas
 def finish_result(*, method: str, problem: MixedSensitivityProblem, controller, solver: str, solver_status: str,
                   solver_gamma: float, solve_seconds: float, options: dict, history=(), notes=(),
                   reduction_rtol: float = DEFAULT_REDUCTION_RTOL, certificate: Certificate | None = None,
