@@ -350,7 +350,8 @@ def lower_bound(problem) -> LowerBound:
     if exact:
         source += "; one-block problem, so this is the optimum"
     if precision != "float64":
-        source += f" [{'extended-precision Pick matrix' if precision == 'extended' else 'points nearly coincident: the largest single-point bound'}]"
+        source += (" [extended-precision Pick matrix]" if precision == "extended" else
+                   " [points nearly coincident: the largest single-point bound]")
     return LowerBound(value=float(value), source=source, exact=bool(exact), precision=precision)
 
 

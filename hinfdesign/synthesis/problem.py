@@ -95,7 +95,8 @@ class MixedSensitivityProblem:
 
     @functools.cached_property
     def default_factorization(self) -> CoprimeFactorization:
-        """The coprime factors with the default pole choice (:func:`~hinfdesign.numerics.coprime.coprime_factorization`)."""
+        """The coprime factors with the default pole choice (:func:`~hinfdesign.numerics.coprime.coprime_factorization`).
+        """
         return coprime_factorization(self.plant, omega0=self.omega0, axis_pole=self.bandwidth)
 
     @functools.cached_property
@@ -133,7 +134,8 @@ class MixedSensitivityProblem:
         return out
 
     def __repr__(self) -> str:
-        return f"MixedSensitivityProblem(label={self.label!r}, objectives={tuple(self.weights())}, omega0={self.omega0:.4g})"
+        return (f"MixedSensitivityProblem(label={self.label!r}, objectives={tuple(self.weights())}, "
+                f"omega0={self.omega0:.4g})")
 
     def __str__(self) -> str:
         names = ", ".join(self.weights())
@@ -287,8 +289,8 @@ def stacked_gain_extended(problem: MixedSensitivityProblem, controller):
     The formula of :func:`stacked_response`, every operation in
     :data:`~hinfdesign.numerics.norms.EXTENDED_DIGITS`-digit arithmetic (mpmath) on the exact float64
     coefficients of G and W and the controller's state-space matrices (C(j w) = c (j w I - A)^-1 b + d,
-    :func:`~hinfdesign.numerics.norms.extended_resolvent`); omega = mpmath.inf gives the limit. For the certificate's arbitration
-    (:mod:`hinfdesign.synthesis.result`).
+    :func:`~hinfdesign.numerics.norms.extended_resolvent`); omega = mpmath.inf gives the limit. For the
+    certificate's arbitration (:mod:`hinfdesign.synthesis.result`).
     """
     import mpmath
 

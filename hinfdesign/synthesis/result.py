@@ -267,7 +267,6 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
             built.append(stacked_gain_extended(problem, controller))
         return built[0](omega)
 
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         ham = hinf_norm(tuple(np.atleast_2d(x) for x in _weighted_map(problem, fact, ctrl)), seed=seed,
@@ -278,7 +277,9 @@ def certify(problem: MixedSensitivityProblem, controller, *, coprime_pole: float
         return Certificate(gamma=ham.value, gamma_upper=ham.upper, gamma_pointwise=at_peak, peak_frequency=peak,
                            closed_loop_poles=poles, closed_loop_stable=True, consistent=True)
     # the realisation and the pointwise map disagree: arbitrate on the pointwise map (module docstring)
-    best = extended_precision_peak(extended, [peak, seed.frequency * omega0], float_gain=pointwise)
+    # (a peak at s = 0 is searched from just inside, where the weights' integrators leave the formula defined)
+    candidates = [w if w > 0 else problem.omega0 / _LIMIT_FACTOR for w in (peak, seed.frequency * omega0)]
+    best = extended_precision_peak(extended, candidates, float_gain=pointwise)
     return Certificate(gamma=best.gain, gamma_upper=best.gain, gamma_pointwise=at_peak, peak_frequency=best.frequency,
                        closed_loop_poles=poles, closed_loop_stable=True, consistent=False, arbitrated=True)
 
@@ -288,7 +289,8 @@ def _pointwise_at(problem, controller, omega: float, pointwise) -> float:
     if math.isfinite(omega) and omega > 0:
         return float(pointwise(np.array([omega]))[0])
     # a gain at 0 or inf: evaluate just inside, where the rational functions are analytic
-    return float(pointwise(np.array([_LIMIT_FACTOR * problem.omega0 if math.isinf(omega) else problem.omega0 / _LIMIT_FACTOR]))[0])
+    inside = _LIMIT_FACTOR * problem.omega0 if math.isinf(omega) else problem.omega0 / _LIMIT_FACTOR
+    return float(pointwise(np.array([inside]))[0])
 
 
 def controller_to_dict(system) -> dict:
