@@ -95,7 +95,8 @@ class MixedSensitivityProblem:
 
     @functools.cached_property
     def default_factorization(self) -> CoprimeFactorization:
-        """The coprime factors with the default pole choice (:func:`~hinfdesign.numerics.coprime.coprime_factorization`)."""
+        """The coprime factors with the default pole choice (:func:`~hinfdesign.numerics.coprime.coprime_factorization`).
+        """
         return coprime_factorization(self.plant, omega0=self.omega0, axis_pole=self.bandwidth)
 
     @functools.cached_property
@@ -133,7 +134,8 @@ class MixedSensitivityProblem:
         return out
 
     def __repr__(self) -> str:
-        return f"MixedSensitivityProblem(label={self.label!r}, objectives={tuple(self.weights())}, omega0={self.omega0:.4g})"
+        return (f"MixedSensitivityProblem(label={self.label!r}, objectives={tuple(self.weights())}, "
+                f"omega0={self.omega0:.4g})")
 
     def __str__(self) -> str:
         names = ", ".join(self.weights())
@@ -289,21 +291,23 @@ def stacked_gain_extended(problem: MixedSensitivityProblem, controller):
 
     The formula of :func:`stacked_response`, every operation in
     :data:`~hinfdesign.numerics.norms.EXTENDED_DIGITS`-digit arithmetic (mpmath) on the exact float64
-    coefficients of G and W and the controller's state-space matrices (C(j w) = c (j w I - A)^-1 b + d by an
-    LU solve); omega = mpmath.inf gives the limit. For the certificate's arbitration
-    (:mod:`hinfdesign.synthesis.result`).
+    coefficients of G and W and the controller's state-space matrices (C(j w) = c (j w I - A)^-1 b + d,
+    :func:`~hinfdesign.numerics.norms.extended_resolvent`); omega = mpmath.inf gives the limit. For the
+    certificate's arbitration (:mod:`hinfdesign.synthesis.result`).
     """
     import mpmath
 
-    from hinfdesign.numerics.norms import EXTENDED_DIGITS
+    from hinfdesign.numerics.norms import EXTENDED_DIGITS, extended_resolvent
 
     if isinstance(controller, control.TransferFunction):
         controller = control.ss(controller)
+    n = int(controller.nstates)
+    a, b, c, d = (np.atleast_2d(np.asarray(x, dtype=float)) for x in
+                  (controller.A, controller.B, controller.C, controller.D))
+    resolvent = extended_resolvent(a, b) if n else None
     with mpmath.workdps(EXTENDED_DIGITS):
-        n = int(controller.nstates)
-        d = mpmath.matrix(np.atleast_2d(np.asarray(controller.D, dtype=float)).tolist())
-        a, b, c = (mpmath.matrix(np.atleast_2d(np.asarray(x, dtype=float)).tolist()) if n else None
-                   for x in (controller.A, controller.B, controller.C))
+        c_mp = [mpmath.mpf(float(v)) for v in c[0]] if n else []
+        d_mp = mpmath.mpf(float(d[0, 0]))
         polys = {"g": tf_coefficients(problem.plant)}
         for name in ("w1", "w2", "w3"):
             if getattr(problem, name) is not None:
@@ -320,8 +324,10 @@ def stacked_gain_extended(problem: MixedSensitivityProblem, controller):
     def gain(omega):
         with mpmath.workdps(EXTENDED_DIGITS):
             s = mpmath.inf if omega == mpmath.inf else mpmath.mpc(0, omega)
-            k = d[0, 0] if (n == 0 or s == mpmath.inf) else \
-                (c * mpmath.lu_solve(s * mpmath.eye(n) - a, b))[0, 0] + d[0, 0]
+            if n == 0 or s == mpmath.inf:
+                k = d_mp
+            else:
+                k = mpmath.fsum(ci * xi for ci, xi in zip(c_mp, resolvent(omega))) + d_mp
             g = value("g", s)
             sens = 1 / (1 + g * k)
             maps = {"w1": sens, "w2": k * sens, "w3": g * k * sens}
