@@ -166,7 +166,7 @@ def run(args) -> dict:
     output_file("--save", args.save, create_parents=True)
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
-    payload = {"method": result.method, "methods_tried": list(result.methods_tried),
+    payload = {"method": result.method, "variant": result.variant, "methods_tried": list(result.methods_tried),
                "gamma": result.gamma, "gamma_lower": result.gamma_lower if result.gamma_lower > 0 else None,
                "gamma_lower_source": result.gamma_lower_source, "gamma_lower_exact": result.gamma_lower_exact,
                "gamma_gap": result.gamma / result.gamma_lower - 1.0 if result.gamma_lower > 0 else None,
@@ -213,7 +213,7 @@ def text(payload: dict, args) -> str:
                                 f"order {payload['order']} at {fmt.number(payload['gamma'], 7)}{gap}"),
             ("sampled", _sampled(payload.get("sampled"))),
             ("full order", _controller(controller)),
-            ("method", f"{payload['method']} ({payload['solver']} {payload['solver_status']}, "
+            ("method", f"{_method_name(payload)} ({payload['solver']} {payload['solver_status']}, "
                        f"{fmt.number(payload['seconds'], 2)} s)"),
             ("lower bound", fmt.number(lower, 7) if lower is not None else "none"),
             ("closed-form gamma*", fmt.number(payload["gamma_analytic"], 7)
@@ -224,6 +224,11 @@ def text(payload: dict, args) -> str:
             ("notes", "; ".join(payload["notes"]) if payload["notes"] else None),
             ("saved", payload.get("saved"))]
     return "\n".join(fmt.fields(rows))
+
+
+def _method_name(payload: dict) -> str:
+    """The method and, where it has one, its variant: "youla (socp)"."""
+    return f"{payload['method']} ({payload['variant']})" if payload.get("variant") else payload["method"]
 
 
 def _sampled(record: dict | None) -> str:

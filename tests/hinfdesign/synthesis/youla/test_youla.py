@@ -93,7 +93,7 @@ def test_result_is_printable_and_serialisable():
     text = str(result)
     assert "certified gamma" in text and "stable" in text
     payload = result.to_dict()
-    assert payload["method"] == "youla-socp" and payload["controller"]["order"] >= 1
+    assert payload["method"] == "youla" and payload["variant"] == "socp" and payload["controller"]["order"] >= 1
     assert math.isfinite(payload["gamma"])
 
 
