@@ -95,7 +95,8 @@ def own_plant(tmp_path_factory):
 
     buffer = io.StringIO()
     with redirect_stdout(buffer):
-        status = main(["synth", "--plant", README_PLANT, "--w1", README_W1, "--save", str(path), "--json"])
+        status = main(["synth", "--plant", README_PLANT, "--w1", README_W1, "--rate", "1000", "--save", str(path),
+                       "--json"])
     assert status == 0
     return json.loads(buffer.getvalue()), path
 
@@ -122,9 +123,9 @@ def test_export_checks_the_sampled_loop_on_the_joint_plant(capsys, saved):
     assert out["sampled_loop"]["spectral_radius"] == pytest.approx(np.max(np.abs(roots)), rel=1e-9)
 
 
-def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, own_plant):
-    """README: synth --save, analyze, design, simulate at their defaults, each exit 0; simulate runs
-    G = 1/(s^2 + 2 s) (not the joint) and, if its sampled loop is not stable at 1 kHz, says so with |z|."""
+def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, own_plant, tmp_path):
+    """README: synth --rate 1000 --save, then analyze, design, simulate and export at their defaults, each exit 0;
+    simulate runs G = 1/(s^2 + 2 s) (not the joint), and the design's sampled loop at 1 kHz is stable."""
     _, path = own_plant
     analysis = _json(capsys, "analyze", "--controller-file", str(path))
     assert analysis["plant"]["den"] == [1.0, 2.0, 0.0] and analysis["stable"] is True
@@ -142,3 +143,7 @@ def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, o
         assert out["verdict"] == "unstable" and out["sampled_loop"]["spectral_radius"] >= 1.0
     else:
         assert out["step"]["final_value"] == pytest.approx(1.0, rel=1e-6)
+    assert out["sampled_loop"]["stable"]  # synth --rate 1000 kept the controller inside the loop's band
+    header = tmp_path / "controller.h"
+    assert main(["export", str(path), "--rate", "1000", "--format", "c", "--out", str(header)]) == 0
+    assert "_step_sos" in header.read_text()
