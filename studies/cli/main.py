@@ -42,8 +42,8 @@ COMMANDS = (design, synth, analyze, export, allocate, simulate, sweep, montecarl
 
 #: Argument destination -> (flag in messages, what the file holds) for the files commands read: checked by
 #: :func:`check_input_files` before any handler imports the numerical stack.
-INPUT_FILES = {"controller_file": ("--controller-file", "a design file"), "design": ("DESIGN.json", "a design file"),
-               "study": ("STUDY.toml", "a study file (TOML)")}
+#: (Study files are read by the study commands themselves before their numerical imports.)
+INPUT_FILES = {"controller_file": ("--controller-file", "a design file"), "design": ("DESIGN.json", "a design file")}
 
 
 class CommandLineError(InvalidArgumentError):

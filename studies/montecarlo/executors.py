@@ -91,11 +91,25 @@ def progress_bar(total: int, *, description: str = "", enabled: bool | None = No
     from tqdm import tqdm
 
     disable = (not sys.stderr.isatty()) if enabled is None else not enabled
+    # A terminal that reports no size (a pseudo-terminal such as `script -c` opens without one) would get a
+    # bar of zero columns on zero rows, which tqdm does not draw: draw it 80 x 24 instead.
+    size = {} if _terminal_columns() > 0 else {"ncols": _FALLBACK_SIZE[0], "nrows": _FALLBACK_SIZE[1]}
     if not eta:
         bar_format = "{desc}: {n_fmt}/{total_fmt}" + (f" {unit}" if unit else "") + " [{elapsed}]{postfix}"
         return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False,
-                    bar_format=bar_format)
-    return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False)
+                    bar_format=bar_format, **size)
+    return tqdm(total=total, desc=description, file=sys.stderr, disable=disable, leave=False, **size)
+
+
+_FALLBACK_SIZE = (80, 24)
+
+
+def _terminal_columns() -> int:
+    """The width of the terminal on stderr (0 when it reports none or is no terminal)."""
+    try:
+        return os.get_terminal_size(sys.stderr.fileno()).columns
+    except (OSError, ValueError, AttributeError):
+        return 0
 
 
 @contextlib.contextmanager

@@ -47,6 +47,14 @@ def check_target(target, *, flag: str = "--out") -> Path:
     if target.exists() and any(target.iterdir()) and not (target / REPORT_MARKER).exists():
         raise InvalidArgumentError(flag, str(target), f"a new folder or a report folder (one with "
                                                       f"{REPORT_MARKER}); this folder holds other files")
+    try:  # the folder beside which the report is written and renamed
+        parent = target.absolute().parent
+        parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as exc:
+        raise InvalidArgumentError(flag, str(target), f"a folder that can be created and written "
+                                                      f"({exc.strerror or exc})") from None
     return target
 
 

@@ -127,7 +127,8 @@ def _md_block(block) -> list[str]:
             out.append("| " + " | ".join(_md_cell(format_value(v)) for v in row) + " |")
         return out + [""]
     if isinstance(block, FigureRef):
-        return [f"![{block.caption}]({block.png})", "", f"*{block.caption}* (data: `{block.csv}`)", ""]
+        caption = _md_text(block.caption)
+        return [f"![{caption}]({block.png})", "", f"*{caption}* (data: `{block.csv}`)", ""]
     raise TypeError(type(block).__name__)
 
 

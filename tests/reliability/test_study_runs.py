@@ -247,3 +247,15 @@ def test_a_study_file_error_is_refused_before_the_numerical_stack_loads(tmp_path
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.stdout.strip() == "2 []", (done.stdout, done.stderr)
 
+
+
+def test_no_command_imports_the_numerical_stack_to_parse_its_arguments():
+    # Every command's parser is built, and a bad option refused, with none of the numerical libraries loaded.
+    code = ("import sys\nfrom studies.cli.main import COMMANDS, build_parser, main\n"
+            "parser = build_parser()\n"
+            "statuses = [main([c.__name__.rsplit('.', 1)[-1] if c.__name__.rsplit('.', 1)[-1] != 'study' else 'run',"
+            " '--no-such-option']) for c in COMMANDS]\n"
+            "loaded = [m for m in ('numpy', 'scipy', 'control', 'cvxpy') if m in sys.modules]\n"
+            "print(sorted(set(statuses)), loaded)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.stdout.strip() == "[2] []", (done.stdout, done.stderr)

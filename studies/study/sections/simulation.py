@@ -41,7 +41,7 @@ NO_FEEDFORWARD_SUFFIX = "-no-ff"
 DETERIORATION_FACTOR = 10.0
 
 # What each scenario reads Section 5 as, without its numbers (the report gives the study's I and I_hat).
-_READINGS = {"nominal": "the exact estimate, I = I_hat",
+_READINGS = {"nominal": "the exact estimate",
              "overestimated": "Section 5's 'overestimated inertia' as the word says (I_hat > I)",
              "overestimated-swapped": "Section 5's 'overestimated inertia' in the order of its numbers (I_hat < I)",
              "underestimated": "Section 5's underestimated inertia (I_hat < I)"}
@@ -91,7 +91,7 @@ def run(config, context) -> SectionResult:
             blocks.append(_figure(context, scenario, {label: runs[(name, label)] for label in labels}))
     table = Table(headers=("scenario", "controller", "I", "I_hat", "verdict", "RMS error (rad)", "max error (rad)",
                            "peak force (N)", "saturated fraction"), rows=tuple(rows),
-                  caption=f"Experiment-like motion ({trajectory}, {duration:g} s), {settings.actuator} actuators, "
+                  caption=f"Experiment-like motion ({trajectory}), {settings.actuator} actuators, "
                           f"{settings.allocation} allocation, {settings.rate_hz:g} Hz")
     compared = tuple(roles[r] for r in ("h-infinity", "servo") if r in roles)
     if len(compared) == 2:
@@ -250,5 +250,6 @@ def _figure(context, scenario, runs: dict):
     axes[2, 0].legend(fontsize=7, ncol=2)
     axes[2, 0].set_xlim(0.0, t_end)
     return save_figure(fig, context.out_dir, f"experiment_{scenario.name}",
-                       f"Joint angle response, {scenario.name} ({scenario.reading}); Figures 5 and 6 in one plot "
+                       f"Joint angle response, {scenario.name} ({_READINGS[scenario.name]}: I = {scenario.inertia:.4g}, "
+                       f"I_hat = {scenario.inertia_est:.4g}); Figures 5 and 6 in one plot "
                        f"(the simulation runs to {t[-1]:.3g} s; the CSV holds all of it)", columns)

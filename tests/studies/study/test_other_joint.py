@@ -1,7 +1,7 @@
 """A study of someone else's joint: its report is computed from the study alone.
 
 The study changes the geometry (psi 75 deg, r 0.04 m, k 0.25 m), the estimate (I_hat 1.2), the motion
-(0.9 s moves) and names its controllers lead10, pid8 (poles of modulus 8 rad/s, zeta 0.8), syn10 and a
+(0.8 s moves) and names its controllers lead10, pid8 (poles of modulus 8 rad/s, zeta 0.8), syn10 and a
 saved design. The report must not show any setting or name of the paper study that this study did not
 set (the paper study's values are read from studies/paper.toml), and its headline must count every claim
 of the catalogue, the ones the study cannot evaluate included.
@@ -61,7 +61,7 @@ frequencies = 120
 simulate_points = 3
 [simulation]
 amplitude_rad = 0.4
-move_time_s = 0.9
+move_time_s = 0.8
 rate_hz = 2000.0
 scenarios = ["overestimated", "underestimated"]
 effects = ["ideal"]
@@ -81,7 +81,7 @@ simulate_points = 2
 PAPER_VALUES = (r"\b0\.71\b", r"\b0\.36\b", r"psi = 90\b", r"\br = 0\.05\b", r"\bk = 0\.2\b", r"zeta = 0\.9\b",
                 r"modulus 10 rad/s", r"\b10\.5 s\b", r"omega_a = 15\b", r"\b0\.0133333?\b", r"\b15 rad/s\b")
 PAPER_NAMES = (r"(?<![\w-])hinf(?![\w-])", r"(?<![\w-])pid(?![\w-])", r"(?<![\w-])pd(?![\w-])", r"pid-no-ff",
-               r"RMS hinf", r"RMS pid")
+               r"RMS hinf(?![\w-])", r"RMS pid(?![\w-])")
 
 
 @pytest.fixture(scope="module")
