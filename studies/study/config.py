@@ -25,6 +25,7 @@ __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
     "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory", "line_of",
+    "controller_line",
     "PAPER_STUDY_PATH",
 ]
 
@@ -455,6 +456,12 @@ def line_of(text: str, key: str, table: str | None = None) -> int:
         if pattern.match(lines[i]):
             return i + 1
     return 1
+
+
+def controller_line(config: StudyConfig, name: str) -> int:
+    """Line (1-based) of ``name = "<name>"`` in the study's text; 1 if not found."""
+    match = re.search(rf"^\s*name\s*=\s*[\"']{re.escape(name)}[\"']", config.source_text, re.M)
+    return config.source_text.count("\n", 0, match.start()) + 1 if match else 1
 
 
 def study_trajectory(config: StudyConfig):

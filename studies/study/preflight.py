@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import contextlib
 import math
-import re
 
 from hinfdesign.errors import InvalidArgumentError
 
-from studies.study.config import StudyConfig, StudyFileError, line_of, study_trajectory
+from studies.study.config import StudyConfig, StudyFileError, controller_line, line_of, study_trajectory
 
 __all__ = ["check_study", "simulation_estimates", "ALLOCATION_ANGLE_BYTES", "ALLOCATION_REFERENCE_SECONDS"]
 
@@ -42,8 +41,7 @@ def _key(config: StudyConfig, table: str, key: str, purpose: str, *, controller:
         message = " ".join(str(exc).split()) or type(exc).__name__
         source = config.source or "<study>"
         if controller:
-            match = re.search(rf"^\s*name\s*=\s*[\"']{re.escape(controller)}[\"']", config.source_text, re.M)
-            line = config.source_text.count("\n", 0, match.start()) + 1 if match else 1
+            line = controller_line(config, controller)
             raise StudyFileError(f"{source}, line {line}: controller {controller!r} cannot be used {purpose}: "
                                  f"{message}") from None
         value = getattr(getattr(config, table), key, None)

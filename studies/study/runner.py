@@ -25,7 +25,8 @@ from studies.jsonio import dumps, to_jsonable
 from studies.versions import package_versions
 from studies.study.report_model import Paragraph, SectionResult
 from studies.study.report_writer import write_report
-from studies.study.config import ControllerConfig, StudyConfig, StudyFileError, config_to_dict, line_of
+from studies.study.config import (ControllerConfig, StudyConfig, StudyFileError, config_to_dict, controller_line,
+                                  line_of)
 
 __all__ = ["StudyContext", "StudyRun", "StudyFailedError", "run_study", "build_controller", "build_controllers",
            "split_timings", "claims_headline", "TIMING_KEYS"]
@@ -173,8 +174,17 @@ def build_controllers(config: StudyConfig) -> dict[str, JointController]:
     -------
     dict of str to JointController
     """
-    return {spec.name: build_controller(spec, config.inertia.estimate, plant=config.plant.expression)
-            for spec in config.controllers}
+    controllers = {}
+    for spec in config.controllers:
+        try:
+            controllers[spec.name] = build_controller(spec, config.inertia.estimate, plant=config.plant.expression)
+        except InvalidArgumentError as exc:
+            if isinstance(exc, StudyFileError):
+                raise
+            raise StudyFileError(f"{config.source or '<study>'}, line {controller_line(config, spec.name)}: "
+                                 f"controller {spec.name!r} cannot be designed: {' '.join(str(exc).split())}") \
+                from None
+    return controllers
 
 
 def _versions() -> dict[str, str]:
