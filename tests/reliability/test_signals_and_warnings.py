@@ -78,7 +78,8 @@ def test_library_warnings_become_notes_and_one_stderr_line(monkeypatch, capsys):
     monkeypatch.setattr(design, "_run", noisy)
     answer = run(["design", "--json"], capsys)
     assert answer.status == 0
-    assert answer.err_lines == ["jointdesign: note: first thing (and 1 more); see the result's notes"]
+    # One line per kind of note (studies.cli.main.note_kind); an identical repeat is the same note.
+    assert answer.err_lines == ["jointdesign: note: first thing", "jointdesign: note: second thing"]
     assert answer.json()["notes"][-2:] == ["first thing", "second thing"]
 
 
