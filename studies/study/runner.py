@@ -268,20 +268,18 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
             controllers = build_controllers(config)
         context = StudyContext(out_dir=folder.partial, quick=quick, seed=config.study.seed, controllers=controllers,
                                config=config, progress=progress, bar=bar)
-        bar.set_postfix_str("checking the study", refresh=True)
+        sections: list[SectionResult] = []
         try:
+            bar.set_postfix_str("checking the study", refresh=True)
             with _study_keys(config, "check"):
                 check_study(config, context)
-        except BaseException:
+            with ticking(bar):
+                for name in config.study.sections:
+                    bar.set_description(name)
+                    sections.append(_run_section(name, config, context))
+                    bar.update(1)
+        finally:
             bar.close()
-            raise
-        sections: list[SectionResult] = []
-        with ticking(bar):
-            for name in config.study.sections:
-                bar.set_description(name)
-                sections.append(_run_section(name, config, context))
-                bar.update(1)
-        bar.close()
         seconds = time.perf_counter() - start
         results = _results(config, quick, sections)
         results, timings = split_timings(to_jsonable(results))
@@ -406,7 +404,7 @@ def split_timings(data, path: str = "") -> tuple:
 
 def _readings(config: StudyConfig, context: StudyContext) -> Paragraph:
     """The readings of the paper this study rests on, with the study's own values."""
-    from studies.simulation.scenarios import study_scenario
+    from studies.simulation.scenarios import get_scenario, study_scenario
 
     g = config.geometry
     text = ["Readings and defaults the paper does not give."]
@@ -420,20 +418,24 @@ def _readings(config: StudyConfig, context: StudyContext) -> Paragraph:
                              if over else ""),
                             (swapped, f"as I_hat = {swapped.inertia_est:.4g} with I = {swapped.inertia:.4g} (as the "
                                       "order of the numbers suggests)" if swapped else "")) if s is not None)
-                        + ", scaled to this study's estimate.")
+                        + ("." if all(s == get_scenario(n) for n, s in scenarios.items())
+                           else ", scaled to this study's estimate (the paper's I/I_hat kept)."))
         if "underestimated" in scenarios:
             under = scenarios["underestimated"]
             text.append(f"The underestimated one is I_hat = {under.inertia_est:.4g} with I = {under.inertia:.4g}.")
     text.append("Eqs. 13 and 16-17 are reconstructed in hinfdesign/paper/servo.py and Eq. 10 in "
                 "allocation/closed_forms.py.")
     default = type(config.geometry)()
-    origin = "this toolkit's defaults" if g == default else "set by the study"
+    origin = "this toolkit's default" if g == default else "set by the study"
     text.append(f"The joint geometry (psi = {g.psi_deg:g} deg, r = {g.crank_m:g} m, k = {g.min_length_m:g} m) "
                 f"is {origin}.")
     servo = next((c for c in config.controllers if c.role == "servo"), None)
     if servo is not None and servo.kind == "pid":
+        paper_poles = (servo.zeta, servo.pole_scale_rad_s) == (ControllerConfig().zeta,
+                                                                ControllerConfig().pole_scale_rad_s)
         text.append(f"The servo PID {servo.name} places a pair with zeta = {servo.zeta:g} and a real pole, all of "
-                    f"modulus {servo.pole_scale_rad_s:g} rad/s.")
+                    f"modulus {servo.pole_scale_rad_s:g} rad/s"
+                    + (" (this toolkit's default, chosen to give the paper's margins)." if paper_poles else "."))
     if config.simulation.actuator == "hydraulic":
         text.append("The hydraulic actuator model (studies/simulation/actuators.py: a force loop whose bandwidth "
                     "falls with the force, and a saturation) is this toolkit's, not set by a study.")
