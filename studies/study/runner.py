@@ -263,13 +263,13 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
     with ReportFolder(out_dir) as folder:
         bar = progress_bar(len(config.study.sections), description="study", enabled=progress, unit="sections",
                            eta=False)
-        bar.set_postfix_str("designing the controllers", refresh=True)
-        with _study_keys(config, "controllers"):
-            controllers = build_controllers(config)
-        context = StudyContext(out_dir=folder.partial, quick=quick, seed=config.study.seed, controllers=controllers,
-                               config=config, progress=progress, bar=bar)
         sections: list[SectionResult] = []
         try:
+            bar.set_postfix_str("designing the controllers", refresh=True)
+            with _study_keys(config, "controllers"):
+                controllers = build_controllers(config)
+            context = StudyContext(out_dir=folder.partial, quick=quick, seed=config.study.seed,
+                                   controllers=controllers, config=config, progress=progress, bar=bar)
             bar.set_postfix_str("checking the study", refresh=True)
             with _study_keys(config, "check"):
                 check_study(config, context)
