@@ -95,7 +95,7 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
     from studies.simulation.scenarios import study_scenario
     from studies.simulation.joint import JointParameters, simulate
     from studies.montecarlo.executors import progress_bar
-    from studies.study.runner import build_controller
+    from studies.study.controllers import build_controller
     from studies.study.config import study_trajectory
     from studies.study.sections.kinematics import geometry_from_config
 

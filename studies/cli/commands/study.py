@@ -24,9 +24,14 @@ def register(subparsers) -> None:
     paper.set_defaults(handler=_run_paper, text=text)
     run = subparsers.add_parser(
         "run", help="run a study file (TOML), e.g. a copy of studies/paper.toml",
-        description="Run your own study file (a copy of studies/paper.toml with your geometry, inertias, "
-                    "controllers, allocators, sweeps and Monte Carlo settings) and write its report. An invalid "
-                    "file gets a one-line error naming the key and its line.",
+        description="Run your own study file (a copy of studies/paper.toml, the commented reference of every key, "
+                    "with your geometry, inertias, controllers, allocators, sweeps and Monte Carlo settings) and "
+                    "write its report. The paper's claims are judged on the controllers given role = "
+                    "\"h-infinity\", \"servo\" and \"baseline\"; a claim that cannot be judged is listed as not "
+                    "evaluated with the reason. The whole study is checked before its first section runs: an "
+                    "invalid or impossible file gets a one-line error naming the key and its line (exit 2). A "
+                    "section that fails is marked in the report of the others (exit 1). The --out folder is "
+                    "replaced whole at the end, and refused while another run writes it.",
         epilog=examples("jointdesign run my_study.toml", "jointdesign run my_study.toml --out my-report --quick"))
     run.add_argument("study", metavar="STUDY.toml", help="the study file")
     run.add_argument("--out", default="study-report", metavar="DIR", help="output folder")

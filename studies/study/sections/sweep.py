@@ -81,6 +81,7 @@ def run(config, context) -> SectionResult:
                      "of every swept characteristic polynomial); a simulated run that diverges is reported as such.")
     data = {name: {"stable_inertia_ratios": [list(iv) for iv in s.stable_inertia_ratios],
                    "exact_matches_eigenvalues": agreement[name],
-                   "simulated": simulated[name].to_dict()} for name, s in sweeps.items()}
+                   "simulated": {**simulated[name].to_dict(), "description": simulated[name].description}}
+            for name, s in sweeps.items()}
     return SectionResult(name="sweep", title=TITLE, blocks=(text, table, figure),
                          data=data)

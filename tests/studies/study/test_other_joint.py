@@ -117,6 +117,10 @@ def test_the_report_names_the_study_controllers_and_values(other_joint):
         assert text in markdown, text
     montecarlo = run.results["sections"]["montecarlo"]["summary"]
     assert set(montecarlo) == {"lead10", "pid8"}
+    # The sweep's simulations run at the study's rate on the study's motion, not at 1 kHz on the paper's.
+    for name in ("lead10", "pid8", "syn10", "saved"):
+        description = run.results["sections"]["sweep"][name]["simulated"]["description"]
+        assert "Tustin at 2000 Hz" in description and "0.8 s each" in description, description
 
 
 def test_the_headline_counts_every_claim(other_joint):

@@ -40,7 +40,6 @@ def test_paper_toml_documents_every_key_and_names_existing_files():
     # and every file it points to exists.
     import dataclasses
     import re
-    from pathlib import Path
 
     from studies.study.config import StudyConfig
 
@@ -68,7 +67,7 @@ def test_paper_study_maps_its_controllers_to_the_paper_roles():
 
 def test_a_synthesis_controller_takes_w1_w2_w3_and_its_own_plant():
     # The problem the controller is designed for is the one written: G = 1/(s (s + 3)), W1, W2 and W3 as given.
-    from studies.study.runner import build_controllers
+    from studies.study.controllers import build_controllers
 
     config = parse_study('[[controllers]]\nname = "own"\nkind = "synthesis"\nbasis = 4\n'
                          'w1 = "(s/2+1)/(s+0.01)"\nw2 = "0.1"\nw3 = "(s/20)/(s/2000+1)"\nplant = "1/(s*(s+3))"\n')
@@ -80,7 +79,7 @@ def test_a_synthesis_controller_takes_w1_w2_w3_and_its_own_plant():
 
 
 def test_an_improper_weight_names_its_controller_and_line():
-    from studies.study.runner import build_controllers
+    from studies.study.controllers import build_controllers
 
     config = parse_study('[[controllers]]\nname = "a"\nkind = "pd"\n[[controllers]]\nname = "own"\n'
                          'kind = "synthesis"\nw3 = "s/20"\n', source="w.toml")
