@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 import warnings
 
@@ -34,7 +33,7 @@ from studies.cli.help import HelpFormatter, examples
 from studies.cli.commands import (allocate, analyze, bench, compare, design, export, montecarlo, robust, simulate,
                                   study, sweep, synth)
 
-__all__ = ["main", "build_parser", "CommandLineError", "COMMANDS", "INPUT_FILES", "check_input_files", "note_kind"]
+__all__ = ["main", "build_parser", "CommandLineError", "COMMANDS", "INPUT_FILES", "check_input_files"]
 
 # The subcommands, in the order of --help; each module's ``register`` adds its parser.
 COMMANDS = (design, synth, analyze, export, allocate, simulate, sweep, montecarlo, compare, robust, study, bench)
@@ -169,15 +168,6 @@ def _notes(caught) -> list[str]:
     return list(dict.fromkeys(m for m in messages if m))
 
 
-def note_kind(message: str) -> str:
-    """The kind of a note: its text with quoted names and numbers replaced by ``#``."""
-    return _NUMBERS.sub("#", _QUOTED.sub("#", message))
-
-
-_QUOTED = re.compile(r"'[^']*'|\"[^\"]*\"")
-_NUMBERS = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
-
-
 def _with_notes(payload, notes: list[str], *, verbose: bool = False):
     """Add the warnings to a dict payload's ``notes``; on stderr, one line per kind of note with its count
     (every note with ``verbose``)."""
@@ -191,12 +181,10 @@ def _with_notes(payload, notes: list[str], *, verbose: bool = False):
         for note in notes:
             print(f"jointdesign: note: {note}", file=sys.stderr)
         return payload
-    kinds: dict[str, list[str]] = {}
-    for note in notes:
-        kinds.setdefault(note_kind(note), []).append(note)
-    for same in kinds.values():
-        more = f" ({len(same)} notes of this kind; --verbose shows all)" if len(same) > 1 else ""
-        print(f"jointdesign: note: {same[0]}{more}", file=sys.stderr)
+    from studies.cli.text import note_lines
+
+    for line in note_lines(notes):
+        print(f"jointdesign: note: {line}", file=sys.stderr)
     return payload
 
 

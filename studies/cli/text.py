@@ -13,11 +13,12 @@ Python and numpy values.
 from __future__ import annotations
 
 import math
+import re
 import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 
 __all__ = ["MAX_WIDTH", "number", "value", "poles", "polynomial", "transfer_function", "intervals", "table",
-           "fields", "render", "clip", "loop_rows"]
+           "fields", "render", "clip", "loop_rows", "note_kind", "note_lines"]
 
 #: The widest line any command prints.
 MAX_WIDTH = 160
@@ -271,3 +272,21 @@ def loop_rows(payload: Mapping) -> list[tuple[str, str]]:
             ("peak |S|", f"{number(payload['peak_sensitivity'])} at {number(payload['peak_sensitivity_rad_s'])} rad/s"),
             ("peak |T|", number(payload["peak_complementary"])),
             ("closed-loop poles", poles(payload["closed_loop_poles"]))]
+
+
+_QUOTED = re.compile(r"'[^']*'|\"[^\"]*\"")
+_NUMBERS = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def note_kind(message: str) -> str:
+    """The kind of a note: its text with quoted names and numbers replaced by ``#``."""
+    return _NUMBERS.sub("#", _QUOTED.sub("#", message))
+
+
+def note_lines(notes: Sequence[str]) -> list[str]:
+    """One line per kind of note (:func:`note_kind`): the first of its kind, with the count when there are more."""
+    kinds: dict[str, list[str]] = {}
+    for note in notes:
+        kinds.setdefault(note_kind(note), []).append(note)
+    return [same[0] + (f" ({len(same)} notes of this kind; --verbose shows all)" if len(same) > 1 else "")
+            for same in kinds.values()]

@@ -7,6 +7,7 @@ import pytest
 
 from studies.cli import main as cli
 from studies.cli.commands import analyze
+from studies.cli.text import note_kind
 
 # Fourteen notes of one kind (a synthesis residualising modes of each candidate) and one of another.
 RESIDUALISED = [f"candidate 'explicit-{i}' of order {10 + i}: {i % 3 + 1} mode(s) beyond 1e+06 omega0 residualised"
@@ -45,4 +46,4 @@ def test_verbose_prints_every_note(noisy_command, capsys):
     ("candidate 'a' failed", "candidate 'a' succeeded", False),
 ])
 def test_a_kind_is_the_text_without_its_numbers_and_quoted_names(first, second, same):
-    assert (cli.note_kind(first) == cli.note_kind(second)) is same
+    assert (note_kind(first) == note_kind(second)) is same
