@@ -351,8 +351,9 @@ def _check_together(table: str, built, source: str, text: str) -> None:
             low_ok = low < item if closed in (False, "low-open") else low <= item
             high_ok = item < high if closed in (False, "high-open") else item <= high
             if not (low_ok and high_ok):
+                top = "2**63" if high == _SEED_LIMIT else f"{high:g}"
                 interval = (f"{'(' if closed in (False, 'low-open') else '['}{low:g}, "
-                            f"{high:g}{')' if closed in (False, 'high-open') else ']'}")
+                            f"{top}{')' if closed in (False, 'high-open') else ']'}")
                 raise StudyFileError(f"{source}, line {line_of(text, key, table)}: {table}.{key}={item!r} is "
                                      f"invalid: must lie in {interval}")
     for name, low_key, high_key in _ORDERED:
