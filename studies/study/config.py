@@ -25,6 +25,7 @@ __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",
     "AllocationConfig", "SynthesisConfig", "SweepConfig", "SimulationConfig", "MonteCarloConfig",
     "RobustConfig", "SECTION_NAMES", "load_study", "parse_study", "config_to_dict", "study_trajectory", "line_of",
+    "controller_line",
     "PAPER_STUDY_PATH",
 ]
 
@@ -350,8 +351,9 @@ def _check_together(table: str, built, source: str, text: str) -> None:
             low_ok = low < item if closed in (False, "low-open") else low <= item
             high_ok = item < high if closed in (False, "high-open") else item <= high
             if not (low_ok and high_ok):
+                top = "2**63" if high == _SEED_LIMIT else f"{high:g}"
                 interval = (f"{'(' if closed in (False, 'low-open') else '['}{low:g}, "
-                            f"{high:g}{')' if closed in (False, 'high-open') else ']'}")
+                            f"{top}{')' if closed in (False, 'high-open') else ']'}")
                 raise StudyFileError(f"{source}, line {line_of(text, key, table)}: {table}.{key}={item!r} is "
                                      f"invalid: must lie in {interval}")
     for name, low_key, high_key in _ORDERED:
@@ -455,6 +457,12 @@ def line_of(text: str, key: str, table: str | None = None) -> int:
         if pattern.match(lines[i]):
             return i + 1
     return 1
+
+
+def controller_line(config: StudyConfig, name: str) -> int:
+    """Line (1-based) of ``name = "<name>"`` in the study's text; 1 if not found."""
+    match = re.search(rf"^\s*name\s*=\s*[\"']{re.escape(name)}[\"']", config.source_text, re.M)
+    return config.source_text.count("\n", 0, match.start()) + 1 if match else 1
 
 
 def study_trajectory(config: StudyConfig):

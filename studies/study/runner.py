@@ -11,14 +11,12 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import importlib
-import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from hinfdesign.errors import InvalidArgumentError, JointDesignError
-from hinfdesign.paper.controllers import JointController, paper_controller
-from hinfdesign.paper.servo import pd_design, servo_pid_design
+from hinfdesign.paper.controllers import JointController
 
 from studies.montecarlo.executors import progress_bar, ticking
 from studies.jsonio import dumps, to_jsonable
@@ -26,9 +24,10 @@ from studies.versions import package_versions
 from studies.study.report_model import Paragraph, SectionResult
 from studies.study.report_writer import write_report
 from studies.study.config import ControllerConfig, StudyConfig, StudyFileError, config_to_dict, line_of
+from studies.study.controllers import build_controller, build_controllers
 
-__all__ = ["StudyContext", "StudyRun", "StudyFailedError", "run_study", "build_controller", "build_controllers",
-           "split_timings", "claims_headline", "TIMING_KEYS"]
+__all__ = ["StudyContext", "StudyRun", "StudyFailedError", "run_study", "split_timings", "claims_headline",
+           "TIMING_KEYS"]
 
 
 class StudyFailedError(JointDesignError):
@@ -119,64 +118,6 @@ def claims_headline(claims) -> str:
     return "; ".join(parts)
 
 
-def _pid_poles(scale: float, zeta: float, *, with_integrator: bool):
-    pair = [scale * complex(-zeta, math.sqrt(max(1 - zeta**2, 0.0))),
-            scale * complex(-zeta, -math.sqrt(max(1 - zeta**2, 0.0)))]
-    return (*pair, complex(-scale)) if with_integrator else tuple(pair)
-
-
-def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str = "") -> JointController:
-    """A :class:`JointController` from one ``[[controllers]]`` table of a study file.
-
-    Parameters
-    ----------
-    spec : ControllerConfig
-        The table (kind analytic, pid, pd or a synthesis method).
-    inertia_est : float
-        I_hat.
-
-    plant : str
-        The study's ``[plant]`` expression, the plant "synthesis" controllers are designed for.
-    Returns
-    -------
-    JointController
-        Named as the table names it.
-    """
-    if spec.kind == "analytic":
-        controller = paper_controller("hinf", inertia_est=inertia_est, omega_a=spec.omega_a)
-    elif spec.kind == "pid":
-        design = servo_pid_design(poles=_pid_poles(spec.pole_scale_rad_s, spec.zeta, with_integrator=True),
-                                  inertia_est=inertia_est)
-        controller = JointController("pid", design.controller, inertia_est, design=design)
-    elif spec.kind == "pd":
-        design = pd_design(poles=_pid_poles(spec.pole_scale_rad_s, spec.zeta, with_integrator=False),
-                           inertia_est=inertia_est)
-        controller = JointController("pd", design.controller, inertia_est, design=design)
-    elif spec.kind == "file":
-        from studies.design_file import load_design
-        controller = load_design(spec.file).joint_controller(inertia_est)
-    else:
-        from studies.study.synthesis import synthesised_controller
-        controller = synthesised_controller(spec, inertia_est, plant=plant)
-    return JointController(spec.name, controller.feedback, inertia_est, controller.feedforward, controller.design)
-
-
-def build_controllers(config: StudyConfig) -> dict[str, JointController]:
-    """Every controller of the study, by name.
-
-    Parameters
-    ----------
-    config : StudyConfig
-        The study.
-
-    Returns
-    -------
-    dict of str to JointController
-    """
-    return {spec.name: build_controller(spec, config.inertia.estimate, plant=config.plant.expression)
-            for spec in config.controllers}
-
-
 def _versions() -> dict[str, str]:
     return package_versions()
 
@@ -253,25 +194,23 @@ def run_study(config: StudyConfig, out_dir: str | Path, *, quick: bool = False,
     with ReportFolder(out_dir) as folder:
         bar = progress_bar(len(config.study.sections), description="study", enabled=progress, unit="sections",
                            eta=False)
-        bar.set_postfix_str("designing the controllers", refresh=True)
-        with _study_keys(config, "controllers"):
-            controllers = build_controllers(config)
-        context = StudyContext(out_dir=folder.partial, quick=quick, seed=config.study.seed, controllers=controllers,
-                               config=config, progress=progress, bar=bar)
-        bar.set_postfix_str("checking the study", refresh=True)
+        sections: list[SectionResult] = []
         try:
+            bar.set_postfix_str("designing the controllers", refresh=True)
+            with _study_keys(config, "controllers"):
+                controllers = build_controllers(config)
+            context = StudyContext(out_dir=folder.partial, quick=quick, seed=config.study.seed,
+                                   controllers=controllers, config=config, progress=progress, bar=bar)
+            bar.set_postfix_str("checking the study", refresh=True)
             with _study_keys(config, "check"):
                 check_study(config, context)
-        except BaseException:
+            with ticking(bar):
+                for name in config.study.sections:
+                    bar.set_description(name)
+                    sections.append(_run_section(name, config, context))
+                    bar.update(1)
+        finally:
             bar.close()
-            raise
-        sections: list[SectionResult] = []
-        with ticking(bar):
-            for name in config.study.sections:
-                bar.set_description(name)
-                sections.append(_run_section(name, config, context))
-                bar.update(1)
-        bar.close()
         seconds = time.perf_counter() - start
         results = _results(config, quick, sections)
         results, timings = split_timings(to_jsonable(results))
@@ -396,7 +335,7 @@ def split_timings(data, path: str = "") -> tuple:
 
 def _readings(config: StudyConfig, context: StudyContext) -> Paragraph:
     """The readings of the paper this study rests on, with the study's own values."""
-    from studies.simulation.scenarios import study_scenario
+    from studies.simulation.scenarios import get_scenario, study_scenario
 
     g = config.geometry
     text = ["Readings and defaults the paper does not give."]
@@ -410,20 +349,24 @@ def _readings(config: StudyConfig, context: StudyContext) -> Paragraph:
                              if over else ""),
                             (swapped, f"as I_hat = {swapped.inertia_est:.4g} with I = {swapped.inertia:.4g} (as the "
                                       "order of the numbers suggests)" if swapped else "")) if s is not None)
-                        + ", scaled to this study's estimate.")
+                        + ("." if all(s == get_scenario(n) for n, s in scenarios.items())
+                           else ", scaled to this study's estimate (the paper's I/I_hat kept)."))
         if "underestimated" in scenarios:
             under = scenarios["underestimated"]
             text.append(f"The underestimated one is I_hat = {under.inertia_est:.4g} with I = {under.inertia:.4g}.")
     text.append("Eqs. 13 and 16-17 are reconstructed in hinfdesign/paper/servo.py and Eq. 10 in "
                 "allocation/closed_forms.py.")
     default = type(config.geometry)()
-    origin = "this toolkit's defaults" if g == default else "set by the study"
+    origin = "this toolkit's default" if g == default else "set by the study"
     text.append(f"The joint geometry (psi = {g.psi_deg:g} deg, r = {g.crank_m:g} m, k = {g.min_length_m:g} m) "
                 f"is {origin}.")
     servo = next((c for c in config.controllers if c.role == "servo"), None)
     if servo is not None and servo.kind == "pid":
+        paper_poles = (servo.zeta, servo.pole_scale_rad_s) == (ControllerConfig().zeta,
+                                                                ControllerConfig().pole_scale_rad_s)
         text.append(f"The servo PID {servo.name} places a pair with zeta = {servo.zeta:g} and a real pole, all of "
-                    f"modulus {servo.pole_scale_rad_s:g} rad/s.")
+                    f"modulus {servo.pole_scale_rad_s:g} rad/s"
+                    + (" (this toolkit's default, chosen to give the paper's margins)." if paper_poles else "."))
     if config.simulation.actuator == "hydraulic":
         text.append("The hydraulic actuator model (studies/simulation/actuators.py: a force loop whose bandwidth "
                     "falls with the force, and a saturation) is this toolkit's, not set by a study.")
