@@ -115,14 +115,16 @@ def compare_designs(config, *, names=None, scenarios=None, progress: bool | None
     designs = {}
     bar = progress_bar(len(names) * len(scenario_objs), description="compare", enabled=progress)
     for name in names:
-        nominal = build_controller(specs[name], config.inertia.estimate, plant=config.plant.expression)
+        nominal = build_controller(specs[name], config.inertia.estimate, plant=config.plant.expression,
+                                   rate_hz=config.simulation.rate_hz)
         analysis = analyze_loop(nominal, inertia=config.inertia.nominal)
         record = {"phase_margin_deg": analysis.phase_margin_deg, "gain_margin_db": analysis.gain_margin_db,
                   "gain_margin_lower_db": analysis.gain_margin_lower_db,
                   "crossover_rad_s": analysis.crossover_rad_s, "peak_sensitivity": analysis.peak_sensitivity,
                   "stable_inertia_ratios": [list(iv) for iv in analysis.stable_inertia_ratios], "tracking": {}}
         for label, scenario in scenario_objs.items():
-            controller = build_controller(specs[name], scenario.inertia_est, plant=config.plant.expression)
+            controller = build_controller(specs[name], scenario.inertia_est, plant=config.plant.expression,
+                                          rate_hz=config.simulation.rate_hz)
             result = simulate(controller, JointParameters.batch(inertia=np.array([scenario.inertia])), trajectory,
                               duration=trajectory.default_duration, rate_hz=config.simulation.rate_hz,
                               actuator=actuator, allocator=Allocator(config.simulation.allocation),

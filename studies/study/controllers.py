@@ -19,7 +19,8 @@ def _pid_poles(scale: float, zeta: float, *, with_integrator: bool):
     return (*pair, complex(-scale)) if with_integrator else tuple(pair)
 
 
-def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str = "") -> JointController:
+def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str = "",
+                     rate_hz: float = 1000.0) -> JointController:
     """A :class:`JointController` from one ``[[controllers]]`` table of a study file.
 
     Parameters
@@ -31,6 +32,10 @@ def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str =
 
     plant : str
         The study's ``[plant]`` expression, the plant "synthesis" controllers are designed for.
+    rate_hz : float
+        The study's loop rate (``simulation.rate_hz``): a synthesised controller keeps its poles inside the band
+        where Tustin at this rate is faithful, and its sampled loop is certified there.
+
     Returns
     -------
     JointController
@@ -51,7 +56,7 @@ def build_controller(spec: ControllerConfig, inertia_est: float, *, plant: str =
         controller = load_design(spec.file).joint_controller(inertia_est)
     else:
         from studies.study.synthesis import synthesised_controller
-        controller = synthesised_controller(spec, inertia_est, plant=plant)
+        controller = synthesised_controller(spec, inertia_est, plant=plant, rate_hz=rate_hz)
     return JointController(spec.name, controller.feedback, inertia_est, controller.feedforward, controller.design)
 
 
@@ -70,7 +75,8 @@ def build_controllers(config: StudyConfig) -> dict[str, JointController]:
     controllers = {}
     for spec in config.controllers:
         try:
-            controllers[spec.name] = build_controller(spec, config.inertia.estimate, plant=config.plant.expression)
+            controllers[spec.name] = build_controller(spec, config.inertia.estimate, plant=config.plant.expression,
+                                                 rate_hz=config.simulation.rate_hz)
         except InvalidArgumentError as exc:
             if isinstance(exc, StudyFileError):
                 raise

@@ -73,7 +73,8 @@ class StudyContext:
         key = ("controller", name, float(inertia_est))
         if key not in self.cache:
             spec = next(c for c in self.config.controllers if c.name == name)
-            self.cache[key] = build_controller(spec, inertia_est, plant=self.config.plant.expression)
+            self.cache[key] = build_controller(spec, inertia_est, plant=self.config.plant.expression,
+                                               rate_hz=self.config.simulation.rate_hz)
         return self.cache[key]
 
     @property

@@ -28,3 +28,17 @@ def test_a_riccati_study_controller_runs_in_its_tustin_band_and_its_sampled_loop
 def test_without_a_rate_no_sampled_certificate_is_made():
     spec = ControllerConfig(name="ric", kind="synthesis", method="riccati", omega_a=15.0)
     assert synthesised_controller(spec, 0.71, rate_hz=None).design.sampled is None
+
+
+def test_a_study_designs_its_synthesis_controllers_for_its_own_simulation_rate():
+    # simulation.rate_hz is the rate the study runs every controller at, so it is the rate a synthesis controller
+    # is designed and certified for (not the 1 kHz default).
+    import dataclasses
+
+    from studies.study.config import SimulationConfig, StudyConfig
+    from studies.study.controllers import build_controllers
+
+    spec = ControllerConfig(name="ric", kind="synthesis", method="riccati", omega_a=15.0)
+    config = dataclasses.replace(StudyConfig(), controllers=(spec,), simulation=SimulationConfig(rate_hz=250.0))
+    design = build_controllers(config)["ric"].design
+    assert design.sampled is not None and design.sampled.rate_hz == 250.0
