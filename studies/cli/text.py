@@ -17,7 +17,7 @@ import re
 import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 
-__all__ = ["MAX_WIDTH", "number", "value", "poles", "polynomial", "transfer_function", "intervals", "table",
+__all__ = ["warn_if_other_plant", "MAX_WIDTH", "number", "value", "poles", "polynomial", "transfer_function", "intervals", "table",
            "fields", "render", "clip", "loop_rows", "note_kind", "note_lines"]
 
 #: The widest line any command prints.
@@ -290,3 +290,19 @@ def note_lines(notes: Sequence[str]) -> list[str]:
         kinds.setdefault(note_kind(note), []).append(note)
     return [same[0] + (f" ({len(same)} notes of this kind; --verbose shows all)" if len(same) > 1 else "")
             for same in kinds.values()]
+
+
+def warn_if_other_plant(design, where: str) -> None:
+    """One note when a saved ``design`` made for its own plant (not the joint) is used ``where`` (on the joint).
+
+    Nothing runs a design on a plant it was not designed for without saying so; a joint design (one with an
+    inertia estimate) says nothing.
+    """
+    if design is None or design.inertia_est is not None:
+        return
+    import warnings
+
+    from hinfdesign.numerics.polynomials import tf_coefficients
+
+    warnings.warn(f"design {design.name} was designed for G = {transfer_function(*tf_coefficients(design.plant))}, "
+                  f"{where}", UserWarning, stacklevel=3)

@@ -41,6 +41,10 @@ def _run(args):
 
         from studies.study.config import ControllerConfig
 
+        from studies.cli.text import warn_if_other_plant
+        from studies.design_file import load_design
+
+        warn_if_other_plant(load_design(args.controller_file), "compared here on the joint 1/(I s^2) of the study")
         spec = ControllerConfig(name=Path(args.controller_file).stem, kind="file", file=args.controller_file)
         config = dataclasses.replace(config, controllers=(*config.controllers, spec))
         names = None if names is None else [*names, spec.name]

@@ -61,15 +61,10 @@ def _run(args) -> dict:
         design = load_design(args.controller_file)
         controller = design.joint_controller()
         description = str(design)
-        if design.inertia_est is None:
-            import warnings
+        from studies.cli.text import warn_if_other_plant
 
-            from hinfdesign.numerics.polynomials import tf_coefficients as coefficients
-            from studies.cli.text import transfer_function
-
-            warnings.warn(f"design {design.name} was designed for G = "
-                          f"{transfer_function(*coefficients(design.plant))}, analysed here on the joint "
-                          f"1/(I s^2) with I = {args.inertia or controller.inertia_est:g}", UserWarning, stacklevel=2)
+        warn_if_other_plant(design, f"analysed here on the joint 1/(I s^2) with I = "
+                                    f"{args.inertia or controller.inertia_est:g}")
     else:
         controller = paper_controller(args.controller, inertia_est=args.inertia_est, omega_a=args.omega_a)
         description = str(controller.design)

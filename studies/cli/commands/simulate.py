@@ -21,6 +21,7 @@ import warnings
 from studies.cli.arguments import add_json_flag, flags, output_directory, positive_float
 from studies.cli.simulation_options import SIMULATION_FLAGS, add_simulation_arguments, simulation_options
 from studies.cli.help import examples
+from studies.cli.text import warn_if_other_plant
 
 __all__ = ["register", "run", "text"]
 
@@ -144,9 +145,7 @@ def _run_joint(args, design) -> dict:
     own = design.inertia_est if design is not None and design.inertia_est is not None else _DEFAULT_INERTIA
     inertia = args.inertia if args.inertia is not None else scenario.inertia if scenario else own
     inertia_est = args.inertia_est if args.inertia_est is not None else scenario.inertia_est if scenario else own
-    if design is not None and design.inertia_est is None:
-        warnings.warn(f"design {design.name} was designed for G = {_plant_text(design.plant)}, run here on the "
-                      f"joint 1/(I s^2) with I = {inertia:g} (--joint)", UserWarning, stacklevel=2)
+    warn_if_other_plant(design, f"run here on the joint 1/(I s^2) with I = {inertia:g} (--joint)")
     options = simulation_options(args)
     controller = design.joint_controller(inertia_est) if design is not None else \
         paper_controller(args.controller, inertia_est=inertia_est)

@@ -87,7 +87,12 @@ def _run(args) -> dict:
     if getattr(args, "controller_file", None) is not None:
         from studies.design_file import load_design
 
-        saved = load_design(args.controller_file).joint_controller()
+        from studies.cli.text import warn_if_other_plant
+
+        design = load_design(args.controller_file)
+        warn_if_other_plant(design, f"swept here on the joint 1/(I s^2) over I_hat / I in "
+                                    f"[{args.ratio_min:g}, {args.ratio_max:g}]")
+        saved = design.joint_controller()
         controllers[saved.name] = saved
     for name, controller in controllers.items():
         sweep = linear_sweep(controller, ratios, omega=omega)
