@@ -333,7 +333,7 @@ class SynthesisResult:
         Whether ``gamma_lower`` is the problem's optimum (:func:`hinfdesign.synthesis.bounds.lower_bound`).
     solver : str
     solver_status : str
-        One of :data:`hinfdesign.solver_status.STATUSES`.
+        One of :data:`hinfdesign.solver_status.SYNTHESIS_STATUSES`.
     solver_gamma : float
         The solver's own objective (information only; never the achieved level).
     solve_seconds : float
