@@ -39,10 +39,13 @@ poles moved to the band's edge with their DC gains kept
 (:func:`hinfdesign.synthesis.fixed_order.clip_poles`), and every refinement keeps its
 poles inside the band.
 
-When no order up to the cap meets the target, the certified candidate with the
-smallest gamma is returned and ``within_tolerance`` is False; the full controller is
-returned (with its certificate, not recomputed) only when it is itself within the cap
-and the band, or when no candidate stabilises.
+When no order up to the cap meets the target and no band is imposed, the orders above the
+cap are searched by bisection over the same reductions, and failing those the full
+controller is returned (with its certificate, not recomputed): without a band the returned
+controller always meets the tolerance, the cap being the order the search tries first, not a
+promise. With a band, the certified in-band candidate with the smallest gamma is returned and
+``within_tolerance`` is False; the full controller is returned only when it is itself within
+the cap and the band, or when no candidate stabilises.
 """
 
 from __future__ import annotations
@@ -325,7 +328,13 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
         if found is not None:
             return LowestOrder(controller=found[1], certificate=found[0], order=int(found[1].nstates),
                                within_tolerance=True, candidates=tuple(search.tried), **common)
-    if in_band and full_order <= cap:
+    if max_pole is None and min(cap, minimal) + 1 < min(minimal, full_order):
+        found = _above_cap(problem, controller, weight, objective, search, first=min(cap, minimal) + 1,
+                           last=min(minimal, full_order) - 1)
+        if found is not None:
+            return LowestOrder(controller=found[1], certificate=found[0], order=int(found[1].nstates),
+                               within_tolerance=True, candidates=tuple(search.tried), **common)
+    if in_band and (full_order <= cap or max_pole is None):
         search.tried.append(OrderCandidate(order=full_order, how="full", screened=math.nan, gamma=full_gamma))
         return LowestOrder(controller=controller, certificate=certificate, order=full_order, within_tolerance=True,
                            candidates=tuple(search.tried), **common)
@@ -337,6 +346,32 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
     cert, candidate = best
     return LowestOrder(controller=candidate, certificate=cert, order=int(candidate.nstates),
                        within_tolerance=cert.gamma <= target, candidates=tuple(search.tried), **common)
+
+
+def _above_cap(problem, controller, weight, objective, search, *, first: int, last: int):
+    """(certificate, controller) of the lowest order in [first, last] that meets the target, by bisection.
+
+    A reduction keeps more of the controller the more states it keeps, so the orders that meet the target are
+    (up to the candidates' accidents) those above some order: bisection finds it in log2(last - first + 1) steps.
+    """
+    candidates = _Candidates(problem, controller, weight, last)
+
+    def attempt(order):
+        screened = sorted(((objective(c), how, c) for how, c in candidates.at(order)), key=lambda t: t[0])
+        for value, how, candidate in screened[:1]:
+            if math.isfinite(value):
+                return search.consider(how, candidate, value)
+        return None
+
+    best, lo, hi = None, first, last
+    while lo <= hi:
+        mid = (lo + hi) // 2
+        found = attempt(mid)
+        if found is None:
+            lo = mid + 1
+        else:
+            best, hi = found, mid - 1
+    return best
 
 
 class _Search:
