@@ -152,19 +152,24 @@ def _peer_row(reference, problem, runner, timeout: float) -> dict:
     return row
 
 
-def suite_rows(*, names=None, peers: bool = True, methods=SUITE_METHODS, peer_timeout: float = 30.0) -> list[dict]:
-    """One row per suite problem: reference, each method's and each peer's certified excess and time."""
+def suite_rows(*, names=None, peers: bool = True, methods=SUITE_METHODS, peer_timeout: float = 30.0,
+               family: str = "reference") -> list[dict]:
+    """One row per suite problem of ``family``: reference, each method's and each peer's certified excess and time.
+
+    ``family``: "reference" (the suite's problems), "flexible" (its flexible-structure family,
+    :mod:`studies.bench.flexible_family`) or "all".
+    """
     from hinfdesign.errors import JointDesignError
     from hinfdesign.synthesis.registry import synthesize
 
     from studies.bench import peers as peer_runners
-    from studies.bench.synthesis_suite import REFERENCE_PROBLEMS, suite_problem
+    from studies.bench.synthesis_suite import suite_family, suite_problem
 
     runners = {"python-control": peer_runners.python_control_mixsyn}
     if peer_runners.octave_available():
         runners["octave"] = peer_runners.octave_mixsyn
     rows = []
-    for reference in REFERENCE_PROBLEMS:
+    for reference in suite_family(family):
         if names is not None and reference.name not in names:
             continue
         problem = suite_problem(reference)
@@ -187,20 +192,20 @@ def suite_rows(*, names=None, peers: bool = True, methods=SUITE_METHODS, peer_ti
     return rows
 
 
-def _suite_payload() -> dict:
+def _suite_payload(family: str) -> dict:
     import statistics
 
-    rows = suite_rows()
-    auto_times = [row["auto_s"] for row in rows]
-    return {"benchmark": "synth --suite", "problems": len(rows), "results": rows,
-            "median_auto_s": statistics.median(auto_times),
+    rows = suite_rows(family=family)
+    medians = {f"median_{method}_s": statistics.median(row[f"{method}_s"] for row in rows) for method in SUITE_METHODS}
+    return {"benchmark": "synth --suite", "family": family, "problems": len(rows), "results": rows,
+            **medians, "median_auto_over_lmi": medians["median_auto_s"] / medians["median_lmi_s"],
             "note": "excess = certified gamma / reference - 1 (negative: below a peer reference); a peer's gamma "
                     "is the toolkit's certificate of the controller it returned; wall-clock seconds on a shared "
                     "machine (python-control's include its child interpreter's start-up)"}
 
 
 def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False,
-        suite: bool = False) -> dict:
+        suite: bool = False, family: str = "reference") -> dict:
     """Time the synthesis methods on the paper's problem side by side, or run the reference suite (module docstring).
 
     Parameters
@@ -215,6 +220,9 @@ def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, t
         Add the convergence and mixed-sensitivity tables.
     suite : bool
         Run the reference suite (:mod:`studies.bench.synthesis_suite`) with the peers instead.
+    family : {"reference", "flexible", "all"}
+        With ``suite``: which of the suite's families
+        (:func:`~studies.bench.synthesis_suite.suite_family`).
 
     Returns
     -------
@@ -225,7 +233,7 @@ def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, t
     from hinfdesign.synthesis.problem import paper_problem
 
     if suite:
-        return _suite_payload()
+        return _suite_payload(family)
 
     from studies.bench.timing import time_side_by_side
 

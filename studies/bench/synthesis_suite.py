@@ -21,6 +21,10 @@ Categories (each problem also names its category at the start of
   [paper]    Boulet and Hayward's G = 1/(I s^2) with W of Eq. 20 and
              b != 3 omega_a (hinfdesign.paper.analytic, item 4).       (3)
 
+The flexible-structure family (:func:`suite_family`, ``"flexible"``) is
+kept beside these: double integrators, lags and unstable bodies with one to
+four lightly damped modes (:mod:`studies.bench.flexible_family`).
+
 reference_kind:
   "attained"  the exact optimum is attained by some stabilising C;
   "infimum"   the value is the infimum, only approached (never attained);
@@ -555,6 +559,21 @@ REFERENCE_PROBLEMS = REFERENCE_PROBLEMS + (
 CATEGORY = {p.name: p.derivation[1:p.derivation.index("]")] for p in REFERENCE_PROBLEMS}
 
 assert len({p.name for p in REFERENCE_PROBLEMS}) == len(REFERENCE_PROBLEMS)
+
+
+#: The suite's families: its own problems, and the flexible structures of studies.bench.flexible_family.
+FAMILIES = ("reference", "flexible", "all")
+
+
+def suite_family(family: str = "reference") -> tuple:
+    """The problems of ``family`` (one of ``FAMILIES``): the ``reference`` problems above, the ``flexible`` family
+    (:mod:`studies.bench.flexible_family`, imported here because it builds on :class:`ReferenceProblem`), or ``all``."""
+    from hinfdesign.validation import require_choice
+    from studies.bench.flexible_family import FLEXIBLE_PROBLEMS
+
+    family = require_choice("family", family, FAMILIES)
+    return {"reference": REFERENCE_PROBLEMS, "flexible": FLEXIBLE_PROBLEMS,
+            "all": REFERENCE_PROBLEMS + FLEXIBLE_PROBLEMS}[family]
 
 
 def suite_problem(reference: ReferenceProblem):

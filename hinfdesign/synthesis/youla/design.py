@@ -75,7 +75,8 @@ from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
 from hinfdesign.synthesis.result import SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_choice
 from hinfdesign.synthesis.youla.kyp import solve_kyp
-from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
+from hinfdesign.synthesis.youla.socp import (corner_frequencies, cutting_plane_socp, frequency_grid, problem_roots,
+                                             resonance_frequencies)
 from hinfdesign.synthesis.youla.solution import BasisSolution
 from hinfdesign.synthesis.youla.starts import WARM_STARTS, automatic_design
 
@@ -307,13 +308,17 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
         return certify(problem, controller, coprime_pole=coprime_pole)
 
     if formulation == "socp":
-        extra = [abs(complex(p)) * omega0 for p in getattr(basis, "poles", (-basis.pole,))]
+        basis_poles = [complex(p) for p in getattr(basis, "poles", (-basis.pole,))]
+        extra = [abs(p) * omega0 for p in basis_poles]
         corners_x = corner_frequencies(problem, (*extra, fact.coprime_pole * omega0)) / omega0
-        grid_x = frequency_grid(corners_x, grid_points)
+        resonances_x = resonance_frequencies(np.concatenate([problem_roots(problem) / omega0, basis_poles]))
+        grid_x = np.unique(np.concatenate([frequency_grid(corners_x, grid_points), resonances_x]))
         if cuts is not None:
             grid_x = np.unique(np.concatenate([grid_x, cuts]))
         decades = math.log10(corners_x.max() / corners_x.min()) + 2 * _DENSE_EXTRA_DECADES
-        x_dense = frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES)
+        x_dense = np.unique(np.concatenate([
+            frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES),
+            resonances_x]))
         found = cutting_plane_socp(
             grid_x=grid_x, evaluator=evaluator, x_dense=x_dense,
             controller_of=lambda c: youla_controller(fact, basis, c), certify_controller=certify_controller,

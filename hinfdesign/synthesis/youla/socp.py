@@ -18,7 +18,11 @@ until the two meet:
 
 - the grid spans every corner frequency of the problem (plant, weights,
   basis and coprime poles and zeros) +- ``_GRID_DECADES`` decades, and the
-  corners themselves are grid points;
+  corners themselves are grid points; so are, for each lightly damped root
+  r = -sigma + j w_d (plant, weights, basis), the points w_d + k sigma,
+  |k| <= 4 (:func:`resonance_frequencies`): a mode of damping 0.002 has a
+  half-power band of 2 sigma = 0.004 w_d, which a log grid of a few hundred
+  points steps over;
 - each round evaluates the exact objective of the design on a dense grid,
   refines its local maxima by zooming and adds them as cuts, each with a
   point halfway (in log frequency) to its nearest grid point on either side:
@@ -55,7 +59,7 @@ from hinfdesign.errors import SolverError
 from hinfdesign.solver_status import ACCEPTED, verdict
 from hinfdesign._convex import CLARABEL_TOLERANCE, MaxNormSolution, minimize_max_norm
 
-__all__ = ["corner_frequencies", "frequency_grid", "solve_socp", "cutting_plane_socp", "CuttingPlaneSolution"]
+__all__ = ["corner_frequencies", "resonance_frequencies", "problem_roots", "frequency_grid", "solve_socp", "cutting_plane_socp", "CuttingPlaneSolution"]
 
 # Decades added on each side of the problem's corner frequencies.
 _GRID_DECADES = 3.0
@@ -89,6 +93,10 @@ _SCALE_STRIDE = 4
 _SCALE_TOLERANCE = 1e-7
 # Corner frequencies closer than this (relative) are one corner (a triple root is found to ~1e-5).
 _MERGE_RTOL = 1e-3
+# Roots with damping -Re r/|r| below this get their resonance sampled (module docstring).
+_RESONANCE_DAMPING = 0.2
+# Offsets, in units of sigma = -Re r, of the samples across a resonance at w_d = |Im r|.
+_RESONANCE_OFFSETS = (-4.0, -2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0, 4.0)
 # Singular values of the SOCP's data matrix below this (relative) are directions the grid does not see.
 _SVD_RTOL = 1e-13
 
@@ -110,6 +118,39 @@ def corner_frequencies(problem, extra=()) -> np.ndarray:
         if m > merged[-1] * (1 + _MERGE_RTOL):
             merged.append(m)
     return np.asarray(merged)
+
+
+def problem_roots(problem) -> np.ndarray:
+    """Every finite nonzero pole and zero (rad/s) of the plant and the weights."""
+    from hinfdesign.numerics.polynomials import tf_coefficients, trim
+    roots = []
+    for system in (problem.plant, *problem.weights().values()):
+        for poly in tf_coefficients(system):
+            poly = np.trim_zeros(trim(poly), "b")
+            if poly.size > 1:
+                roots.extend(np.roots(poly).tolist())
+    return np.asarray([r for r in roots if r != 0], dtype=complex)
+
+
+def resonance_frequencies(roots) -> np.ndarray:
+    """Points w_d + k sigma across the resonance of each root -sigma +- j w_d of damping below 0.2.
+
+    Parameters
+    ----------
+    roots : array_like
+        Complex roots, in the grid's frequency units (either member of a pair).
+
+    Returns
+    -------
+    numpy.ndarray
+        Positive frequencies, sorted (empty when no root is lightly damped).
+    """
+    roots = np.asarray(roots, dtype=complex).ravel()
+    roots = roots[(roots.imag != 0) & (np.abs(roots.real) < _RESONANCE_DAMPING * np.abs(roots))]
+    if not roots.size:
+        return np.zeros(0)
+    points = np.abs(roots.imag)[:, None] + np.abs(roots.real)[:, None] * np.asarray(_RESONANCE_OFFSETS)[None, :]
+    return np.unique(points[points > 0])
 
 
 def frequency_grid(corners_x: np.ndarray, points: int, *, decades: float = _GRID_DECADES) -> np.ndarray:

@@ -7,7 +7,8 @@ Ch. 15 (Ritz approximation of Q over growing bases).
 
 A *run* solves the convex program over the problem basis
 (:mod:`hinfdesign.synthesis.youla.basis`) level by level until the certified
-gamma improves by less than ``LEVEL_RTOL`` (relative). Centred at a
+gamma improves by less than ``LEVEL_RTOL`` (relative), or gets worse (a level
+whose program was not solved to its basis optimum). Centred at a
 stabilising controller C0, Q = 0 is C0 itself, the design to beat, and a
 level whose program fails keeps the best design so far; so a centred run is
 never worse than its centre. A run has *converged* when its last level
@@ -169,6 +170,11 @@ def run_levels(problem, base, *, centre, max_level: int, solve: dict, solve_on_b
                        "solver_gamma": found.solver_gamma})
         if best is None or found.certified_gamma < best.certified_gamma:
             best = found
+        if math.isfinite(previous) and found.certified_gamma > previous * (1.0 + RESTART_RTOL):
+            # the larger basis contains the smaller one, so a worse design is a program that was not
+            # solved to the basis optimum: the run has not converged
+            converged = False
+            break
         if math.isfinite(previous) and found.certified_gamma > previous * (1.0 - LEVEL_RTOL):
             converged = True
             break

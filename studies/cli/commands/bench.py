@@ -50,6 +50,8 @@ def _synth_arguments(parser) -> None:
     parser.add_argument("--table", action="store_true", help="also compute the convergence table")
     parser.add_argument("--suite", action="store_true",
                         help="run the reference suite (studies/bench/synthesis_suite.py) with the peers instead")
+    parser.add_argument("--family", choices=("reference", "flexible", "all"), default="reference",
+                        help="with --suite: the suite's problems, its flexible-structure family, or both")
 
 
 def _robust_arguments(parser) -> None:
