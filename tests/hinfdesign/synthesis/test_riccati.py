@@ -57,3 +57,20 @@ def test_no_control_penalty_where_d12_has_full_rank():
     assert default.options["rho"] == 0.0
     assert abs(default.gamma / reference.reference_gamma - 1) <= 1e-4
     assert penalised.gamma > 3 * reference.reference_gamma
+
+
+def test_riccati_answers_a_double_integrator_with_two_lightly_damped_modes():
+    # G = 1/(s^2 m(40) m(120)), m(w) = (s/w)^2 + 0.02 s/w + 1, W1 = (s/2 + 1)/(s + 0.001),
+    # W2 = 0.05 (s + 1)/(0.001 s + 1) (studies.bench.flexible_family): the companion form's entries span
+    # 1 to 2e7. Independent reference: GNU Octave's mixsyn (SB10AD, integrators at -1e-4), its controller
+    # certified on the exact problem at 0.98589 (studies.bench.peers). The regularised design (epsilon
+    # 1e-3) is not the optimum; it is asked to answer, stabilise and come within 1 % of that peer.
+    from hinfdesign.synthesis.riccati import riccati_synthesis
+    from studies.bench.flexible_family import FLEXIBLE_PROBLEMS
+    from studies.bench.synthesis_suite import suite_problem
+
+    reference = next(p for p in FLEXIBLE_PROBLEMS if p.name == "flex_two_modes_double_integrator")
+    # hinfsyn answers in about 4 s on an idle machine; the limit only guards against a hang
+    result = riccati_synthesis(suite_problem(reference), timeout=300.0)
+    assert result.closed_loop_stable
+    assert result.gamma <= 0.98589 * 1.01

@@ -91,3 +91,55 @@ def test_default_answers_the_flexible_family(name):
     assert result.closed_loop_stable
     assert result.gamma / reference.reference_gamma - 1 <= 1e-4
     assert all(isinstance(r, starts.StartRecord) for r in result.options["starts"])
+
+
+# Flexible plants kept out of the suite (a check that the default was not tuned to the family): each is
+# built as the family's problems are (studies.bench.flexible_family), its reference computed here by the
+# independent methods (the LMI, python-control's and Octave's mixsyn, each controller certified).
+def _holdouts():
+    from studies.bench.flexible_family import mode, polymul
+    from studies.bench.synthesis_suite import ReferenceProblem
+
+    def problem(name, plant, w1, w2):
+        return ReferenceProblem(name=name, plant=plant, w1=w1, w2=w2, w3=None, reference_gamma=float("nan"),
+                                reference_kind="peer", source="holdout", derivation="[flexible] holdout")
+
+    return (
+        problem("holdout_one_mode_damping_0.003", ((1.0,), polymul((1.0, 0.0, 0.0), mode(60.0, 0.003))),
+                ((0.5, 2.0), (1.0, 0.002)), ((0.02, 0.02), (0.001, 1.0))),
+        problem("holdout_collocated_integrator_lag", (mode(18.0, 0.005), polymul((1.0, 0.0), (1.0, 0.5),
+                                                                                 mode(25.0, 0.005))),
+                ((0.5, 1.0), (1.0, 0.001)), ((0.05,), (1.0,))),
+        problem("holdout_unstable_two_modes", ((1.0,), polymul((1.0, -1.0), mode(30.0, 0.002), mode(90.0, 0.01))),
+                ((0.5, 2.0), (1.0, 0.002)), ((0.05, 0.05), (0.001, 1.0))),
+    )
+
+
+@pytest.mark.reference_suite
+@pytest.mark.parametrize("holdout", _holdouts(), ids=lambda p: p.name)
+def test_default_answers_holdout_flexible_plants(holdout):
+    import control
+
+    from hinfdesign.errors import JointDesignError
+    from hinfdesign.synthesis.registry import synthesize
+    from hinfdesign.synthesis.result import certify
+    from studies.bench import peers
+
+    problem = suite_problem(holdout)
+    independent = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            independent.append(synthesize(problem, method="lmi").gamma)
+        except JointDesignError:
+            pass
+        for runner in (peers.python_control_mixsyn, peers.octave_mixsyn):
+            answer = runner(holdout.plant, holdout.w1, holdout.w2, holdout.w3, timeout=60.0)
+            if answer.matrices() is not None:
+                cert = certify(problem, control.ss(*answer.matrices()))
+                if cert.closed_loop_stable:
+                    independent.append(cert.gamma)
+        result = synthesize(problem)
+    assert result.closed_loop_stable
+    assert independent, "no independent method answered"
+    assert result.gamma <= min(independent) * (1 + 1e-4)
