@@ -71,7 +71,7 @@ FLEXIBLE_PROBLEMS = (
             _w1(1.0), _LEAD_W2, None, 0.9834845375041659, "the default synthesize (Youla)",
             "non-collocated joint 1/(s^2 m(s; 40, 0.01) m(s; 120, 0.01)), S/KS with the lead W2."),
     _family("collocated_double_integrator", (mode(30.0, 0.002), polymul(_S2, mode(45.0, 0.002))),
-            _w1(1.0), _LEAD_W2, None, 0.9812695652799777, "python-control's mixsyn",
+            _w1(1.0), _LEAD_W2, None, 0.98069085602182, "the default synthesize (Youla)",
             "collocated joint m(s; 30, 0.002)/(s^2 m(s; 45, 0.002)), damping 0.002, S/KS with the lead W2."),
     _family("nonminimum_phase_double_integrator", ((-1.0 / 8.0, 1.0), polymul(_S2, mode(50.0, 0.01))),
             _w1(1.0), _LEAD_W2, None, 1.0668737320000015, "the default synthesize (Youla)",

@@ -98,6 +98,10 @@ _MAX_CUTS = 12
 _DENSE_EXTRA_DECADES = 4.0
 # Points per decade of that dense grid.
 _DENSE_PER_DECADE = 150
+# Clarabel's status when its steps stop improving before its tolerances are met: its last iterate is still a
+# coefficient vector, and the design built from it is certified independently like any other (a poor one
+# loses to the previous round or level), so it is kept with a note rather than ending the level.
+_STALLED = "InsufficientProgress"
 # V(inf) = X(inf) - N(inf) Q(inf) counts as zero (C improper) below this, relative to its larger term.
 _WELL_POSED_RTOL = 1e-12
 # An inaccurate solve is only warned about when the certified gamma and the solver's value differ by more than this.
@@ -284,8 +288,9 @@ def _status_check(problem_status: str, solver: str, notes: list) -> None:
     """Raise on failure; record an inaccurate solve (the caller warns if it matters for the certified gamma)."""
     if verdict(problem_status) == ACCEPTED:
         return
-    if verdict(problem_status) == NOTED:
-        note = (f"{solver} reported an inaccurate solution (reduced accuracy reached); the design is certified "
+    if verdict(problem_status) == NOTED or str(problem_status) == _STALLED:
+        accuracy = "reduced accuracy reached" if verdict(problem_status) == NOTED else "stopped without progress"
+        note = (f"{solver} reported an inaccurate solution ({accuracy}); the design is certified "
                 "independently; if the certified gamma is far from the solver's, try a smaller basis or a "
                 "basis pole nearer the closed-loop bandwidth")
         if note not in notes:

@@ -38,7 +38,7 @@ def test_centred_design_is_never_worse_than_its_centre():
     assert result.options["centred_at"] == "warm start"
 
 
-def test_auto_keeps_a_centred_design_when_the_problem_basis_fails():
+def test_auto_centres_the_design_where_the_problem_basis_is_poor():
     # DC servo of RobustAndOptimalControl.jl, |W1(0)| = 1e8: the problem basis alone stays ~16 times above
     # the peer's value; centred at the Riccati or LMI design the default meets the suite's 1e-4.
     reference = BY_NAME["rac_hinf_example_dc_servo_shifted_s_ks"]
@@ -46,8 +46,8 @@ def test_auto_keeps_a_centred_design_when_the_problem_basis_fails():
     assert result.closed_loop_stable
     assert result.options["centred_at"] in ("riccati", "lmi")
     assert abs(result.gamma / reference.reference_gamma - 1) <= 1e-4
-    basis_alone = [s for s in result.options["starts"] if s.method == "youla (problem basis)"]
-    assert basis_alone and basis_alone[0].certified_gamma > 10 * reference.reference_gamma
+    centred = [s for s in result.options["starts"] if s.method == f"youla ({result.options['centred_at']})"]
+    assert centred and not centred[0].failed and centred[0].certified_gamma == result.gamma
 
 
 @pytest.mark.parametrize("warm_start, match", [
