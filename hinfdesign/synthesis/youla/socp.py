@@ -59,7 +59,8 @@ from hinfdesign.errors import SolverError
 from hinfdesign.solver_status import ACCEPTED, verdict
 from hinfdesign._convex import CLARABEL_TOLERANCE, MaxNormSolution, minimize_max_norm
 
-__all__ = ["corner_frequencies", "resonance_frequencies", "problem_roots", "frequency_grid", "solve_socp", "cutting_plane_socp", "CuttingPlaneSolution"]
+__all__ = ["corner_frequencies", "resonance_frequencies", "problem_roots", "frequency_grid", "solve_socp",
+           "cutting_plane_socp", "CuttingPlaneSolution"]
 
 # Decades added on each side of the problem's corner frequencies.
 _GRID_DECADES = 3.0
@@ -103,13 +104,7 @@ _SVD_RTOL = 1e-13
 
 def corner_frequencies(problem, extra=()) -> np.ndarray:
     """Magnitudes (rad/s) of every nonzero finite pole and zero of the plant and weights, plus ``extra``."""
-    from hinfdesign.numerics.polynomials import tf_coefficients, trim
-    mags = [float(e) for e in extra]
-    for system in (problem.plant, *problem.weights().values()):
-        for poly in tf_coefficients(system):
-            poly = np.trim_zeros(trim(poly), "b")
-            if poly.size > 1:
-                mags.extend(np.abs(np.roots(poly)).tolist())
+    mags = [float(e) for e in extra] + np.abs(problem_roots(problem)).tolist()
     mags = np.sort([m for m in mags if m > 0 and math.isfinite(m)])
     if not mags.size:
         return np.array([problem.omega0])
