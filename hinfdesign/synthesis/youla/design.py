@@ -75,7 +75,8 @@ from hinfdesign.synthesis.problem import OBJECTIVES, MixedSensitivityProblem
 from hinfdesign.synthesis.result import DEFAULT_REDUCTION_RTOL, SynthesisResult, certify, finish_result
 from hinfdesign.validation import require_choice
 from hinfdesign.synthesis.youla.kyp import solve_kyp
-from hinfdesign.synthesis.youla.socp import corner_frequencies, cutting_plane_socp, frequency_grid
+from hinfdesign.synthesis.youla.socp import (corner_frequencies, cutting_plane_socp, frequency_grid, problem_roots,
+                                             resonance_frequencies)
 from hinfdesign.synthesis.youla.solution import BasisSolution
 from hinfdesign.synthesis.youla.starts import WARM_STARTS, automatic_design
 
@@ -97,6 +98,10 @@ _MAX_CUTS = 12
 _DENSE_EXTRA_DECADES = 4.0
 # Points per decade of that dense grid.
 _DENSE_PER_DECADE = 150
+# Clarabel's status when its steps stop improving before its tolerances are met: its last iterate is still a
+# coefficient vector, and the design built from it is certified independently like any other (a poor one
+# loses to the previous round or level), so it is kept with a note rather than ending the level.
+_STALLED = "InsufficientProgress"
 # V(inf) = X(inf) - N(inf) Q(inf) counts as zero (C improper) below this, relative to its larger term.
 _WELL_POSED_RTOL = 1e-12
 # An inaccurate solve is only warned about when the certified gamma and the solver's value differ by more than this.
@@ -283,8 +288,9 @@ def _status_check(problem_status: str, solver: str, notes: list) -> None:
     """Raise on failure; record an inaccurate solve (the caller warns if it matters for the certified gamma)."""
     if verdict(problem_status) == ACCEPTED:
         return
-    if verdict(problem_status) == NOTED:
-        note = (f"{solver} reported an inaccurate solution (reduced accuracy reached); the design is certified "
+    if verdict(problem_status) == NOTED or str(problem_status) == _STALLED:
+        accuracy = "reduced accuracy reached" if verdict(problem_status) == NOTED else "stopped without progress"
+        note = (f"{solver} reported an inaccurate solution ({accuracy}); the design is certified "
                 "independently; if the certified gamma is far from the solver's, try a smaller basis or a "
                 "basis pole nearer the closed-loop bandwidth")
         if note not in notes:
@@ -307,13 +313,17 @@ def _solve_on_basis(problem, fact, basis, *, formulation: str, grid_points: int,
         return certify(problem, controller, coprime_pole=coprime_pole)
 
     if formulation == "socp":
-        extra = [abs(complex(p)) * omega0 for p in getattr(basis, "poles", (-basis.pole,))]
+        basis_poles = [complex(p) for p in getattr(basis, "poles", (-basis.pole,))]
+        extra = [abs(p) * omega0 for p in basis_poles]
         corners_x = corner_frequencies(problem, (*extra, fact.coprime_pole * omega0)) / omega0
-        grid_x = frequency_grid(corners_x, grid_points)
+        resonances_x = resonance_frequencies(np.concatenate([problem_roots(problem) / omega0, basis_poles]))
+        grid_x = np.unique(np.concatenate([frequency_grid(corners_x, grid_points), resonances_x]))
         if cuts is not None:
             grid_x = np.unique(np.concatenate([grid_x, cuts]))
         decades = math.log10(corners_x.max() / corners_x.min()) + 2 * _DENSE_EXTRA_DECADES
-        x_dense = frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES)
+        x_dense = np.unique(np.concatenate([
+            frequency_grid(corners_x, int(_DENSE_PER_DECADE * decades), decades=_DENSE_EXTRA_DECADES),
+            resonances_x]))
         found = cutting_plane_socp(
             grid_x=grid_x, evaluator=evaluator, x_dense=x_dense,
             controller_of=lambda c: youla_controller(fact, basis, c), certify_controller=certify_controller,
