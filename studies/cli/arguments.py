@@ -26,13 +26,12 @@ from pathlib import Path
 from hinfdesign.errors import InvalidArgumentError
 
 from studies.files import checked_path
+from studies.magnitudes import MAX_MAGNITUDE, MIN_MAGNITUDE
 
 __all__ = ["finite_float", "positive_float", "positive_int", "count", "seed", "add_json_flag", "inertia_range", "flags",
            "output_directory", "output_file", "same_file", "refuse_overwriting_inputs", "allow_negative_numbers",
            "MIN_MAGNITUDE", "MAX_MAGNITUDE", "NEGATIVE_NUMBER"]
 
-MIN_MAGNITUDE = 1e-150
-MAX_MAGNITUDE = 1e150
 _SEED_LIMIT = 2**63
 #: A negative decimal number, with or without a fraction and an exponent ("-5", "-0.5", "-.5", "-5e2", "-5.E-3"):
 #: an argument argparse must read as a value, never as an option.

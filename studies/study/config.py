@@ -19,7 +19,7 @@ from typing import Any, get_args, get_origin, get_type_hints
 
 from hinfdesign.errors import InvalidArgumentError
 
-from studies.cli.arguments import MAX_MAGNITUDE, MIN_MAGNITUDE
+from studies.magnitudes import MAX_MAGNITUDE, MIN_MAGNITUDE
 
 __all__ = [
     "StudyFileError", "StudyConfig", "StudyMeta", "GeometryConfig", "InertiaConfig", "PlantConfig", "ControllerConfig",

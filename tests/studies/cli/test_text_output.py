@@ -46,12 +46,14 @@ def test_trajectory_allocation_without_out_says_where_the_forces_go(tmp_path, ca
 
 
 def test_paper_summary_counts_the_claims():
-    payload = {"claims": [{"id": "a", "holds": True, "reason": "x"}, {"id": "b", "holds": False, "reason": "y"}],
+    payload = {"claims": [{"id": "a", "holds": True, "verdict": "holds", "reason": "x"},
+                          {"id": "b", "holds": False, "verdict": "does not hold", "reason": "y"},
+                          {"id": "c", "holds": None, "verdict": "not evaluated", "reason": "no servo PID"}],
                "seconds": 1.0, "report_html": "r/report.html", "report_md": "r/report.md",
                "results_json": "r/results.json"}
     from studies.cli.commands.study import text as study_text
     out = study_text(payload, None)
-    assert out.splitlines()[0].startswith("1 of 2 claims hold")
+    assert out.splitlines()[0].startswith("1 of 3 claims hold (1 do not, 1 not evaluated)")
 
 
 @pytest.mark.parametrize("values, expected", [
