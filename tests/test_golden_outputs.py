@@ -7,6 +7,9 @@ and to what tolerance, depends on where a number comes from:
   intervals): 1e-9 relative. They are formulas in double precision; a different BLAS moves them by a few ulps.
 - **Certified norms of synthesised controllers** (``gamma``, ``gamma_lower``, ``worst_case_gamma``, ...): 1e-4
   relative, the accuracy the synthesis promises against its references (README; ``studies/bench/synthesis_suite``).
+- **Where a maximum is** (the frequency of a peak, the worst inertia): 1e-4 relative. Near a smooth maximum the
+  value changes with the square of the offset, so a maximum located to rtol in value is located only to about
+  sqrt(rtol) in frequency; a certificate accurate to 1e-9 places its peak to a few 1e-5.
 - **Simulations of closed-form controllers** (RMS and peak errors, forces): 1e-4 relative. The nonlinear joint has
   switching (Coulomb friction, saturation), so a round-off difference from another BLAS or CPU moves an RMS error
   by about 1e-6 relative; 1e-4 still catches every change of model, controller or trajectory.
@@ -34,6 +37,7 @@ HERE = pathlib.Path(__file__).parent / "golden"
 CLOSED_FORM_RTOL = 1e-9
 CERTIFIED_RTOL = 1e-4
 SIMULATED_RTOL = 1e-4
+ARGMAX_RTOL = 1e-4
 SCHEMA = None
 
 #: Keys under which everything depends on a solver's path (compared by schema only), by case pattern.
@@ -48,6 +52,9 @@ SOLVER_PATH_KEYS = {
 
 #: Keys of certified norms (compared to CERTIFIED_RTOL where they are not under a solver-path key).
 CERTIFIED_KEYS = {"gamma", "gamma_lower", "gamma_analytic", "gamma_nominal", "worst_case_gamma"}
+
+#: Keys that locate a maximum rather than state its value (compared to ARGMAX_RTOL).
+ARGMAX_KEYS = {"peak_sensitivity_rad_s", "peak_frequency", "worst_case_frequency_rad_s", "worst_case_inertia"}
 
 #: Cases whose numbers come from a simulation of closed-form controllers.
 SIMULATED_CASES = {"simulate_*", "sweep_sim", "montecarlo", "compare", "robust_*"}
@@ -67,6 +74,8 @@ def _rule(case, keys):
         for pattern, solver_keys in SOLVER_PATH_KEYS.items():
             if fnmatch.fnmatch(case, pattern) and solver_keys.intersection(keys):
                 return SCHEMA
+    if keys and keys[-1] in ARGMAX_KEYS:
+        return ARGMAX_RTOL
     if keys and keys[-1] in CERTIFIED_KEYS:
         return CERTIFIED_RTOL
     if _matches(case, SIMULATED_CASES) and (not closed_form_subtree or "tracking" in keys):
