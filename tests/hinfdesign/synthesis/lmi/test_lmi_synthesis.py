@@ -5,6 +5,7 @@ import pytest
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.synthesis.generalized_plant import generalized_plant
 from hinfdesign.synthesis.lmi.design import lmi_synthesis
+from hinfdesign.synthesis.result import DEFAULT_REDUCTION_RTOL
 from hinfdesign.synthesis.problem import paper_problem
 
 
@@ -19,7 +20,7 @@ def test_lmi_design_is_stable_and_never_below_the_bound():
     # the options are exactly the keyword options of the call (the outputs are elsewhere)
     from hinfdesign.synthesis.registry import METHODS
     assert result.method in METHODS and result.variant == ""
-    assert result.options == {"epsilon": 0.1, "backoff": 0.01, "variable_bound": None, "reduction_rtol": 1e-4,
+    assert result.options == {"epsilon": 0.1, "backoff": 0.01, "variable_bound": None, "reduction_rtol": DEFAULT_REDUCTION_RTOL,
                               "scales": None}
     assert "solver_gamma_min" in result.outputs
 
