@@ -20,17 +20,21 @@ and |T| are certified by :func:`hinfdesign.numerics.norms.hinf_norm`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import control
 import numpy as np
 
+from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.paper.controllers import JointController
+from hinfdesign.paper.plant import PAPER_INERTIA_ESTIMATE
 from hinfdesign.numerics.norms import hinf_norm
 from hinfdesign.numerics.polynomials import (frequency_scale, is_hurwitz, nonnegative_real_roots, real_imag_parts,
                                              scale_polynomial, scaled, tf_coefficients, trim)
-from hinfdesign.validation import require_finite_array, require_instance, require_positive
+from hinfdesign.validation import (require_continuous_time, require_finite_array, require_instance,
+                                   require_positive)
 
 __all__ = [
     "LoopAnalysis",
@@ -355,15 +359,19 @@ def loop_margins(p, q) -> dict:
             "peak_complementary": peak_t, "closed_loop_poles": tuple(complex(z) for z in np.roots(chi))}
 
 
-def analyze_loop(controller: JointController, *, inertia: float | None = None) -> LoopAnalysis:
-    """Analyse ``controller`` on the true inertia ``inertia`` (default: its own I_hat).
+def analyze_loop(controller, *, inertia: float | None = None, inertia_est: float | None = None) -> LoopAnalysis:
+    """Analyse ``controller`` on the true inertia ``inertia`` (default: its I_hat).
 
     Parameters
     ----------
-    controller : JointController
-        The controller with its design inertia I_hat.
+    controller : JointController or control.TransferFunction or control.StateSpace
+        The controller C(s) (u = C (r - y)): a :class:`JointController` with its design
+        inertia I_hat, or a continuous-time SISO python-control system.
     inertia : float, optional
         The true inertia I.
+    inertia_est : float, optional
+        I_hat, the unit of the stable inertia ratios: default the JointController's own, or
+        the paper's 0.71 (Section 5) for a bare LTI controller, which carries none.
 
     Returns
     -------
@@ -371,12 +379,33 @@ def analyze_loop(controller: JointController, *, inertia: float | None = None) -
         Stability, both gain margins and the phase margin (exact, module docstring),
         the peaks of |S| and |T| certified by :func:`hinfdesign.numerics.norms.hinf_norm`,
         the closed-loop poles and the exact stable set of inertia ratios.
+
+    Raises
+    ------
+    InvalidArgumentError
+        If ``controller`` is neither, is discrete-time or not SISO, or an inertia is not positive.
     """
-    require_instance("controller", controller, JointController, "a JointController (paper_controller(...))")
+    controller = _joint(controller, inertia_est)
     inertia = controller.inertia_est if inertia is None else require_positive("inertia", inertia)
     _, p, q = closed_loop_polynomial(controller, inertia)
     return LoopAnalysis(controller=controller.name, inertia=inertia, inertia_est=controller.inertia_est,
-                        **loop_margins(p, q),                         stable_inertia_ratios=stable_inertia_ratios(controller))
+                        **loop_margins(p, q), stable_inertia_ratios=stable_inertia_ratios(controller))
+
+
+def _joint(controller, inertia_est: float | None) -> JointController:
+    """``controller`` as a JointController: an LTI C(s) named "C", checked SISO and continuous-time."""
+    require_instance("controller", controller, (JointController, control.TransferFunction, control.StateSpace),
+                     "a JointController (paper_controller(...)) or a SISO control.TransferFunction/StateSpace")
+    if isinstance(controller, JointController):
+        if inertia_est is None:
+            return controller
+        return dataclasses.replace(controller, inertia_est=require_positive("inertia_est", inertia_est))
+    require_continuous_time("controller", controller)
+    if controller.ninputs != 1 or controller.noutputs != 1:
+        raise InvalidArgumentError("controller", f"{controller.noutputs}x{controller.ninputs} system",
+                                   "a SISO system (1x1)")
+    estimate = PAPER_INERTIA_ESTIMATE if inertia_est is None else require_positive("inertia_est", inertia_est)
+    return JointController(name="C", feedback=controller, inertia_est=estimate)
 
 
 def _feedback(controller):

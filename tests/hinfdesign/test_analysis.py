@@ -96,3 +96,43 @@ def test_loop_figures_do_not_depend_on_the_units_of_the_inertia(name, inertia_es
     scaled = analyze_loop(paper_controller(name, inertia_est=inertia_est))
     for key in ("peak_sensitivity", "peak_complementary", "phase_margin_deg", "crossover_rad_s"):
         assert getattr(scaled, key) == pytest.approx(getattr(reference, key), rel=1e-9), key
+
+
+# C = (b2 s^2 + b1 s + b0)/(s^2 + a1 s) on 1/(I s^2): chi = I s^4 + I a1 s^3 + b2 s^2 + b1 s + b0. The
+# quartic's Routh conditions are a1 b2 > b1 (free of I) and I a1 b2 b1 > I b1^2 + I^2 a1^2 b0, i.e.
+# I < b1 (a1 b2 - b1) / (a1^2 b0); with a1 = 100, b2 = 10, b1 = 20, b0 = 5 that is 20 * 980 / 50000 = 0.392.
+FILTERED_PID = control.tf([10.0, 20.0, 5.0], [1.0, 100.0, 0.0])
+ROUTH_INERTIA_LIMIT = 0.392
+
+
+@pytest.mark.parametrize("as_state_space", [False, True])
+def test_lti_controller_stable_ratios_by_routh(as_state_space):
+    controller = control.ss(FILTERED_PID) if as_state_space else FILTERED_PID
+    ((lo, hi),) = analyze_loop(controller, inertia=0.2, inertia_est=0.5).stable_inertia_ratios
+    assert lo == 0.0 and hi == pytest.approx(ROUTH_INERTIA_LIMIT / 0.5, rel=1e-9)
+    # A bare LTI controller carries no I_hat: the ratios are in units of the paper's 0.71 (Section 5).
+    ((_, hi_default),) = analyze_loop(controller).stable_inertia_ratios
+    assert hi_default == pytest.approx(ROUTH_INERTIA_LIMIT / 0.71, rel=1e-9)
+
+
+def test_state_space_controller_matches_transfer_function():
+    by_tf = analyze_loop(FILTERED_PID, inertia=0.2)
+    by_ss = analyze_loop(control.ss(FILTERED_PID), inertia=0.2)
+    assert by_ss.controller == by_tf.controller == "C" and by_ss.stable and by_tf.stable
+    for key in ("gain_margin", "gain_margin_lower", "phase_margin_deg", "crossover_rad_s", "peak_sensitivity",
+                "peak_complementary"):
+        assert getattr(by_ss, key) == pytest.approx(getattr(by_tf, key), rel=1e-8), key
+    # The closed-loop poles against python-control's own feedback connection.
+    loop = control.feedback(FILTERED_PID * control.tf([1.0], [0.2, 0.0, 0.0]), 1)
+    assert np.sort_complex(np.array(by_ss.closed_loop_poles)) == pytest.approx(np.sort_complex(loop.poles()),
+                                                                               rel=1e-8)
+
+
+@pytest.mark.parametrize("controller, message", [
+    (control.tf([1.0], [1.0, 1.0], dt=0.01), "^controller=.*continuous"),
+    (control.ss(-np.eye(2), np.eye(2), np.eye(2), 0), "^controller=.*SISO"),
+    (np.array([1.0]), "^controller=.*JointController"),
+])
+def test_bad_lti_controller(controller, message):
+    with pytest.raises(InvalidArgumentError, match=message):
+        analyze_loop(controller)
