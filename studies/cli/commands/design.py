@@ -55,20 +55,22 @@ def _run(args) -> dict:
     from hinfdesign.paper.controllers import paper_controller
     from hinfdesign.numerics.polynomials import tf_coefficients
 
+    joint_estimate = True
     if getattr(args, "controller_file", None) is not None:
+        from studies.cli.text import transfer_function
         from studies.design_file import load_design
 
         design = load_design(args.controller_file)
         controller = design.joint_controller()
-        description = str(design)
-        if design.inertia_est is None:
+        plant = transfer_function(*tf_coefficients(design.plant))
+        method = design.record.get("method") or "method not recorded"
+        description = (f"order {design.controller.nstates} from {args.controller_file}, certified gamma "
+                       f"{design.gamma:.6g} ({method}) on G = {plant}")
+        joint_estimate = design.inertia_est is not None
+        if not joint_estimate:
             import warnings
 
-            from hinfdesign.numerics.polynomials import tf_coefficients as coefficients
-            from studies.cli.text import transfer_function
-
-            warnings.warn(f"design {design.name} was designed for G = "
-                          f"{transfer_function(*coefficients(design.plant))}, analysed here on the joint "
+            warnings.warn(f"design {design.name} was designed for G = {plant}, analysed here on the joint "
                           f"1/(I s^2) with I = {args.inertia or controller.inertia_est:g}", UserWarning, stacklevel=2)
     else:
         controller = paper_controller(args.controller, inertia_est=args.inertia_est, omega_a=args.omega_a)
@@ -79,6 +81,13 @@ def _run(args) -> dict:
                "num": num, "den": den}
     payload.update(analysis.to_dict())
     payload["controller"] = controller.name
+    if not joint_estimate:
+        # A design for another plant has no I_hat of its own: ratios to one would be to a value nobody chose,
+        # so its stable set is given in kg m^2.
+        payload["stable_inertias"] = [[lo * controller.inertia_est, hi * controller.inertia_est]
+                                      for lo, hi in analysis.stable_inertia_ratios]
+        payload["inertia_est"] = None
+        payload["stable_inertia_ratios"] = None
     if args.save is not None:
         from hinfdesign.synthesis.problem import paper_problem
         from studies.design_file import save_controller
@@ -91,11 +100,14 @@ def _run(args) -> dict:
 def text(payload: dict, args) -> str:
     from studies.cli import text as fmt
 
+    estimate = payload["inertia_est"]
     rows = [("controller", f"{payload['controller']}: {payload['description']}"),
             ("C(s)", fmt.transfer_function(payload["num"], payload["den"])),
             ("loop", f"G = 1/(I s^2) with I = {fmt.number(payload['inertia'])}, "
-                     f"I_hat = {fmt.number(payload['inertia_est'])}"),
+                     + (f"I_hat = {fmt.number(estimate)}" if estimate is not None
+                        else "no I_hat (a design for another plant)")),
             *fmt.loop_rows(payload),
-            ("stable I/I_hat", fmt.intervals(payload["stable_inertia_ratios"])),
+            ("stable I/I_hat", fmt.intervals(payload["stable_inertia_ratios"]) if estimate is not None else None),
+            ("stable I (kg m^2)", fmt.intervals(payload["stable_inertias"]) if estimate is None else None),
             ("saved", payload.get("saved"))]
     return "\n".join(fmt.fields(rows))

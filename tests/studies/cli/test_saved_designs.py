@@ -147,3 +147,31 @@ def test_readme_own_plant_sequence_exits_0_and_simulates_its_own_plant(capsys, o
     header = tmp_path / "controller.h"
     assert main(["export", str(path), "--rate", "1000", "--format", "c", "--out", str(header)]) == 0
     assert "_step_sos" in header.read_text()
+
+
+def test_design_of_a_file_names_it_once_with_its_own_estimate(capsys, saved):
+    """The saved Eq. 22 lead (I_hat = 0.71, the joint's plant in the file): its name once, its own I_hat."""
+    assert main(["design", "--controller-file", str(saved), "--inertia", "1.2"]) == 0
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if line.startswith("controller"))
+    assert row.split()[1:3] == ["lead:", "order"] and row.replace(str(saved), "").count("lead") == 1
+    assert "I = 1.2, I_hat = 0.71" in out and "stable I/I_hat" in out
+
+
+def test_design_of_a_non_joint_file_has_no_estimate(capsys, own_plant):
+    """A design for G = 1/(s^2 + 2 s) has no I_hat: none is printed, and its stable set is in kg m^2. Its lower
+    edge is checked against the roots of I s^2 d_C + n_C (numpy.roots) on either side of it."""
+    _, path = own_plant
+    assert main(["design", "--controller-file", str(path)]) == 0
+    text = capsys.readouterr().out
+    row = next(line for line in text.splitlines() if line.startswith("controller"))
+    assert row.split()[1:3] == ["d:", "order"] and row.replace(str(path), "").count("d:") == 1
+    assert "I_hat =" not in text and "no I_hat" in text and "stable I (kg m^2)" in text
+    out = _json(capsys, "design", "--controller-file", str(path))
+    assert out["inertia_est"] is None and out["stable_inertia_ratios"] is None
+    ((lo, hi),) = out["stable_inertias"]
+    assert hi == "inf" and lo > 0
+    num, den = np.asarray(out["num"]), np.asarray(out["den"])
+    for inertia, stable in ((lo * 1.01, True), (lo * 0.99, False)):
+        chi = np.polyadd(inertia * np.polymul([1.0, 0.0, 0.0], den), num)
+        assert (np.max(np.roots(chi).real) < 0) == stable, inertia
