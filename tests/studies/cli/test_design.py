@@ -54,3 +54,30 @@ def test_bad_input_exits_2_with_one_line(capsys, argv, needle):
 def test_module_entry_point_and_version():
     result = subprocess.run([sys.executable, "-m", "studies", "--version"], capture_output=True, text=True)
     assert result.returncode == 0 and result.stdout.startswith("jointdesign ")
+
+
+def test_sharp_peak_at_a_huge_inertia_is_certified_without_a_note(capsys):
+    """At I = 3e9 the lead's loop has a pole pair of damping ~1e-5 near sqrt(53.25/3e9) = 1.33e-4 rad/s, a peak
+    |S| ~ 4e4 far narrower than any seed grid's spacing. A grid that under-samples it lies below the peak, which
+    is no disagreement with the Hamiltonian certificate: no note. The peak is checked against |S(jw)| =
+    |I s^2 d_C / (I s^2 d_C + n_C)| maximised in 40-digit mpmath (scipy's bounded search in log w)."""
+    import mpmath
+    import scipy.optimize
+
+    inertia = 3e9
+    status, out, err = _run(capsys, "design", "--inertia", str(inertia), "--json")
+    assert status == 0 and "disagree" not in err and "note" not in err, err
+    payload = json.loads(out)
+    num, den = payload["num"], payload["den"]
+
+    def minus_sensitivity(log_w):
+        with mpmath.workdps(40):
+            s = mpmath.mpc(0, mpmath.e ** mpmath.mpf(log_w))
+            p = inertia * s**2 * mpmath.polyval([mpmath.mpf(c) for c in den], s)
+            return -float(abs(p / (p + mpmath.polyval([mpmath.mpf(c) for c in num], s))))
+
+    centre = math.log(math.sqrt(num[-1] / (den[-1] * inertia)))
+    best = scipy.optimize.minimize_scalar(minus_sensitivity, bounds=(centre - 0.05, centre + 0.05),
+                                          method="bounded", options={"xatol": 1e-12})
+    assert payload["peak_sensitivity"] == pytest.approx(-best.fun, rel=1e-6)
+    assert payload["peak_sensitivity_rad_s"] == pytest.approx(math.exp(best.x), rel=1e-5)
