@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["write_time_series_csv", "plot_time_series", "write_sweep_csv", "plot_sweep"]
+__all__ = ["write_time_series_csv", "plot_time_series", "write_sweep_csv", "unstable_bands", "sweep_figure", "plot_sweep"]
 
 
 def _pyplot():
@@ -125,8 +125,81 @@ def write_sweep_csv(sweeps: dict, path) -> Path:
     return path
 
 
+def unstable_bands(stable_intervals, low: float, high: float) -> list[tuple[float, float]]:
+    """The parts of [low, high] outside the stable intervals: the bands a sweep figure shades as unstable.
+
+    Parameters
+    ----------
+    stable_intervals : sequence of (float, float)
+        Disjoint open intervals of stable ratios, sorted (:func:`hinfdesign.analysis.stable_inertia_ratios`).
+    low, high : float
+        The swept range.
+
+    Returns
+    -------
+    list of (float, float)
+        Sorted, disjoint, non-empty bands within [low, high].
+    """
+    bands, start = [], low
+    for lo, hi in stable_intervals:
+        if lo > start:
+            bands.append((start, min(lo, high)))
+        start = max(start, hi)
+        if start >= high:
+            break
+    if start < high:
+        bands.append((start, high))
+    return [(a, b) for a, b in bands if b > a]
+
+
+def sweep_figure(sweeps: dict, *, simulated: dict | None = None):
+    """The figure of :func:`plot_sweep` (matplotlib Figure, not saved).
+
+    Unstable ratios carry no value to draw: they are shaded bands over the exact unstable set of each
+    controller (the complement of its ``stable_inertia_ratios`` within the swept range), with a legend entry
+    "unstable (name)", and the curves have gaps there; a simulated run that went unstable is a tick on the
+    ratio axis, not a point at some RMS value.
+    """
+    plt = _pyplot()
+    import matplotlib.transforms
+
+    rows = 3 if simulated else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 3 * rows), sharex=True)
+    for index, (name, sweep) in enumerate(sweeps.items()):
+        stable = sweep.stable
+        pm = np.where(stable, sweep.phase_margin_deg, np.nan)
+        (line,) = axes[0].semilogx(sweep.ratios, pm, label=name)
+        color = line.get_color()
+        axes[1].loglog(sweep.ratios, np.where(stable, sweep.peak_sensitivity, np.nan), color=color, label=name)
+        bands = unstable_bands(sweep.stable_inertia_ratios, float(np.min(sweep.ratios)), float(np.max(sweep.ratios)))
+        for ax in axes[:2]:
+            for k, (a, b) in enumerate(bands):
+                ax.axvspan(a, b, color=color, alpha=0.15, lw=0, label=f"unstable ({name})" if k == 0 else None)
+        if simulated and name in simulated:
+            sim = simulated[name]
+            ratios = np.asarray(sim["ratios"], dtype=float)
+            rms = np.asarray(sim["rms_error_rad"], dtype=float)
+            ok = np.isfinite(rms) & np.asarray(sim["stable"], dtype=bool)
+            axes[2].loglog(ratios[ok], rms[ok], "o-", ms=3, color=color, label=name)
+            if np.any(~ok):
+                on_axis = matplotlib.transforms.blended_transform_factory(axes[2].transData, axes[2].transAxes)
+                # one row of ticks per controller, so that runs failing at the same ratio stay apart
+                axes[2].plot(ratios[~ok], np.full(np.sum(~ok), 0.03 + 0.05 * index), "|", ms=8, mew=2, color=color,
+                             transform=on_axis, clip_on=False, label=f"unstable run ({name})")
+    axes[0].set_ylabel("phase margin (deg)")
+    axes[1].set_ylabel("peak |S| (-)")
+    for ax in axes[:2]:
+        ax.legend(loc="best", fontsize=8)
+    if simulated:
+        axes[2].set_ylabel("simulated RMS error (rad)")
+        axes[2].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("inertia ratio I / I_hat (-)")
+    fig.tight_layout()
+    return fig
+
+
 def plot_sweep(sweeps: dict, path, *, simulated: dict | None = None) -> Path:
-    """Phase margin, peak |S| (and simulated RMS error) versus I / I_hat, unstable ratios marked.
+    """Phase margin, peak |S| (and simulated RMS error) versus I / I_hat, unstable ratios shaded.
 
     Parameters
     ----------
@@ -143,29 +216,7 @@ def plot_sweep(sweeps: dict, path, *, simulated: dict | None = None) -> Path:
     """
     plt = _pyplot()
     path = Path(path)
-    rows = 3 if simulated else 2
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 3 * rows), sharex=True)
-    for name, sweep in sweeps.items():
-        stable = sweep.stable
-        pm = np.where(stable, sweep.phase_margin_deg, np.nan)
-        (line,) = axes[0].semilogx(sweep.ratios, pm, label=name)
-        axes[1].loglog(sweep.ratios, np.where(stable, sweep.peak_sensitivity, np.nan), color=line.get_color())
-        if np.any(~stable):
-            axes[1].plot(sweep.ratios[~stable], np.ones(np.sum(~stable)), "x", color=line.get_color(), ms=3)
-        if simulated and name in simulated:
-            sim = simulated[name]
-            rms = np.asarray(sim["rms_error_rad"], dtype=float)
-            ok = np.isfinite(rms) & np.asarray(sim["stable"])
-            axes[2].loglog(np.asarray(sim["ratios"])[ok], rms[ok], "o-", ms=3, color=line.get_color())
-            axes[2].plot(np.asarray(sim["ratios"])[~ok], np.full(np.sum(~ok), np.nanmax(rms[ok], initial=1e-3)),
-                         "x", color=line.get_color())
-    axes[0].set_ylabel("phase margin (deg)")
-    axes[0].legend(loc="best")
-    axes[1].set_ylabel("peak |S| (-); x: unstable")
-    if simulated:
-        axes[2].set_ylabel("simulated RMS error (rad); x: unstable")
-    axes[-1].set_xlabel("inertia ratio I / I_hat (-)")
-    fig.tight_layout()
+    fig = sweep_figure(sweeps, simulated=simulated)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
