@@ -13,12 +13,24 @@ and is right-associative, so ``-s**2 == -(s**2)`` and ``2**3**2 == 2**9``)::
     primary := number | "s" | "(" expr ")"
 
 ``^`` and ``**`` both mean power; an exponent must be a constant integer of at
-most ``MAX_EXPONENT`` in magnitude. Implicit multiplication (``"2s"``,
-``"(s+1)(s+2)"``) is accepted, but not between two numbers (``"1 2"``), and a
-number must be one literal (``"1.2.3"`` is refused). Nesting is bounded by
-``MAX_DEPTH`` and the text by ``MAX_LENGTH`` characters. Each node evaluates to
-a rational function held as a pair of real polynomials (highest power first);
-nothing else can be named or executed. Exact factors ``s`` shared by numerator
+most ``MAX_EXPONENT`` in magnitude, and a number must be one literal
+(``"1.2.3"`` is refused).
+
+Implicit multiplication (``<implicit>`` above) is the one convenience beyond
+python-control's and MATLAB's syntax, which accept none: a number, ``s`` or a
+closing parenthesis written directly (no space) before ``s`` or ``(`` multiplies
+it, as in a textbook, so ``"2s"`` is 2*s, ``"10(s+1)^2"`` is 10*(s+1)^2 and
+``"s(s+2)"``, ``"(s+1)(s+2)"`` are products. It binds exactly like ``*``, which
+makes it ambiguous after a ``/`` of the same term: ``"1/2s"`` reads as 1/(2 s)
+to a person and as s/2 to Python, so it is refused with both spellings
+(``"1/(2*s)"``, ``"1/2*s"``) in the message, as is ``"1/(s+1)(s+2)"``. Every
+other juxtaposition is refused with its position, since no reading of it is
+safe to guess: across a space (``"s 2"``, ``"2 s"``), a number after ``s`` or
+``)`` (``"s2"``, ``"(s+1)2"``), ``"ss"`` and two numbers (``"1 2"``).
+
+Nesting is bounded by ``MAX_DEPTH`` and the text by ``MAX_LENGTH`` characters.
+Each node evaluates to a rational function held as a pair of real polynomials
+(highest power first); nothing else can be named or executed. Exact factors ``s`` shared by numerator
 and denominator are cancelled; no other cancellation is attempted.
 """
 
@@ -99,13 +111,18 @@ class _Parser:
         return value
 
     def _term(self):
+        first = self.index
         value = self._factor()
+        left = first  # the first token of the factor just parsed
+        divided = False
         while self._peek() in ("*", "/", "num", "s", "("):
             op = self._peek()
             if op in ("*", "/"):
                 self._take()
-            elif op == "num" and self.tokens[self.index - 1][0] == "num":
-                self._fail(f"two numbers in a row at position {self.tokens[self.index][2]}")
+                divided = divided or op == "/"
+            else:
+                self._check_implicit(first, left, divided)
+            left = self.index
             other = self._factor()
             if op == "/":
                 if not np.any(other[0]):
@@ -113,6 +130,35 @@ class _Parser:
                 other = (other[1], other[0])
             value = (np.polymul(value[0], other[0]), np.polymul(value[1], other[1]))
         return value
+
+    def _span(self, first: int, last: int) -> str:
+        """The text of tokens ``first`` to ``last`` inclusive, as typed."""
+        return self.text[self.tokens[first][2]:self.tokens[last][2] + len(self.tokens[last][1])]
+
+    def _check_implicit(self, first: int, left: int, divided: bool) -> None:
+        """Refuse a juxtaposition that the module docstring does not define as a product.
+
+        ``first`` and ``left`` are the indices of the first tokens of the term and of the factor
+        before the juxtaposition; the refusals quote the expression's own text.
+        """
+        left_kind, left_text, left_start = self.tokens[self.index - 1]
+        right_kind, right_text, position = self.tokens[self.index]
+        if left_kind == "num" and right_kind == "num":
+            self._fail(f"two numbers in a row at position {position}")
+        save = self.index, self.depth
+        self._factor()  # parsed only to quote the factor on the right
+        right = self._span(save[0], self.index - 1)
+        self.index, self.depth = save
+        factor = self._span(left, save[0] - 1)
+        adjacent = left_start + len(left_text) == position
+        if not adjacent or right_kind not in ("s", "(") or (left_kind, right_kind) == ("s", "s"):
+            self._fail(f"missing '*' between {left_text!r} and {right_text!r} at position {position}: "
+                       f"write '{factor}*{right}'")
+        if divided:
+            quotient = self._span(first, left - 1)
+            self._fail(f"'{factor}{right}' after '/' at position {self.tokens[left][2]} is ambiguous: write "
+                       f"'{quotient}({factor}*{right})' to divide by the product, or '{quotient}{factor}*{right}' "
+                       f"to multiply the quotient")
 
     def _factor(self):
         if self._peek() in ("+", "-"):

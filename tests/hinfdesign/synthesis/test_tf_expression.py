@@ -1,5 +1,7 @@
 """Tests of the safe transfer-function parser (hinfdesign.synthesis.tf_expression)."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -19,8 +21,13 @@ def test_paper_weight_expression_equals_eq20():
 
 
 @pytest.mark.parametrize("text, num, den", [
-    ("2s+1", [2.0, 1.0], [1.0]),                 # implicit multiplication
+    ("2s+1", [2.0, 1.0], [1.0]),                 # implicit multiplication: a number directly before s
     ("(s+1)(s+2)", [1.0, 3.0, 2.0], [1.0]),      # s^2 + 3 s + 2 by hand
+    ("s(s+2)", [1.0, 2.0, 0.0], [1.0]),
+    ("10(s+1)^2", [10.0, 20.0, 10.0], [1.0]),    # binds like *: power first, 10 (s^2 + 2 s + 1)
+    ("2s/4", [0.5, 0.0], [1.0]),                 # (2 s)/4: the product before any '/'
+    ("1/(2s)", [0.5], [1.0, 0.0]),
+    ("-2e3s", [-2000.0, 0.0], [1.0]),
     ("1/(s+1)+1/(s+1)", [2.0], [1.0, 1.0]),      # same denominators are added directly
     ("s^-2", [1.0], [1.0, 0.0, 0.0]),
     ("-3*s**2/s", [-3.0, 0.0], [1.0]),           # common factor s cancelled exactly
@@ -71,3 +78,34 @@ def test_nesting_within_the_bound_is_parsed():
     num, den = parse_rational("(" * 90 + "s+1" + ")" * 90)
     np.testing.assert_allclose(num, [1.0, 1.0])
     np.testing.assert_allclose(den, [1.0])
+
+
+@pytest.mark.parametrize("text, position, rewrite", [
+    ("s 2", 2, "'s*2'"), ("2 s", 2, "'2*s'"), ("s2", 1, "'s*2'"), ("ss", 1, "'s*s'"),
+    ("(s+1)2", 5, "'(s+1)*2'"), ("3*(s+1) (s+2)", 8, "'(s+1)*(s+2)'"),
+])
+def test_juxtaposition_other_than_a_coefficient_is_refused_at_its_position(text, position, rewrite):
+    with pytest.raises(InvalidArgumentError, match=rf"^--w1='{re.escape(text)}' is invalid: .*missing '\*' "
+                                                   rf".* at position {position}: write {re.escape(rewrite)}"):
+        parse_rational(text, name="--w1")
+
+
+@pytest.mark.parametrize("text, divided, multiplied", [
+    ("1/2s", "1/(2*s)", "1/2*s"),
+    ("1/(s+1)(s+2)", "1/((s+1)*(s+2))", "1/(s+1)*(s+2)"),
+    ("s/4(s+1)^2", "s/(4*(s+1)^2)", "s/4*(s+1)^2"),
+])
+def test_implicit_product_after_a_division_is_refused_with_both_readings(text, divided, multiplied):
+    with pytest.raises(InvalidArgumentError, match="ambiguous") as caught:
+        parse_rational(text, name="--w1")
+    message = str(caught.value)
+    assert message.startswith(f"--w1='{text}' is invalid")
+    assert f"'{divided}' to divide by the product" in message and f"'{multiplied}' to multiply" in message
+    # Both spellings the message offers parse, to the two readings (checked at s = 2 by hand for the first:
+    # 1/(2 s) = 1/4 and s/2 = 1).
+    for spelling in (divided, multiplied):
+        parse_rational(spelling)
+    if text == "1/2s":
+        for spelling, value in ((divided, 0.25), (multiplied, 1.0)):
+            num, den = parse_rational(spelling)
+            assert np.polyval(num, 2.0) / np.polyval(den, 2.0) == pytest.approx(value)
