@@ -142,6 +142,11 @@ class MixedSensitivityProblem:
         return f"mixed-sensitivity problem {self.label or ''} (objectives {names}; omega0 = {self.omega0:.4g} rad/s)"
 
 
+#: A weight pole counts as in the right half-plane when Re p > this times |p|: well clear of the round-off of
+#: repeated imaginary-axis roots (about sqrt(eps) relative), which the synthesis checks against the plant's.
+_RIGHT_HALF_PLANE_RTOL = 1e-6
+
+
 def _as_siso_tf(name: str, system) -> control.TransferFunction:
     if isinstance(system, str):
         from hinfdesign.synthesis.tf_expression import parse_tf
@@ -161,6 +166,12 @@ def _as_siso_tf(name: str, system) -> control.TransferFunction:
                                    "a proper transfer function (numerator degree <= denominator degree); "
                                    "add high-frequency poles")
     require_order(name, den.size - 1, MAX_SYSTEM_ORDER, what=name)
+    poles = np.roots(den) if name != "plant" and den.size > 1 else np.zeros(0)
+    unstable = poles[poles.real > _RIGHT_HALF_PLANE_RTOL * np.abs(poles)]
+    if unstable.size:  # in rad/s, as given: the synthesis would otherwise find them in its scaled units
+        raise InvalidArgumentError(name, f"{'a pole' if unstable.size == 1 else 'poles'} at s = "
+                                   f"{', '.join(f'{p:.6g}' for p in unstable)} rad/s",
+                                   "a weight with no open right-half-plane poles")
     if name == "plant" and not np.any(num):
         raise InvalidArgumentError(name, "0", "a nonzero plant (a zero plant has no loop to design)")
     return control.tf(num, den)

@@ -131,11 +131,13 @@ def inertia_range(text: str):
 
 
 @contextlib.contextmanager
-def flags(**names: str):
+def flags(typed: dict | None = None, **names: str):
     """Re-raise an :class:`InvalidArgumentError` about library argument ``name`` as one about its flag.
 
     ``with flags(gamma="--angle", weight="--blend"): ...`` at the call site where the
-    command passes the flag's value to the library.
+    command passes the flag's value to the library. ``typed`` maps a library argument to the
+    text the user typed for it (an expression the library saw parsed): the message then quotes
+    that text, with what the library found in it ("it has poles at s = 1 rad/s").
     """
     try:
         yield
@@ -143,6 +145,9 @@ def flags(**names: str):
         flag = names.get(getattr(exc, "name", ""))
         if flag is None or type(exc) is not InvalidArgumentError:
             raise
+        text = (typed or {}).get(exc.name)
+        if text is not None and _plain(exc.value) != text:
+            raise InvalidArgumentError(flag, text, f"{exc.allowed} (it has {_plain(exc.value)})") from None
         raise InvalidArgumentError(flag, _plain(exc.value), exc.allowed) from None
 
 

@@ -93,8 +93,8 @@ def build_problem(args):
         raise InvalidArgumentError("--b-ratio", args.b_ratio, f"a ratio for which b = ratio x omega_a lies in "
                                    f"[{B_RANGE[0]:g}, {B_RANGE[1]:g}] rad/s (omega_a = {args.omega_a:g})")
     weight_flag = "--omega-a" if w1 is None else "--w1"  # without --w1, W1 is Eq. 20 from --omega-a, --b-ratio
-    with flags(omega_a="--omega-a", b="--b-ratio", inertia="--inertia-est", inertia_est="--inertia-est",
-               w1=weight_flag, w2="--w2", w3="--w3", plant="--plant"):
+    with flags(typed=_typed(args), omega_a="--omega-a", b="--b-ratio", inertia="--inertia-est",
+               inertia_est="--inertia-est", w1=weight_flag, w2="--w2", w3="--w3", plant="--plant"):
         if w1 is None and plant is None:
             problem = paper_problem(omega_a=args.omega_a, b=b, inertia_est=args.inertia_est, w2=w2, w3=w3)
         else:
@@ -107,6 +107,12 @@ def build_problem(args):
     closed_form = (args.w1 is None and args.plant is None and args.w2 is None and args.w3 is None
                    and abs(args.b_ratio - 3.0) <= 1e-12)
     return problem, (weight_at_infinity(args.omega_a) if closed_form else None)  # gamma* of Eq. 21
+
+
+def _typed(args) -> dict:
+    """The expressions as typed, by the library argument they become (quoted in refusals of their values)."""
+    return {name: text for name, text in (("plant", args.plant), ("w1", args.w1), ("w2", args.w2),
+                                          ("w3", args.w3)) if text is not None}
 
 
 #: The loop rate assumed for a design on the joint without --rate: the simulator's (studies.simulation).
@@ -149,9 +155,10 @@ def _synthesize(args):
     if not closed_form:  # the closed form (Eq. 22) is first order: no search to tune
         options["reduction_rtol"] = gamma_tol
     started = time.perf_counter()
-    with flags(basis_size="--basis", basis_pole="--basis-pole", epsilon="--epsilon", backoff="--backoff",
-               rho="--rho", timeout="--timeout", reduction_rtol="--gamma-tol", gamma_tol="--gamma-tol",
-               rate_hz="--rate"):
+    with flags(typed=_typed(args), basis_size="--basis", basis_pole="--basis-pole", epsilon="--epsilon",
+               backoff="--backoff", rho="--rho", timeout="--timeout", reduction_rtol="--gamma-tol",
+               gamma_tol="--gamma-tol", rate_hz="--rate", w1="--w1" if args.w1 is not None else "--omega-a",
+               w2="--w2", w3="--w3", plant="--plant"):
         result = synthesize(problem, method=args.method, **options)
         if not result.closed_loop_stable:
             raise InfeasibleDesignError(f"the {args.method} design does not stabilise the loop (certified gamma "

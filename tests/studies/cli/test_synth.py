@@ -177,3 +177,30 @@ def test_riccati_from_the_cli_is_riccati_from_the_api(capsys):
 def test_bad_tolerance_or_rate_exits_2(argv, fragment, capsys):
     status, _, err = _run(argv, capsys)
     assert status == 2 and fragment in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("argv, message", [
+    # a pole written at s = 1 is reported at s = 1 rad/s (not in the synthesis's scaled frequency)
+    (["--w1", "1/(s-1)"], "--w1='1/(s-1)' is invalid: must be a weight with no open right-half-plane poles "
+                          "(it has a pole at s = 1 rad/s)"),
+    (["--plant", "1/(s*(s+2))", "--w1", "(s/2+5)/(s-0.05)"], "--w1='(s/2+5)/(s-0.05)' is invalid: must be a weight "
+                                                           "with no open right-half-plane poles (it has a pole at s = "
+                                                           "0.05 rad/s)"),
+    (["--w3", "s"], "--w3='s' is invalid: must be a proper transfer function"),
+    (["--w1", "1/(s^2+1)"], "--w1='1/(s^2+1)' is invalid: must be a weight whose imaginary-axis poles are poles of "
+                            "the plant"),
+    (["--w1", "1/(s^2+4)"], "(it has poles at +2j, -2j rad/s)"),  # s^2 + 4 = (s - 2j)(s + 2j), unscaled
+    (["--w1", "s 2"], "--w1='s 2' is invalid"),
+])
+def test_refusals_quote_the_typed_expression_and_unscaled_values(argv, message, capsys):
+    status, _, err = _run(["synth", "--method", "riccati", *argv], capsys)
+    assert status == 2 and err.count("\n") == 1
+    assert message in err
+
+
+def test_library_names_a_right_half_plane_weight_pole_in_rad_s():
+    from hinfdesign.synthesis.problem import mixed_sensitivity_problem
+
+    # 1/(s^2 - 2 s + 5): poles 1 +- 2j by the quadratic formula.
+    with pytest.raises(InvalidArgumentError, match=r"^w2='poles at s = 1\+2j, 1-2j rad/s' is invalid"):
+        mixed_sensitivity_problem("1/s^2", w1="1/(s+1)", w2="1/(s^2-2*s+5)")
