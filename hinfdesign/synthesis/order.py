@@ -39,9 +39,10 @@ poles moved to the band's edge with their DC gains kept
 (:func:`hinfdesign.synthesis.fixed_order.clip_poles`), and every refinement keeps its
 poles inside the band.
 
-When no order up to the cap meets the target and no band is imposed, the orders above the
-cap are searched by bisection over the same reductions, and failing those the full
-controller is returned (with its certificate, not recomputed): without a band the returned
+When no order up to the cap meets the target and no band is imposed, the full-order LMI
+design (of the generalized plant's order, Gahinet and Apkarian 1994) and its own reductions
+are tried; failing those, the orders above the cap are searched by bisection over the same
+reductions, and failing those the full controller is returned (with its certificate, not recomputed): without a band the returned
 controller always meets the tolerance, the cap being the order the search tries first, not a
 promise. With a band, the certified in-band candidate with the smallest gamma is returned and
 ``within_tolerance`` is False; the full controller is returned only when it is itself within
@@ -328,6 +329,12 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
         if found is not None:
             return LowestOrder(controller=found[1], certificate=found[0], order=int(found[1].nstates),
                                within_tolerance=True, candidates=tuple(search.tried), **common)
+    if max_pole is None and full_order > cap:
+        found = _from_central_order_design(problem, search, cap, gamma_tol=gamma_tol, lower=lower,
+                                           lower_exact=lower_exact)
+        if found is not None:
+            return LowestOrder(controller=found[1], certificate=found[0], order=int(found[1].nstates),
+                               within_tolerance=True, candidates=tuple(search.tried), **common)
     if max_pole is None and min(cap, minimal) + 1 < min(minimal, full_order):
         found = _above_cap(problem, controller, weight, objective, search, first=min(cap, minimal) + 1,
                            last=min(minimal, full_order) - 1)
@@ -346,6 +353,33 @@ def lowest_order_controller(problem, controller, certificate: Certificate, *, ga
     cert, candidate = best
     return LowestOrder(controller=candidate, certificate=cert, order=int(candidate.nstates),
                        within_tolerance=cert.gamma <= target, candidates=tuple(search.tried), **common)
+
+
+def _from_central_order_design(problem, search, cap: int, *, gamma_tol: float, lower, lower_exact: bool):
+    """(certificate, controller) at most the cap's order from the LMI design, when it meets the search's target.
+
+    The full-order LMI controller has the generalized plant's order (Gahinet and Apkarian 1994), and a
+    controller of that order meets any level above the optimum: when the reductions of a higher-order design
+    miss the target, the LMI design and its own reductions are the candidates that keep the cap. None when the
+    LMI fails or misses the target.
+    """
+    from hinfdesign.errors import JointDesignError
+    from hinfdesign.synthesis.lmi.design import lmi_synthesis
+
+    try:
+        controller, cert = lmi_synthesis(problem, controller_only=True)
+    except (JointDesignError, ArithmeticError, np.linalg.LinAlgError):
+        return None
+    order = int(control.ss(controller).nstates)
+    search.tried.append(OrderCandidate(order=order, how="lmi", screened=math.nan, gamma=cert.gamma))
+    if order > cap or not cert.closed_loop_stable or not cert.gamma <= search.target:
+        return None
+    lower_order = lowest_order_controller(problem, controller, cert, gamma_tol=gamma_tol, lower=lower,
+                                          lower_exact=lower_exact)
+    search.tried.extend(lower_order.candidates)
+    if lower_order.certificate.closed_loop_stable and lower_order.gamma <= search.target:
+        return lower_order.certificate, lower_order.controller
+    return cert, controller
 
 
 def _above_cap(problem, controller, weight, objective, search, *, first: int, last: int):

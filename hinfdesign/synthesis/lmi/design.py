@@ -131,7 +131,8 @@ _FALLBACK_GAP = 5e-5
 @single_threaded_blas
 def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_EPSILON,
                   backoff: float = DEFAULT_BACKOFF, variable_bound: float | None = None,
-                  reduction_rtol: float = DEFAULT_REDUCTION_RTOL, scales: tuple | None = None) -> SynthesisResult:
+                  reduction_rtol: float = DEFAULT_REDUCTION_RTOL, scales: tuple | None = None,
+                  controller_only: bool = False) -> SynthesisResult:
     """Full-order LMI synthesis (module docstring); gamma certified on the exact, unshifted problem.
 
     Parameters
@@ -147,6 +148,9 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
     scales : tuple of float, optional
         Frequency scales (rad/s) of the generalized plant, each solved in turn; by default
         :func:`lmi_frequency_scales`.
+    controller_only : bool
+        Return ``(controller, certificate)`` of the chosen full-order design instead of a result: no order
+        search, no lower bound (a start for another design, e.g. the lowest-order search's).
 
     Raises
     ------
@@ -186,6 +190,8 @@ def lmi_synthesis(problem: MixedSensitivityProblem, *, epsilon: float = DEFAULT_
                           solver="CLARABEL", status=solution.status)
     # every reconstruction is certified on the exact problem; the best one is returned
     chosen = min(stable, key=lambda k: stable[k][0])
+    if controller_only:
+        return stable[chosen][1], stable[chosen][3]
     plant, solution = run.solutions[stable[chosen][2]]
     w_lmi = plant.omega0
     options = {"epsilon": epsilon, "backoff": backoff, "variable_bound": variable_bound,

@@ -138,11 +138,12 @@ def test_fixed_order_refinement_descends_to_the_first_order_optimum():
     assert np.max(np.abs(ratio - 1)) < 0.05  # near Eq. 22 (the optimum is flat: |S W| = gamma* everywhere)
 
 
-def test_without_a_band_the_returned_controller_always_meets_the_tolerance():
+def test_without_a_band_the_returned_controller_meets_the_tolerance_within_the_cap():
     # The reference suite's Pade-delay Pick problem: truncations of the 60-state Youla design to the generalized
-    # plant's order (3) are far from it (one certified 27.5 against 1.80), so the search must go above the cap
-    # or return the full design; either way the certified gamma of what is returned is within the target
-    # (order module docstring), and the target is the full-order gamma times 1 + DEFAULT_GAMMA_TOL.
+    # plant's order (3) are far from it (one certified 27.5 against 1.80). A controller of the generalized plant's
+    # order meets any level above the optimum (the central controller; Gahinet and Apkarian 1994, whose LMI
+    # design the search then starts from), so the returned controller is within the target (the full-order
+    # gamma times 1 + DEFAULT_GAMMA_TOL) and of at most that order.
     from studies.bench.synthesis_suite import REFERENCE_PROBLEMS, suite_problem
 
     reference = next(r for r in REFERENCE_PROBLEMS if r.name == "interp_pade_delay_pick_s")
@@ -151,3 +152,4 @@ def test_without_a_band_the_returned_controller_always_meets_the_tolerance():
     assert search.within_tolerance
     assert result.certificate_reduced.gamma <= search.target
     assert search.target <= result.gamma * (1 + DEFAULT_GAMMA_TOL) * (1 + 1e-12)
+    assert result.reduced.order <= generalized_plant_order(result.problem)
