@@ -39,10 +39,14 @@ from __future__ import annotations
 import math
 import re
 
-import control
 import numpy as np
 
+from typing import TYPE_CHECKING
+
 from hinfdesign.errors import InvalidArgumentError
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["parse_tf", "parse_rational", "MAX_LENGTH", "MAX_DEPTH", "MAX_EXPONENT"]
 
@@ -273,7 +277,7 @@ def parse_rational(expression: str, *, name: str = "expression") -> tuple[np.nda
     return num / lead, den / lead
 
 
-def parse_tf(expression: str, *, name: str = "expression") -> control.TransferFunction:
+def parse_tf(expression: str, *, name: str = "expression") -> "control.TransferFunction":
     """Parse ``expression`` (a rational function of s) into a ``control.TransferFunction``.
 
     ``name`` is how the caller names the expression in error messages (see :func:`parse_rational`).
@@ -284,4 +288,6 @@ def parse_tf(expression: str, *, name: str = "expression") -> control.TransferFu
     [0.0, 0.0]
     """
     num, den = parse_rational(expression, name=name)
+    import control  # here, not at import: the command line checks expressions before loading python-control
+
     return control.tf(num, den)

@@ -204,3 +204,16 @@ def test_library_names_a_right_half_plane_weight_pole_in_rad_s():
     # 1/(s^2 - 2 s + 5): poles 1 +- 2j by the quadratic formula.
     with pytest.raises(InvalidArgumentError, match=r"^w2='poles at s = 1\+2j, 1-2j rad/s' is invalid"):
         mixed_sensitivity_problem("1/s^2", w1="1/(s+1)", w2="1/(s^2-2*s+5)")
+
+
+def test_a_malformed_expression_is_refused_before_python_control_loads():
+    # issue 19: a bad argument is refused before the numerical stack is imported (checked by the import graph,
+    # in a fresh interpreter, not by timing)
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom studies.cli.main import main\nstatus = main(['synth', '--plant', '1/(s'])\n"
+            "print(status, 'control' in sys.modules, 'cvxpy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split()[-3:] == ["2", "False", "False"]
+    assert "--plant" in out.stderr and "position 2" in out.stderr
