@@ -30,7 +30,7 @@ from studies.magnitudes import MAX_MAGNITUDE, MIN_MAGNITUDE
 
 __all__ = ["finite_float", "positive_float", "positive_int", "count", "seed", "add_json_flag", "inertia_range", "flags",
            "output_directory", "output_file", "same_file", "refuse_overwriting_inputs", "allow_negative_numbers",
-           "MIN_MAGNITUDE", "MAX_MAGNITUDE", "NEGATIVE_NUMBER"]
+           "MIN_MAGNITUDE", "MAX_MAGNITUDE", "NEGATIVE_NUMBER", "check_expressions"]
 
 _SEED_LIMIT = 2**63
 #: A negative decimal number, with or without a fraction and an exponent ("-5", "-0.5", "-.5", "-5e2", "-5.E-3"):
@@ -254,3 +254,16 @@ def _nearest_existing(folder: Path) -> Path:
     while not folder.exists() and folder.parent != folder:
         folder = folder.parent
     return folder
+
+
+def check_expressions(**expressions) -> None:
+    """Parse each given expression in s (flag -> text or None) before the numerical stack loads.
+
+    A malformed plant, weight or controller is refused at once (one line naming the flag); only numpy is
+    imported, not python-control or cvxpy.
+    """
+    from hinfdesign.synthesis.tf_expression import parse_rational
+
+    for flag, text in expressions.items():
+        if text is not None:
+            parse_rational(text, name=flag)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag
+from studies.cli.arguments import add_json_flag, check_expressions
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text"]
@@ -28,6 +28,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    check_expressions(**{"--plant": args.plant, "--controller": args.controller})
     from hinfdesign.errors import InvalidArgumentError
     from hinfdesign.plant_loop import analyze_plant_loop
     from hinfdesign.synthesis.tf_expression import parse_tf

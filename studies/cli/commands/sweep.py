@@ -48,6 +48,12 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict:
+    from hinfdesign.errors import InvalidArgumentError
+
+    if not args.ratio_min < args.ratio_max:
+        raise InvalidArgumentError("--ratio-max", args.ratio_max, f"a ratio above --ratio-min={args.ratio_min:g}")
+    if args.points < 2:
+        raise InvalidArgumentError("--points", args.points, "at least 2 ratios")
     from studies.sweeps.linear import require_sweep_fits
     from studies.sweeps.nonlinear import require_simulated_sweep_fits
 
@@ -71,14 +77,9 @@ def _run(args) -> dict:
     import numpy as np
 
     from hinfdesign.paper.controllers import paper_controller
-    from hinfdesign.errors import InvalidArgumentError
 
     from studies.sweeps.linear import default_frequencies, default_ratios, linear_sweep
 
-    if not args.ratio_min < args.ratio_max:
-        raise InvalidArgumentError("--ratio-max", args.ratio_max, f"a ratio above --ratio-min={args.ratio_min:g}")
-    if args.points < 2:
-        raise InvalidArgumentError("--points", args.points, "at least 2 ratios")
     ratios = default_ratios(args.points, args.ratio_min, args.ratio_max)
     omega = default_frequencies(args.frequencies)
     payload: dict = {"inertia_est": args.inertia_est, "controllers": {}}

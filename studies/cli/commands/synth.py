@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from studies.cli.arguments import add_json_flag, count, flags, output_file, positive_float
+from studies.cli.arguments import add_json_flag, check_expressions, count, flags, output_file, positive_float
 from studies.cli.help import examples
 
 __all__ = ["register", "run", "text", "METHODS"]
@@ -169,17 +169,8 @@ def _synthesize(args):
     return result, gamma_analytic, time.perf_counter() - started
 
 
-def _check_expressions(args) -> None:
-    """Parse the plant and weight expressions before the numerical stack loads: a typo is refused at once."""
-    from hinfdesign.synthesis.tf_expression import parse_rational
-
-    for flag, text in (("--plant", args.plant), ("--w1", args.w1), ("--w2", args.w2), ("--w3", args.w3)):
-        if text is not None:
-            parse_rational(text, name=flag)
-
-
 def run(args) -> dict:
-    _check_expressions(args)
+    check_expressions(**{"--plant": args.plant, "--w1": args.w1, "--w2": args.w2, "--w3": args.w3})
     output_file("--save", args.save, create_parents=True)
     result, gamma_analytic, seconds = _synthesize(args)
     full = result.to_dict()
