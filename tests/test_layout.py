@@ -65,3 +65,37 @@ def test_light_imports_load_no_control_cvxpy_or_matplotlib(statement):
     code = f"{statement}; import sys; print(sorted(m for m in ('control', 'cvxpy', 'matplotlib') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"
+
+
+def _cross_references():
+    import re
+
+    pattern = re.compile(r":(?:func|class|mod|data|meth|attr|exc):`~?((?:hinfdesign|studies|allocation)\.[\w.]+)`")
+    for package in ("hinfdesign", "allocation", "studies"):
+        for path in sorted((ROOT / package).rglob("*.py")):
+            text = path.read_text()
+            for match in pattern.finditer(text):
+                yield str(path.relative_to(ROOT)), text[:match.start()].count("\n") + 1, match.group(1)
+
+
+def _resolves(name: str) -> bool:
+    import importlib
+
+    parts = name.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        try:
+            for attribute in parts[i:]:
+                obj = getattr(obj, attribute)
+        except AttributeError:
+            return False
+        return True
+    return False
+
+
+def test_every_docstring_cross_reference_names_something_that_exists():
+    # a docstring that points at a module or name of an older layout sends the reader nowhere
+    assert [ref for ref in _cross_references() if not _resolves(ref[2])] == []

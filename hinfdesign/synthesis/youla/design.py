@@ -31,10 +31,10 @@ design while the basis has not converged
 - ``formulation="socp"``: minimise t subject to ||z(j w_k; c)||_2 <= t on a
   frequency grid spanning the problem's corner frequencies, with cutting
   planes at every peak of the certified design
-  (:mod:`hinfdesign.youla_socp`);
+  (:mod:`hinfdesign.synthesis.youla.socp`);
 - ``formulation="kyp"``: the bounded-real LMI for a realisation with (A, B)
   fixed and C(c), D(c) affine, projected on its controllable subspace in
-  input-normal coordinates (:mod:`hinfdesign.youla_kyp`).
+  input-normal coordinates (:mod:`hinfdesign.synthesis.youla.kyp`).
 
 Both optimise over the same finite basis, so they agree to solver accuracy
 with each other; the basis optimum is above the true optimum by a basis
@@ -43,7 +43,7 @@ truncation error that shrinks as the basis grows.
 Everything is solved in scaled frequency x = s/omega0, objective normalised by
 its value at c = 0 and coefficients by their column norms. The achieved gamma
 is always the certified norm of the reconstructed controller
-(:func:`hinfdesign.synthesis_result.certify`), never the solver's t.
+(:func:`hinfdesign.synthesis.result.certify`), never the solver's t.
 
 Paper's problem (G = 1/(I s^2), W of Eq. 20): for b = 3 omega_a the optimum
 gamma* = 3/omega_a^2 is attained (Eq. 22). For b > 3 omega_a it is also

@@ -6,7 +6,7 @@ and Control Theory* (1994), Sec. 2.7.3; Moore (1981) for input-normal
 (controllability-Gramian = I) coordinates.
 
 Each objective is z_i = a_i(s) w + b_i(s) Q(s) w with a_i, b_i from
-:func:`hinfdesign.youla.weighted_factors` and Q = c_0 + sum_k c_k L_k(s). The
+:func:`hinfdesign.synthesis.youla.design.weighted_factors` and Q = c_0 + sum_k c_k L_k(s). The
 realisation puts b_i first and a copy of the Laguerre chain after it, so that
 (A, B) are fixed and C(c), D(c) are affine in c; the LMI
 
@@ -14,7 +14,7 @@ realisation puts b_i first and a copy of the Laguerre chain after it, so that
 
 then gives the optimal c over the basis.
 
-Why it used to fail (Clarabel "Solver failed" on a mixed-sensitivity case):
+Why the plain realisation fails (Clarabel "Solver failed" on mixed-sensitivity problems):
 a_i and b_i share the weight's and the factors' denominators, and W2 M and
 W3 N share those of M and N, so the stacked realisation driven by one input w
 has many uncontrollable modes (identical Jordan blocks on one input). Its
@@ -82,7 +82,7 @@ def realize_affine_objectives(parts: dict, basis):
         y = (C0 + sum_k c_k C1_k) x + (D0 + sum_k c_k D1_k) w,   w = [w_1 .. w_J].
 
     ``parts`` maps objective -> ((num_a, den_a), (num_b, den_b)); ``basis`` is the
-    scaled :class:`~hinfdesign.laguerre.LaguerreBasis`. Shapes: A (n, n), B (n, J),
+    scaled :class:`~hinfdesign.numerics.laguerre.LaguerreBasis`. Shapes: A (n, n), B (n, J),
     C0 (n,), D0 (J,), C1 (m, n), D1 (m, J) with m = basis.dimension.
     """
     aq, bq = basis.state_space()
