@@ -112,7 +112,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         reference_gamma=0.9995002498750625,
         reference_kind="attained",
         source=_SP + ", Ch. 5, Thm 5.3 (maximum-modulus bound "
-               "||wP S|| >= |wP(z)|); problem data from issue 11 of this project.",
+               "||wP S|| >= |wP(z)|); problem data chosen for this suite.",
         derivation="[interp] RHP zero z=2, no RHP pole, G biproper. S(z)=1 "
                    "for every stabilising C, W1 stable min-phase => by maximum "
                    "modulus ||W1 S|| >= |W1(2)| = 2/2.001. S = W1(2)/W1(s) is "
@@ -128,7 +128,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         reference_gamma=0.9999500024998749,
         reference_kind="infimum",
         source=_SP + ", Ch. 5, Thm 5.3 (interior constraint) and "
-               "S(inf)=1 for strictly proper L; data from issue 11 of this project.",
+               "S(inf)=1 for strictly proper L; data chosen for this suite.",
         derivation="[interp] G=(s-1)/((s+2)(s+3)), z=1, W1=(s/2+0.5)/(s+5e-5). "
                    "Interior constraint S(1)=1 gives ||W1 S|| >= |W1(1)| = "
                    "1/1.00005; boundary constraint S(inf)=1 gives >= |W1(inf)| "
@@ -147,7 +147,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         reference_gamma=0.9523809523809523,
         reference_kind="attained",
         source=_SP + ", Ch. 5, Thm 5.4 (||wT T|| >= |wT(p)|, T(p)=1); "
-               "data from issue 11 of this project.",
+               "data chosen for this suite.",
         derivation="[interp] T-only (W1=W2=None). RHP pole p=1, no RHP zero, G "
                    "biproper. Internal stability forces T(p)=1 => ||W3 T|| >= "
                    "|W3(1)| = 2/2.1. T = W3(1)/W3(s) is stable, T(p)=1, "
@@ -191,7 +191,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         reference_gamma=1.834142879773127,
         reference_kind="attained",
         source="Nevanlinna-Pick: Doyle, Francis & Tannenbaum, Feedback Control "
-               "Theory (1992), Ch. 9 (Pick matrix); data from issue 11 of this project.",
+               "Theory (1992), Ch. 9 (Pick matrix); data chosen for this suite.",
         derivation="[interp] G=(s-1)(s-4)/((s+2)(s+3)), W1=(s/2+1)/(s+0.01). "
                    "F = W1 S must satisfy F(1)=W1(1)=1.48515, F(4)=W1(4)=0.74813. "
                    "Smallest gamma with Pick matrix [(g^2 - w_i w_j)/(z_i+z_j)] "
@@ -208,7 +208,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w2=None, w3=None,
         reference_gamma=0.5,
         reference_kind="infimum",
-        source="issue 11 of this project (boundary interpolation at s=inf); "
+        source="constructed for this suite (boundary interpolation at s=inf); "
                + _SP + ", Ch. 5.",
         derivation="[interp] G=1/(s(s+2)) (pole on the imaginary axis, no "
                    "interior RHP zero/pole). Strictly proper G => S(inf)=1 => "
@@ -227,7 +227,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w1=_W_A, w2=None, w3=None,
         reference_gamma=0.5,
         reference_kind="attained",
-        source="issue 11 of this project (S(p)=0 plus S(inf)=1); " + _SP + ", Ch. 5.",
+        source="constructed for this suite (S(p)=0 plus S(inf)=1); " + _SP + ", Ch. 5.",
         derivation="[interp] G=1/(s-1): S(1)=0 (interior, gives no positive "
                    "bound) and S(inf)=1 => gamma >= |W1(inf)| = 0.5. Attained: "
                    "F = 0.5 (s-1)/(s+1) gives S = F/W1 = (s^2-0.99s-0.01)/"
@@ -259,7 +259,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         reference_gamma=1.8015374667691235,
         reference_kind="infimum",
         source="Nevanlinna-Pick (Doyle, Francis & Tannenbaum 1992, Ch. 9); "
-               "2nd-order Pade of exp(-0.1 s) times 1/(s+1); issue 11 of this project.",
+               "2nd-order Pade of exp(-0.1 s) times 1/(s+1); constructed for this suite.",
         derivation="[interp] G = pade2(0.1)/(s+1), RHP zeros z = 30 +- "
                    "17.3205j; W1=(s/1.5+20)/(s+2e-3). Complex Pick problem "
                    "F(z_k) = W1(z_k) = 1.16662 -+ 0.28863j: g^2 = lambda_max "
@@ -276,7 +276,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w2=None, w3=None,
         reference_gamma=2.0,
         reference_kind="attained",
-        source="issue 11 of this project (point at infinity); " + _SP + ", Ch. 5.",
+        source="constructed for this suite (point at infinity); " + _SP + ", Ch. 5.",
         derivation="[interp] G=(s-0.1)/((s+1)(s+2)) stable, strictly proper; "
                    "W1=(2s+1)/(s+1), |W1(jw)| increases to 2. S(inf)=1 => "
                    "gamma >= |W1(inf)| = 2, which dominates the interior bound "
@@ -408,7 +408,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w3=None,
         reference_gamma=0.6222624183,
         reference_kind="peer",
-        source="issue 11 of this project (lightly damped, unstable, integrating, delay plants) (G = 1/(s^2+0.02s+1)); "
+        source="constructed for this suite (lightly damped, unstable, integrating, delay plants) (G = 1/(s^2+0.02s+1)); "
                "weights chosen here: W1 = (s/2+0.5)/(s+5e-4), W2 = 0.1.",
         derivation="[plant] " + _PEERNOTE + " Bracket [0.6222624178, "
                    "0.6222624183]; controller achieves 0.6222631.",
@@ -421,7 +421,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w3=((1.0, 0.5), (0.02, 5.0)),
         reference_gamma=0.6373200496,
         reference_kind="peer",
-        source="issue 11 of this project (lightly damped, unstable, integrating, delay plants); weights chosen here, W3 = "
+        source="constructed for this suite (lightly damped, unstable, integrating, delay plants); weights chosen here, W3 = "
                "(s+0.5)/(0.02s+5) (0.1 at DC, 50 at high frequency).",
         derivation="[plant] " + _PEERNOTE + " Bracket [0.6373200491, "
                    "0.6373200496]; controller achieves 0.6373207.",
@@ -434,7 +434,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w3=None,
         reference_gamma=1.8251998542,
         reference_kind="peer",
-        source="issue 11 of this project (lightly damped, unstable, integrating, delay plants) (G = 1/((s-1)(0.1s+1))); "
+        source="constructed for this suite (lightly damped, unstable, integrating, delay plants) (G = 1/((s-1)(0.1s+1))); "
                "W1 = S&P Ex. 2.11 weight, W2 = 0.1.",
         derivation="[plant] " + _PEERNOTE + " Bracket [1.8251998533, "
                    "1.8251998542]; controller achieves 1.8252017.",
@@ -447,7 +447,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w3=((1.0, 5.0), (0.01, 50.0)),
         reference_gamma=1.8314630572,
         reference_kind="peer",
-        source="issue 11 of this project (lightly damped, unstable, integrating, delay plants); W3 = (s+5)/(0.01s+50) chosen here.",
+        source="constructed for this suite (lightly damped, unstable, integrating, delay plants); W3 = (s+5)/(0.01s+50) chosen here.",
         derivation="[plant] " + _PEERNOTE + " Bracket [1.8314630563, "
                    "1.8314630572]; controller achieves 1.8314649.",
     ),
@@ -459,7 +459,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w3=None,
         reference_gamma=0.90392928,
         reference_kind="peer",
-        source="issue 11 of this project (lightly damped, unstable, integrating, delay plants) (integrating plant 1/(s(s+1))); "
+        source="constructed for this suite (lightly damped, unstable, integrating, delay plants) (integrating plant 1/(s(s+1))); "
                "W1 = (s/1.5+1)/(s+1e-4), W2 = 0.1.",
         derivation="[plant] Imaginary-axis pole: Riccati not directly "
                    "applicable. Epsilon shift G_eps = 1/((s+eps)(s+1)): "
@@ -509,7 +509,7 @@ REFERENCE_PROBLEMS: tuple[ReferenceProblem, ...] = (
         w3=None,
         reference_gamma=1.1992363483,
         reference_kind="peer",
-        source="issue 11 of this project (lightly damped, unstable, integrating, delay plants): exp(-0.1s) as (2,2) Pade "
+        source="constructed for this suite (lightly damped, unstable, integrating, delay plants): exp(-0.1s) as (2,2) Pade "
                "times 1/(s+1); W1 = (s/1.5+5)/(s+5e-4), W2 = 0.1.",
         derivation="[plant] " + _PEERNOTE + " Bracket [1.1992363477, "
                    "1.1992363483]; controller achieves 1.1992376.",

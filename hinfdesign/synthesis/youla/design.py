@@ -187,11 +187,13 @@ def default_basis_pole(problem: MixedSensitivityProblem) -> float:
     The geometric mean of W1's nonzero pole and zero magnitudes (with
     multiplicity), i.e. the performance weight's band, where the closed-loop
     bandwidth is set; the problem's omega0 when there is no W1. On the paper's
-    problem (W1 only) this is omega0 itself (19.7 rad/s for omega_a = 15). On
-    the mixed-sensitivity case of issue 4, omega0 (202 rad/s) is pulled up by the
-    300-3000 rad/s corners of W2 and W3; measured at N = 16 (certified gamma,
-    lower bound 0.2): pole 10: 0.2113, 15: 0.2135, 19.7 (this rule): 0.2163,
-    26: 0.2205, 40: 0.2313, omega0 = 202: 0.5428.
+    problem (W1 only) this is omega0 itself (19.7 rad/s for omega_a = 15). With
+    effort and robustness weights whose corners lie far above the loop's band
+    (e.g. W2 and W3 with corners at 300-3000 rad/s beside the Eq. 20 weight),
+    omega0 is pulled up to their scale (202 rad/s there) while the closed loop's
+    bandwidth stays at W1's, so W1's band is the better basis pole: the certified
+    gamma at N = 16 grows with the distance of the pole from it (0.2163 at the
+    rule's 19.7 rad/s against 0.5428 at omega0, lower bound 0.2).
     """
     from hinfdesign.synthesis.problem import system_frequency_scale
     return problem.omega0 if problem.w1 is None else system_frequency_scale(problem.w1)
