@@ -21,7 +21,10 @@ from studies.sweeps.linear import default_ratios, linear_sweep  # noqa: E402
     (((0.0, 0.001), (200.0, np.inf)), [(0.01, 100.0)]),   # stable only outside the swept range
 ])
 def test_unstable_bands_are_the_complement_within_the_range(intervals, expected):
-    assert unstable_bands(intervals, 0.01, 100.0) == pytest.approx(expected)
+    bands = unstable_bands(intervals, 0.01, 100.0)
+    assert len(bands) == len(expected)
+    for band, want in zip(bands, expected):  # pytest.approx takes no nested sequences (pytest >= 9.1)
+        assert list(band) == pytest.approx(list(want))
 
 
 def test_unstable_pid_ratios_are_a_labelled_band_not_values(tmp_path):
