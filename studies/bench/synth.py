@@ -22,7 +22,7 @@ import time
 import warnings
 
 
-__all__ = ["run", "convergence_table", "suite_rows"]
+__all__ = ["run", "convergence_table", "suite_rows", "baseline_rows"]
 
 #: Methods of the suite benchmark, each through ``synthesize``.
 SUITE_METHODS = ("auto", "youla", "lmi", "riccati")
@@ -192,20 +192,83 @@ def suite_rows(*, names=None, peers: bool = True, methods=SUITE_METHODS, peer_ti
     return rows
 
 
-def _suite_payload(family: str) -> dict:
+#: The child that times the default ``synthesize`` of another checkout: argv = [checkout, problem names...];
+#: it prints one JSON line per problem the checkout's suite has (name, seconds, certified gamma or the failure).
+_BASELINE_CHILD = """
+import json, sys, time, warnings
+sys.path.insert(0, sys.argv[1])
+warnings.simplefilter("ignore")
+from studies.bench.synthesis_suite import REFERENCE_PROBLEMS, suite_problem
+from hinfdesign.synthesis.registry import synthesize
+wanted = set(sys.argv[2:])
+for reference in REFERENCE_PROBLEMS:
+    if reference.name not in wanted:
+        continue
+    problem = suite_problem(reference)
+    started = time.perf_counter()
+    try:
+        gamma = synthesize(problem).gamma
+    except Exception as exc:
+        gamma = "failed: " + type(exc).__name__
+    print(json.dumps({"problem": reference.name, "s": time.perf_counter() - started, "gamma": gamma}), flush=True)
+"""
+
+
+def baseline_rows(baseline, names, *, timeout: float = 3600.0) -> dict:
+    """Default ``synthesize`` time and certified gamma of another checkout of this toolkit, per problem name.
+
+    ``baseline`` is a folder holding that checkout's ``hinfdesign`` and ``studies`` (e.g. a git worktree of an
+    earlier commit); it runs in a child interpreter with that folder first on its path, over the problems of
+    ``names`` that its own suite defines. Nothing of the folder is evaluated here: its code runs in the child.
+    """
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from hinfdesign.errors import InvalidArgumentError
+
+    folder = Path(baseline)
+    if not ((folder / "hinfdesign").is_dir() and (folder / "studies" / "bench" / "synthesis_suite.py").is_file()):
+        raise InvalidArgumentError("baseline", str(baseline), "a checkout of this toolkit (a folder with hinfdesign/ "
+                                                              "and studies/bench/synthesis_suite.py)")
+    done = subprocess.run([sys.executable, "-c", _BASELINE_CHILD, str(folder.resolve()), *names],
+                          capture_output=True, text=True, timeout=timeout, cwd=folder)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["no output"])[-1]
+        raise InvalidArgumentError("baseline", str(baseline), f"a checkout whose suite runs ({last})")
+    return {row["problem"]: row for row in map(json.loads, done.stdout.splitlines())}
+
+
+def _suite_payload(family: str, baseline=None) -> dict:
     import statistics
 
     rows = suite_rows(family=family)
     medians = {f"median_{method}_s": statistics.median(row[f"{method}_s"] for row in rows) for method in SUITE_METHODS}
+    compared = {}
+    if baseline is not None:
+        other = baseline_rows(baseline, [row["problem"] for row in rows])
+        for row in rows:
+            if row["problem"] in other:
+                found = other[row["problem"]]
+                row["baseline_auto_s"] = found["s"]
+                row["baseline_auto_excess"] = found["gamma"] / row["reference"] - 1 \
+                    if isinstance(found["gamma"], float) else found["gamma"]
+        timed = [row for row in rows if "baseline_auto_s" in row]
+        if timed:
+            base = statistics.median(row["baseline_auto_s"] for row in timed)
+            now = statistics.median(row["auto_s"] for row in timed)
+            compared = {"baseline": str(baseline), "baseline_problems": len(timed), "median_baseline_auto_s": base,
+                        "median_auto_over_baseline": now / base}
     return {"benchmark": "synth --suite", "family": family, "problems": len(rows), "results": rows,
-            **medians, "median_auto_over_lmi": medians["median_auto_s"] / medians["median_lmi_s"],
+            **medians, **compared, "median_auto_over_lmi": medians["median_auto_s"] / medians["median_lmi_s"],
             "note": "excess = certified gamma / reference - 1 (negative: below a peer reference); a peer's gamma "
                     "is the toolkit's certificate of the controller it returned; wall-clock seconds on a shared "
                     "machine (python-control's include its child interpreter's start-up)"}
 
 
 def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, table: bool = False,
-        suite: bool = False, family: str = "reference") -> dict:
+        suite: bool = False, family: str = "reference", baseline=None) -> dict:
     """Time the synthesis methods on the paper's problem side by side, or run the reference suite (module docstring).
 
     Parameters
@@ -223,6 +286,9 @@ def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, t
     family : {"reference", "flexible", "all"}
         With ``suite``: which of the suite's families
         (:func:`~studies.bench.synthesis_suite.suite_family`).
+    baseline : path, optional
+        With ``suite``: another checkout of the toolkit whose default ``synthesize`` is timed on the same
+        problems in the same run (:func:`baseline_rows`), and the ratio of the medians reported.
 
     Returns
     -------
@@ -233,7 +299,11 @@ def run(*, omega_a: float = 15.0, inertia_est: float = 0.71, repeats: int = 3, t
     from hinfdesign.synthesis.problem import paper_problem
 
     if suite:
-        return _suite_payload(family)
+        return _suite_payload(family, baseline)
+    if baseline is not None:
+        from hinfdesign.errors import InvalidArgumentError
+
+        raise InvalidArgumentError("baseline", str(baseline), "used with --suite (the suite is what it is timed on)")
 
     from studies.bench.timing import time_side_by_side
 

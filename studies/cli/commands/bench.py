@@ -52,6 +52,9 @@ def _synth_arguments(parser) -> None:
                         help="run the reference suite (studies/bench/synthesis_suite.py) with the peers instead")
     parser.add_argument("--family", choices=("reference", "flexible", "all"), default="reference",
                         help="with --suite: the suite's problems, its flexible-structure family, or both")
+    parser.add_argument("--baseline", default=None, metavar="DIR",
+                        help="with --suite: another checkout of this toolkit (e.g. a git worktree of an earlier "
+                             "commit) whose default synthesize is timed on the same problems in the same run")
 
 
 def _robust_arguments(parser) -> None:

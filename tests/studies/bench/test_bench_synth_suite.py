@@ -32,3 +32,19 @@ def test_suite_rows_report_each_method_against_the_reference():
     rows = synth.suite_rows(names={NAME}, peers=False, methods=("youla",))
     assert [row["problem"] for row in rows] == [NAME]
     assert 0.0 <= rows[0]["youla_excess"] <= 1e-4 and rows[0]["youla_s"] > 0
+
+
+def test_a_baseline_checkout_is_timed_on_the_same_problem_in_a_child(tmp_path):
+    # The current checkout as its own baseline: the child runs the same default synthesize on the same problem, so
+    # its certified gamma is this process's (0.5, the all-pass reference above), to the certificate's accuracy.
+    import pathlib
+
+    from hinfdesign.errors import InvalidArgumentError
+    from hinfdesign.synthesis.registry import synthesize
+
+    root = pathlib.Path(synth.__file__).resolve().parents[2]
+    rows = synth.baseline_rows(root, [NAME, "no_such_problem"])
+    assert set(rows) == {NAME} and rows[NAME]["s"] > 0
+    assert rows[NAME]["gamma"] == pytest.approx(synthesize(suite_problem(REFERENCE)).gamma, rel=1e-9)
+    with pytest.raises(InvalidArgumentError, match="baseline"):
+        synth.baseline_rows(tmp_path, [NAME])
