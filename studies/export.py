@@ -343,35 +343,16 @@ _UNIT_CIRCLE_MARGIN = 1e-12
 def sampled_loop(plant, discrete: DiscreteController) -> SampledLoop:
     """Close ``discrete`` (u = K(z) (r - y)) around ``plant`` (continuous SISO, proper) held by a zero-order hold.
 
-    With the ZOH plant (Ap, Bp, Cp, Dp), the controller (Ak, Bk, Ck, Dk) and
-    g = 1/(1 + Dk Dp), the loop's state matrix is
-
-        [[Ap - g Bp Dk Cp,          g Bp Ck        ],
-         [-Bk Cp + g Bk Dp Dk Cp,   Ak - g Bk Dp Ck]].
+    The loop is the simulator's (:func:`studies.simulation.plant_loop.close_sampled_loop`), with the
+    controller exactly as exported (its Tustin image at ``discrete.rate_hz``, prewarped or not).
     """
     import control
+
+    from studies.simulation.plant_loop import close_sampled_loop
 
     if not isinstance(plant, (control.StateSpace, control.TransferFunction)):
         raise InvalidArgumentError("plant", plant, "a control.StateSpace or control.TransferFunction")
     if not isinstance(discrete, DiscreteController):
         raise InvalidArgumentError("discrete", discrete, "a DiscreteController (from tustin)")
-    try:
-        plant_ss = control.ss(plant)
-    except ValueError as exc:
-        raise InvalidArgumentError("plant", str(plant), f"a proper SISO plant ({exc})") from None
-    if plant_ss.ninputs != 1 or plant_ss.noutputs != 1:
-        raise InvalidArgumentError("plant", f"{plant_ss.noutputs}x{plant_ss.ninputs}", "a SISO plant")
-    held = control.c2d(plant_ss, 1.0 / discrete.rate_hz, "zoh") if plant_ss.nstates else plant_ss
-    ap, bp, cp, dp = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (held.A, held.B, held.C, held.D))
-    npl, nk = int(held.nstates), discrete.order
-    ap, bp, cp = ap.reshape(npl, npl), bp.reshape(npl, 1), cp.reshape(1, npl)
-    ak, bk, ck, dk = discrete.A, discrete.B, discrete.C, float(discrete.D[0, 0])
-    dp = float(dp.reshape(()))
-    if 1.0 + dk * dp == 0.0:
-        raise InvalidArgumentError("plant", str(plant), "a loop without an algebraic loop 1 + D_K D_P = 0")
-    g = 1.0 / (1.0 + dk * dp)
-    closed = np.block([[ap - g * dk * bp @ cp, g * bp @ ck],
-                       [-bk @ cp + g * dp * dk * bk @ cp, ak - g * dp * bk @ ck]])
-    poles = np.linalg.eigvals(closed) if closed.size else np.zeros(0)
-    radius = float(np.max(np.abs(poles))) if poles.size else 0.0
-    return SampledLoop(rate_hz=discrete.rate_hz, poles=poles, spectral_radius=radius)
+    loop = close_sampled_loop(plant, (discrete.A, discrete.B, discrete.C, discrete.D), rate_hz=discrete.rate_hz)
+    return SampledLoop(rate_hz=discrete.rate_hz, poles=loop.poles, spectral_radius=loop.spectral_radius)

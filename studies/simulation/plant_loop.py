@@ -39,7 +39,7 @@ import numpy as np
 from hinfdesign.errors import InvalidArgumentError
 from hinfdesign.validation import require_positive
 
-__all__ = ["RampTrajectory", "SampledLoop", "PlantRun", "sampled_loop", "simulate_plant", "DIVERGENCE_FACTOR"]
+__all__ = ["RampTrajectory", "SampledLoop", "PlantRun", "sampled_loop", "close_sampled_loop", "simulate_plant", "DIVERGENCE_FACTOR"]
 
 #: A run diverges when |y| exceeds this many times (1 + the reference's largest magnitude).
 DIVERGENCE_FACTOR = 1e6
@@ -178,14 +178,40 @@ def sampled_loop(plant, controller, *, rate_hz: float = 1000.0) -> SampledLoop:
     from scipy.signal import cont2discrete
 
     rate_hz = require_positive("rate", rate_hz)
-    dt = 1.0 / rate_hz
+    ka, kb, kc, kd = _siso_state_space("controller", controller)
+    if ka.size:
+        ka, kb, kc, kd, _ = cont2discrete((ka, kb, kc, kd), 1.0 / rate_hz, method="bilinear")
+    return close_sampled_loop(plant, (ka, kb, kc, kd), rate_hz=rate_hz)
+
+
+def close_sampled_loop(plant, controller, *, rate_hz: float) -> SampledLoop:
+    """Close a discrete ``controller`` (A, B, C, D at ``rate_hz``, acting on r - y) around ``plant`` held by a ZOH.
+
+    Parameters
+    ----------
+    plant : control.TransferFunction or control.StateSpace
+        Proper SISO G(s), discretised here (balanced, then zero-order hold).
+    controller : tuple of array_like
+        The discrete controller's (A, B, C, D), e.g. its Tustin image (with or without prewarping).
+    rate_hz : float
+        The loop's sample rate (Hz).
+
+    Raises
+    ------
+    InvalidArgumentError
+        For an improper or non-SISO plant, or a loop that is not well posed (1 + Dp Dc = 0).
+    """
+    from scipy.signal import cont2discrete
+
+    rate_hz = require_positive("rate", rate_hz)
     a, b, c, d = _siso_state_space("plant", plant)
     a, b, c = _balanced(a, b, c)
-    ka, kb, kc, kd = _siso_state_space("controller", controller)
     if a.size:
-        a, b, c, d, _ = cont2discrete((a, b, c, d), dt, method="zoh")
-    if ka.size:
-        ka, kb, kc, kd, _ = cont2discrete((ka, kb, kc, kd), dt, method="bilinear")
+        a, b, c, d, _ = cont2discrete((a, b, c, d), 1.0 / rate_hz, method="zoh")
+    ka = np.asarray(controller[0], dtype=float)
+    order = ka.shape[0] if ka.size else 0
+    ka, kb, kc, kd = (np.asarray(m, dtype=float).reshape(shape) for m, shape in
+                      zip(controller, ((order, order), (order, 1), (1, order), (1, 1))))
     if abs(1.0 + float(d[0, 0] * kd[0, 0])) <= 1e-12 * max(1.0, abs(float(d[0, 0] * kd[0, 0]))):
         raise InvalidArgumentError("controller", f"D = {float(kd[0, 0]):.6g} with the plant's D = {float(d[0, 0]):.6g}",
                                    "a well-posed sampled loop (1 + Dp Dc != 0)")
